@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(gptd VERSION 0.1.0 DESCRIPTION "Gait Propulsion Trainer control daemon" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(GPT_BUILD_TESTS "Build the test suite" ON)
+option(GPT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+include(GNUInstallDirs)
+
+# Every dependency comes from Debian's packages (see tools/setup).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_package(Threads REQUIRED)
+
+add_library(gpt_warnings INTERFACE)
+target_compile_options(gpt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<BOOL:${GPT_WARNINGS_AS_ERRORS}>:-Werror>)
+
+# Software version, baked into every binary and every recording.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GPT_GIT_DESCRIBE
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GPT_GIT_DESCRIBE)
+  set(GPT_GIT_DESCRIBE "unknown")
+endif()
+set(GPT_VERSION_STRING "${PROJECT_VERSION}+${GPT_GIT_DESCRIBE}")
+
+add_subdirectory(drivers)
+add_subdirectory(daemon)
+foreach(dir plant tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+if(GPT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  find_package(rapidcheck REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+install(FILES config/gpt.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/gptd)

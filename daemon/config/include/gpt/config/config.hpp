@@ -1,0 +1,45 @@
+// gpt/config/config.hpp — the device profile and controller parameters
+// loaded from YAML (yaml-cpp), validated strictly.
+//
+// Every key is optional and defaults to the embedded seed values
+// (gpt::core::Params{} and DaemonConfig{}); config/gpt.yaml ships the same
+// values explicitly. Unknown keys, wrong types, out-of-range values and
+// inconsistent combinations are errors naming file, line, column and key
+// path; load_* throws yamlcheck::LoadError carrying all of them, and never
+// returns a partially applied Config.
+#pragma once
+
+#include <string>
+
+#include "gpt/core/params.hpp"
+
+namespace gpt::config {
+
+/// Runtime settings of the daemon itself (not the control law).
+struct DaemonConfig {
+  int rt_priority = 80;            ///< SCHED_FIFO priority of the control thread (1..99)
+  bool lock_memory = true;         ///< mlockall(MCL_CURRENT|MCL_FUTURE)
+  int cpu = -1;                    ///< pin the control thread to this CPU; -1: no pinning
+  double telemetry_rate_Hz = 100;  ///< telemetry decimation (DDS, status line)
+  double stats_window_s = 1.0;     ///< loop statistics window
+  std::string backend = "sim";     ///< backend name: sim (hardware backends later)
+  std::string record_dir;          ///< default recording directory ("" = no recording)
+};
+
+struct Config {
+  core::Params params;
+  DaemonConfig daemon;
+  std::string source = "<embedded defaults>";  ///< file it came from
+};
+
+/// The embedded defaults (seed values).
+Config defaults();
+/// Load and validate. Throws yamlcheck::LoadError listing every problem.
+Config load_file(const std::string& path);
+Config load_string(const std::string& text, const std::string& display_name);
+/// Canonical YAML of every value (for recordings and --print-config).
+std::string to_yaml(const Config& c);
+/// FNV-1a 64-bit of to_yaml(c), as 16 hex digits (configuration digest).
+std::string digest(const Config& c);
+
+}  // namespace gpt::config

@@ -1,0 +1,141 @@
+// gpt/core/params.hpp — every tunable number of the control core.
+//
+// Defaults are the seed's values (thesis chapters 2 and 3); each cites its
+// section or equation. config/gpt.yaml ships the same values explicitly and
+// the loader (gpt/config) maps YAML keys 1:1 onto these fields (the key is
+// the field path, e.g. `brake.ramp_time_s`).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace gpt::core {
+
+/// Which device the daemon drives (DESIGN §1).
+enum class DeviceProfile : std::uint8_t {
+  kGpt = 0,           ///< chapter 3: Gait Propulsion Trainer
+  kForceDisplay = 1,  ///< chapter 2: hybrid haptic force display
+};
+
+/// Which inverse brake model turns a torque into a current.
+enum class BrakeModel : std::uint8_t {
+  kGptPower = 0,               ///< eq. 3.3.2, single curve
+  kForceDisplayHysteresis = 1, ///< eqs. 2.3.1 (rising) / 2.3.2 (falling)
+};
+
+/// i(τ) = c0 + c1·τ^(1/2) + c2·τ^(1/3) + c3·τ^(1/4)  [A, τ in N·m]
+struct PowerModel {
+  double c0_A = 0.0;
+  double c1_A = 0.0;
+  double c2_A = 0.0;
+  double c3_A = 0.0;
+};
+
+struct SpoolParams {
+  double radius_m = 0.0159;           ///< §3.3.2: spool diameter 3.18 cm
+  int encoder_counts_per_rev = 4000;  ///< §2.2.1
+};
+
+struct BrakeParams {
+  BrakeModel model = BrakeModel::kGptPower;
+  /// eq. 3.3.2 (GPT brake S90MPA-B45D75S)
+  PowerModel gpt{-0.05951, 0.01538, 0.2644, -0.09759};
+  /// eq. 2.3.1, rising current (force display brake B28D37H38)
+  PowerModel rising{-0.8713, 2.844, -10.48, 8.651};
+  /// eq. 2.3.2, falling current
+  PowerModel falling{-0.5317, 2.004, -6.792, 5.458};
+  double max_torque_Nm = 6.78;       ///< §3.3.2 rated maximum of the GPT brake
+  double max_current_A = 0.5;        ///< coil current command clamp (eq. 3.3.2 gives 0.32 A at 6.78 N·m)
+  double ramp_time_s = 0.060;        ///< §3.3.3, Fig. 3.4: t_r, linear from 0 A
+  double lock_torque_Nm = 6.78;      ///< §3.3.4 Motor Error: "high magnitude torque"
+  double rate_limit_A_s = 1000.0;    ///< safety stage slew limit (not from the seed)
+  bool compensate_walking_angle = false;  ///< §3.7: τ ÷ cos α when α is known
+};
+
+struct MotorParams {
+  double kt_Nm_A = 0.08;              ///< eq. 3.3.1 k_t used by the controller
+  double max_current_A = 3.94;        ///< §2.5.1 continuous current limit
+  double friction_comp_Nm = 0.06;     ///< §3.3.3 forward friction compensation
+  /// eq. 3.3.1 τ_m0 feed-forward. The seed prints 0.12 N·m ("slightly larger
+  /// than the brake's inherent friction"), but that is below the 0.131 N·m of
+  /// brake (0.11) plus motor (0.021) friction that the 0 % BL residual of
+  /// Table 3.3 implies (NOTES "puzzles"), so with K = 1.27e-4 the reel would
+  /// stall; τ_m0 is an operator field of the GUI (Fig. 3.5). Our default 0.14
+  /// N·m makes the proportional law settle near v_des on the calibrated plant
+  /// (controller k_t 0.08 vs true K_t 0.076): 0.95·(0.14 + K(v_des − v)) =
+  /// 0.131 + b·v ⇒ v ≈ 25 rad/s. The seed value remains settable.
+  double reel_tau0_Nm = 0.14;
+  double reel_gain_Nms = 1.27e-4;     ///< eq. 3.3.1 K
+  double reel_speed_rad_s = 25.13;    ///< eq. 3.3.1 v_des
+  double rate_limit_A_s = 2000.0;     ///< safety stage slew limit (not from the seed)
+};
+
+struct GaitParams {
+  /// A radio frame older than this counts as lost (§3.3.1: 100 Hz frames).
+  double link_timeout_s = 0.1;
+};
+
+struct SupervisorParams {
+  /// Resisting Timer delay (Fig. 3.6). Not printed in the seed; our
+  /// default is 0.1 s: ten radio periods at 100 Hz, longer than the few
+  /// frames a retried XBee unicast can be late (~40 ms) but shorter than
+  /// double support (≈10 % of a 1 s stride), so a genuine Roff·URoff
+  /// misread cannot hold resistance into the next swing.
+  double resisting_timer_s = 0.1;
+  /// Motor Error detection: reel-direction motion (θ decreasing) that no
+  /// state commanded, faster than this speed ...
+  double motor_error_speed_rad_s = 3.0;
+  /// ... sustained for this long (debounces encoder noise, cable recoil).
+  double motor_error_window_s = 0.02;
+  /// In Reeling/Manual Reel, reel speed above this is a runaway too.
+  double reel_overspeed_rad_s = 60.0;
+  /// Reeling ends (→ Idle) when the shaft is back within this angle of the
+  /// zero set at Start.
+  double reel_done_angle_rad = 0.5;
+  /// Reeling gives up (→ Idle) after this long (cable jammed / sensor lost).
+  double reel_timeout_s = 60.0;
+  /// Cable force command limit (safety invariant 3).
+  double max_force_N = 140.0;
+};
+
+/// Force display (chapter 2) parameters.
+struct ForceDisplayParams {
+  double reel_threshold_rad = 3.0;        ///< eq. 2.4.1 δ_th
+  double free_space_comp_Nm = 0.023;      ///< §2.5.1: ≈45 % of 0.051 N·m combined friction
+  double sonar_timeout_s = 0.2;           ///< sonar older than this is stale (25 Hz)
+  /// Reel PD (eq. 2.3.4 with identified J, b) gains.
+  double reel_kp_1_s2 = 400.0;
+  double reel_kd_1_s = 40.0;
+  double inertia_kgm2 = 8.03e-5;          ///< Table 2.1 hybrid device
+  double damping_Nms = 7.45e-5;           ///< Table 2.1
+  double friction_Nm = 0.051;             ///< Table 2.1 hybrid minimum friction
+};
+
+/// Adaptive identification (eqs. 2.3.3–2.3.6).
+struct IdentParams {
+  double amplitude_rad = 25.0;            ///< eq. 2.3.6
+  double kp_1_s2 = 100.0;                 ///< eq. 2.3.4 K_p
+  double kd_1_s = 20.0;                   ///< eq. 2.3.4 K_d
+  double friction_Nm = 0.021;             ///< §2.3.2 τ_f
+  double gamma_J = 1e-9;                  ///< adaptation gain (P scaling) for Ĵ
+  double gamma_b = 1e-8;                  ///< adaptation gain for b̂
+  double J0_kgm2 = 3e-5;                  ///< initial estimate
+  double b0_Nms = 3e-5;                   ///< initial estimate
+};
+
+struct Params {
+  DeviceProfile profile = DeviceProfile::kGpt;
+  SpoolParams spool;
+  BrakeParams brake;
+  MotorParams motor;
+  GaitParams gait;
+  SupervisorParams supervisor;
+  ForceDisplayParams force_display;
+  IdentParams ident;
+  double control_rate_Hz = 1000.0;        ///< DESIGN §3: default 1 kHz
+};
+
+/// Defaults for the chapter-2 force display (brake B28D37H38, r = 1.27 cm).
+Params force_display_defaults();
+
+}  // namespace gpt::core

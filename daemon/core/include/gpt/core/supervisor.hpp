@@ -1,0 +1,156 @@
+// gpt/core/supervisor.hpp — the GPT state machine of Fig. 3.6 (§3.3.4).
+//
+// Inputs : per tick, the gait status (Ron/URon, link health), the shaft angle
+//          and speed and the encoder's health, one operator command.
+// Outputs: Decision — the state and what the brake and motor laws must do;
+//          events (state changes, command accepted/rejected, faults).
+// State  : Fig. 3.6 state, θ_zero (set at Start), trial force and subject,
+//          runtime-tunable parameters (SetParam), timers, latched faults.
+//
+// Priority per tick: (1) Motor Error detection (highest, from every state);
+// (2) the operator command; (3) automatic transitions (gait, timer, reel
+// done/timeout, stale encoder) — skipped on a tick whose command changed
+// the state, so every state lasts at least one tick.
+//
+// Transitions (GPT profile):
+//   Idle --Start--> NonResisting (θ := 0 at this tick)
+//   NonResisting --Ron·URoff, link_ok--> Resisting (ramp restarts from 0 A)
+//   Resisting --Roff·URon--> NonResisting (brake off)
+//   Resisting --Roff·URoff or link lost--> ResistingTimer (brake held)
+//   Resisting --Ron·URon--> Resisting (double support: resist until resisted toe-off, §3.2)
+//   ResistingTimer --Ron·(any UR), fresh frame newer than the timer's entry--> Resisting (no ramp restart)
+//   ResistingTimer --Roff·URon, fresh--> NonResisting (brake off)
+//   ResistingTimer --timer expired--> NonResisting, brake released linearly over t_r (DESIGN §9.4)
+//   Stop: NonResisting/Resisting/ResistingTimer/Reeling/ManualReel → Idle
+//   Idle --Reel--> Reeling --θ ≤ reel_done_angle_rad--> Idle; --reel_timeout_s--> Idle + kFaultReelTimeout
+//   Idle --ManualReelStart--> ManualReel --ManualReelStop/Stop--> Idle
+//   Reeling/ManualReel --encoder stale--> Idle (motor off)
+//   any --runaway--> MotorError (latched; every command rejected kMotorErrorLatched)
+// Force-display profile: Start → Resisting means "haptic element active"
+// (the gait is ignored); Stop → Idle; the reel commands are the same.
+#pragma once
+
+#include <cstdint>
+
+#include "gpt/core/event_sink.hpp"
+#include "gpt/core/params.hpp"
+#include "gpt/core/types.hpp"
+
+namespace gpt::core {
+
+/// Values the operator may change at run time (Fig. 3.5 GUI fields).
+struct RuntimeParams {
+  double ramp_time_s = 0.060;
+  double reel_speed_rad_s = 25.13;
+  double reel_tau0_Nm = 0.14;
+  double friction_comp_Nm = 0.06;
+  double force_N = 0.0;           ///< trial force target
+  double walking_angle_rad = 0.0; ///< §3.7 α
+};
+
+/// SetParam bounds (inclusive unless noted):
+///   | ParamId            | min  | max                       | unit  |
+///   |--------------------|------|---------------------------|-------|
+///   | kRampTime_s        | 0    | 0.5                       | s     |
+///   | kReelSpeed_rad_s   | 1    | 60                        | rad/s |
+///   | kReelTau0_Nm       | 0    | 0.3                       | N·m   |
+///   | kFrictionComp_Nm   | 0    | 0.15                      | N·m   |
+///   | kForce_N           | 0    | supervisor.max_force_N    | N     |
+///   | kWalkingAngle_rad  | −1.2 (excl.) | 1.2 (excl.)       | rad   |
+/// Force-display Start: stiffness_N_m 0..1e5 N/m, damping_Ns_m 0..1e4 N·s/m.
+struct ParamBounds {
+  static constexpr double kRampMax_s = 0.5;
+  static constexpr double kReelSpeedMin_rad_s = 1.0;
+  static constexpr double kReelSpeedMax_rad_s = 60.0;
+  static constexpr double kTau0Max_Nm = 0.3;
+  static constexpr double kFrictionCompMax_Nm = 0.15;
+  static constexpr double kWalkingAngleMax_rad = 1.2;
+  static constexpr double kStiffnessMax_N_m = 1e5;
+  static constexpr double kDampingMax_Ns_m = 1e4;
+};
+
+enum class BrakeMode : std::uint8_t { kOff = 0, kResist = 1, kRelease = 2, kLock = 3 };
+enum class MotorMode : std::uint8_t { kOff = 0, kFrictionComp = 1, kReel = 2, kHaptic = 3 };
+
+struct SupervisorInput {
+  double t_s = 0.0;
+  double dt_s = 0.001;
+  GaitStatus gait{};
+  double radio_stamp_s = -1.0;   ///< arrival time of the newest radio frame
+  double theta_raw_rad = 0.0;    ///< counts·2π/counts_per_rev, before zeroing
+  double omega_rad_s = 0.0;
+  bool encoder_stale = true;
+  bool sonar_stale = true;       ///< force display only
+  bool display_reel_recent = false;  ///< force display reel commanded recently
+};
+
+struct Decision {
+  State state = State::kIdle;
+  BrakeMode brake = BrakeMode::kOff;
+  MotorMode motor = MotorMode::kOff;
+  bool restart_ramp = false;
+  bool allow_reel = false;
+  double force_N = 0.0;          ///< force setpoint (slewed on changes) for kResist
+};
+
+class Supervisor {
+ public:
+  explicit Supervisor(const Params& p) noexcept;
+  void reset() noexcept;
+
+  /// [control thread] One tick. Exactly one accepted/rejected event per command.
+  Decision step(const SupervisorInput& in, const OperatorCommand& cmd, EventSink& ev) noexcept;
+
+  /// [control thread] A non-finite value reached the outputs (or the inputs):
+  /// latch kFaultNonFinite and go to Idle (Motor Error stays Motor Error).
+  void on_non_finite(double t_s, EventSink& ev) noexcept;
+  /// [control thread] Reject a command without processing (non-finite tick).
+  void reject(const OperatorCommand& cmd, RejectReason why, double t_s, EventSink& ev) noexcept;
+  /// [control thread] Emit kFaultRaised/kFaultCleared for the changes of this tick.
+  void publish_faults(double t_s, EventSink& ev) noexcept;
+
+  State state() const noexcept { return state_; }
+  std::uint32_t faults() const noexcept { return faults_; }
+  double theta_zero_rad() const noexcept { return theta_zero_rad_; }
+  const RuntimeParams& runtime() const noexcept { return rt_; }
+  std::int32_t subject() const noexcept { return subject_; }
+  HapticKind haptic() const noexcept { return haptic_; }
+  double stiffness_N_m() const noexcept { return stiffness_N_m_; }
+  double damping_Ns_m() const noexcept { return damping_Ns_m_; }
+
+ private:
+  void set_state(State s, double t_s, EventSink& ev) noexcept;
+  bool handle_command(const SupervisorInput& in, const OperatorCommand& cmd, EventSink& ev) noexcept;
+  RejectReason validate_param(const OperatorCommand& cmd) const noexcept;
+  void accept(const OperatorCommand& cmd, double t_s, EventSink& ev) noexcept;
+  Decision decide(const SupervisorInput& in) noexcept;
+  bool is_walking() const noexcept;
+
+  Params p_;
+  RuntimeParams rt_{};
+  State state_ = State::kIdle;
+  std::uint32_t faults_ = 0;
+  std::uint32_t published_faults_ = 0;
+  double theta_zero_rad_ = 0.0;
+  std::int32_t subject_ = 0;
+  HapticKind haptic_ = HapticKind::kFreeSpace;
+  double stiffness_N_m_ = 0.0;
+  double damping_Ns_m_ = 0.0;
+  // pending SetParam (takes effect from the next tick)
+  bool pending_ = false;
+  ParamId pending_id_ = ParamId::kNone;
+  double pending_value_ = 0.0;
+  // timers
+  double runaway_s_ = 0.0;
+  double timer_entry_s_ = 0.0;
+  double timer_entry_stamp_s_ = -1.0;
+  double reel_start_s_ = 0.0;
+  bool releasing_ = false;
+  double release_end_s_ = 0.0;
+  bool restart_ramp_ = false;
+  // force setpoint slewing (a force change while resisting goes through the ramp)
+  double force_set_N_ = 0.0;
+  double force_slew_N_s_ = 0.0;
+};
+
+}  // namespace gpt::core

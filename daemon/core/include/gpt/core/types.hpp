@@ -1,0 +1,163 @@
+// gpt/core/types.hpp — plain structs in and out of the control core.
+//
+// Stable numbers: State, CommandKind, RejectReason, FaultBit and LimitBit
+// values go out in telemetry, recordings and DDS; never renumber them.
+#pragma once
+
+#include <cstdint>
+
+namespace gpt::core {
+
+/// The states of Fig. 3.6 (§3.3.4).
+enum class State : std::uint8_t {
+  kIdle = 0,            ///< "System Idle": brake off, motor off
+  kNonResisting = 1,    ///< brake off, motor forward (friction compensation)
+  kResisting = 2,       ///< brake at set force (ramped over t_r), motor forward
+  kResistingTimer = 3,  ///< Roff·URoff while Resisting: hold resistance for a delay
+  kReeling = 4,         ///< brake off, motor reverse until the cable is in
+  kManualReel = 5,      ///< brake off, motor reverse until the operator stops it
+  kMotorError = 6,      ///< motor off, brake locked; latched until restart
+};
+inline constexpr int kStateCount = 7;
+/// Names used in recordings and telemetry: Idle, NonResisting, Resisting,
+/// ResistingTimer, Reeling, ManualReel, MotorError.
+const char* to_string(State s) noexcept;
+
+enum class CommandKind : std::uint8_t {
+  kNone = 0,
+  kStart = 1,            ///< zero the encoder, Idle → Non-Resisting
+  kStop = 2,             ///< → Idle (trial saved by the runtime)
+  kReel = 3,             ///< Idle → Reeling
+  kManualReelStart = 4,  ///< Idle → Manual Reel
+  kManualReelStop = 5,   ///< Manual Reel → Idle
+  kSetParam = 6,         ///< change one runtime-tunable parameter
+};
+const char* to_string(CommandKind k) noexcept;
+
+/// Runtime-tunable parameters (the Matlab GUI fields of Fig. 3.5).
+enum class ParamId : std::uint8_t {
+  kNone = 0,
+  kRampTime_s = 1,        ///< brake.ramp_time_s (t_r)
+  kReelSpeed_rad_s = 2,   ///< motor.reel_speed_rad_s (v_des)
+  kReelTau0_Nm = 3,       ///< motor.reel_tau0_Nm (τ_m0)
+  kFrictionComp_Nm = 4,   ///< motor.friction_comp_Nm
+  kForce_N = 5,           ///< resistance force of the running trial
+  kWalkingAngle_rad = 6,  ///< ADDED (core): walking angle α for §3.7 compensation, |α| < 1.2 rad
+};
+const char* to_string(ParamId p) noexcept;
+
+/// ADDED (core): haptic element a force-display Start begins (§2.5).
+enum class HapticKind : std::uint8_t {
+  kFreeSpace = 0,      ///< §2.5.1 zero force, partial friction cancellation
+  kConstantForce = 1,  ///< §2.5.1 constant force (force_N)
+  kSpring = 2,         ///< §2.5.2 virtual spring F = k·(x − x0)+
+  kDamper = 3,         ///< §2.5.2 virtual damper F = c·v
+};
+const char* to_string(HapticKind h) noexcept;
+
+struct OperatorCommand {
+  CommandKind kind = CommandKind::kNone;
+  std::uint32_t seq = 0;        ///< sender's sequence number (echoed in events)
+  std::int32_t subject = 0;     ///< Start: subject number
+  double force_N = 0.0;         ///< Start: desired resistance force
+  ParamId param = ParamId::kNone;  ///< SetParam
+  double value = 0.0;              ///< SetParam
+  // ADDED (core): force-display Start only (params.profile == kForceDisplay).
+  HapticKind haptic = HapticKind::kFreeSpace;
+  double stiffness_N_m = 0.0;     ///< kSpring: k
+  double damping_Ns_m = 0.0;      ///< kDamper: c
+};
+
+enum class RejectReason : std::uint8_t {
+  kNone = 0,
+  kNotAllowedInState = 1,  ///< e.g. Reel while Resisting
+  kOutOfRange = 2,         ///< force or parameter outside its bounds
+  kNotFinite = 3,          ///< NaN or inf in a field
+  kUnknownCommand = 4,
+  kMotorErrorLatched = 5,  ///< nothing but restart leaves Motor Error
+};
+const char* to_string(RejectReason r) noexcept;
+
+/// Fault bits (ControlOutput::faults). Latched bits stay set.
+enum FaultBit : std::uint32_t {
+  kFaultNone = 0,
+  kFaultMotorRunaway = 1u << 0,     ///< unexpected reel-direction motion (latched)
+  kFaultNonFinite = 1u << 1,        ///< NaN/inf reached the safety stage (latched)
+  kFaultRadioStale = 1u << 2,       ///< foot-switch data older than link_timeout_s
+  kFaultEncoderStale = 1u << 3,     ///< encoder data older than link_timeout_s
+  kFaultSwitchImplausible = 1u << 4,///< Roff·URoff (neither foot down) while walking
+  kFaultReelTimeout = 1u << 5,      ///< Reeling did not finish in reel_timeout_s
+  kFaultBackend = 1u << 6,          ///< backend read/write returned an error
+  kFaultSonarStale = 1u << 7,       ///< force display: sonar data stale
+};
+
+/// Which limit of the safety stage acted this tick (ControlOutput::limits).
+enum LimitBit : std::uint32_t {
+  kLimitNone = 0,
+  kLimitBrakeMax = 1u << 0,     ///< brake current clamped at max
+  kLimitBrakeMin = 1u << 1,     ///< brake current floored at 0 A
+  kLimitBrakeRate = 1u << 2,    ///< brake slew-rate limited
+  kLimitMotorMax = 1u << 3,     ///< motor current clamped at +max
+  kLimitMotorMin = 1u << 4,     ///< motor current clamped at -max
+  kLimitMotorRate = 1u << 5,    ///< motor slew-rate limited
+  kLimitNonFinite = 1u << 6,    ///< a NaN/inf command was replaced by 0
+  kLimitForceMax = 1u << 7,     ///< desired force clamped at supervisor.max_force_N
+  kLimitNoReel = 1u << 8,       ///< a reel-direction motor command outside Reeling/ManualReel was zeroed
+};
+
+enum class Side : std::uint8_t { kResisted = 0, kUnresisted = 1 };
+
+enum class EventKind : std::uint8_t {
+  kStateChanged = 0,     ///< a = from (State), b = to (State)
+  kHeelStrike = 1,       ///< side; t_s = time of the radio frame that showed it
+  kToeOff = 2,           ///< side; t_s as above
+  kFaultRaised = 3,      ///< bits = newly raised fault bits
+  kFaultCleared = 4,     ///< bits = cleared fault bits
+  kCommandAccepted = 5,  ///< seq, a = CommandKind
+  kCommandRejected = 6,  ///< seq, a = CommandKind, b = RejectReason
+};
+
+struct Event {
+  EventKind kind = EventKind::kStateChanged;
+  double t_s = 0.0;
+  Side side = Side::kResisted;
+  std::uint8_t a = 0;
+  std::uint8_t b = 0;
+  std::uint32_t seq = 0;
+  std::uint32_t bits = 0;
+};
+
+/// Gait detector output (§3.3.1, §3.3.4).
+struct GaitStatus {
+  bool r_on = false;            ///< Ron: any resisted-side switch on
+  bool ur_on = false;           ///< URon: any unresisted-side switch on
+  bool link_ok = false;         ///< a radio frame arrived within link_timeout_s
+  double link_age_s = 1e9;      ///< age of the newest radio frame
+  double last_r_heel_strike_s = -1.0;
+  double last_r_toe_off_s = -1.0;
+  double last_ur_heel_strike_s = -1.0;
+  double last_ur_toe_off_s = -1.0;
+};
+
+inline constexpr int kMaxEventsPerStep = 8;
+
+/// Everything one control step produces.
+struct ControlOutput {
+  double brake_current_A = 0.0;   ///< after the safety stage
+  double motor_current_A = 0.0;   ///< after the safety stage (+ unwinds, - reels)
+  State state = State::kIdle;
+  double force_des_N = 0.0;       ///< desired cable force (after the ramp), 0 when not resisting
+  double brake_torque_des_Nm = 0.0;
+  double motor_torque_des_Nm = 0.0;
+  double theta_rad = 0.0;         ///< shaft angle since Start (+ unwound)
+  double omega_rad_s = 0.0;       ///< estimated shaft speed
+  GaitStatus gait;
+  std::uint32_t faults = 0;       ///< FaultBit mask (current)
+  std::uint32_t limits = 0;       ///< LimitBit mask (this tick)
+  std::uint16_t switches = 0;     ///< switch mask the decision used
+  int n_events = 0;
+  Event events[kMaxEventsPerStep];  ///< overflow beyond kMaxEventsPerStep is counted in events_dropped
+  std::uint32_t events_dropped = 0;
+};
+
+}  // namespace gpt::core

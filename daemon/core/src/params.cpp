@@ -1,0 +1,20 @@
+// Device-profile defaults.
+#include "gpt/core/params.hpp"
+
+namespace gpt::core {
+
+Params force_display_defaults() {
+  Params p;
+  p.profile = DeviceProfile::kForceDisplay;
+  p.spool.radius_m = 0.0127;                          // §2.2.1: force-display spool r = 1.27 cm
+  p.spool.encoder_counts_per_rev = 4000;              // §2.2.1
+  p.brake.model = BrakeModel::kForceDisplayHysteresis;  // eqs. 2.3.1 / 2.3.2
+  p.brake.max_torque_Nm = 1.69;                       // §2.2.1 B28D37H38 rated maximum
+  p.brake.lock_torque_Nm = 1.69;                      // lock at the rated maximum
+  p.brake.ramp_time_s = 0.0;                          // chapter 2 applies the brake directly
+  p.motor.friction_comp_Nm = 0.023;                   // §2.5.1: ≈45 % of 0.051 N·m
+  p.supervisor.max_force_N = 130.0;                   // §2.4.1: "cable tensions up to about 130 N"
+  return p;
+}
+
+}  // namespace gpt::core

@@ -1,0 +1,347 @@
+// supervisor.cpp — the Fig. 3.6 state machine (§3.3.4); see gpt/core/supervisor.hpp.
+#include "gpt/core/supervisor.hpp"
+
+#include <cmath>
+
+namespace gpt::core {
+
+namespace {
+bool finite(double x) noexcept { return std::isfinite(x); }
+constexpr double kTimeEps_s = 1e-9;
+}  // namespace
+
+Supervisor::Supervisor(const Params& p) noexcept : p_(p) { reset(); }
+
+void Supervisor::reset() noexcept {
+  rt_.ramp_time_s = p_.brake.ramp_time_s;
+  rt_.reel_speed_rad_s = p_.motor.reel_speed_rad_s;
+  rt_.reel_tau0_Nm = p_.motor.reel_tau0_Nm;
+  rt_.friction_comp_Nm = p_.motor.friction_comp_Nm;
+  rt_.force_N = 0.0;
+  rt_.walking_angle_rad = 0.0;
+  state_ = State::kIdle;
+  faults_ = 0;
+  published_faults_ = 0;
+  theta_zero_rad_ = 0.0;
+  subject_ = 0;
+  haptic_ = HapticKind::kFreeSpace;
+  stiffness_N_m_ = 0.0;
+  damping_Ns_m_ = 0.0;
+  pending_ = false;
+  pending_id_ = ParamId::kNone;
+  pending_value_ = 0.0;
+  runaway_s_ = 0.0;
+  timer_entry_s_ = 0.0;
+  timer_entry_stamp_s_ = -1.0;
+  reel_start_s_ = 0.0;
+  releasing_ = false;
+  release_end_s_ = 0.0;
+  restart_ramp_ = false;
+  force_set_N_ = 0.0;
+  force_slew_N_s_ = 0.0;
+}
+
+bool Supervisor::is_walking() const noexcept {
+  return state_ == State::kNonResisting || state_ == State::kResisting ||
+         state_ == State::kResistingTimer;
+}
+
+void Supervisor::set_state(State s, double t_s, EventSink& ev) noexcept {
+  if (s == state_) return;
+  ev.push(Event{EventKind::kStateChanged, t_s, Side::kResisted, static_cast<std::uint8_t>(state_),
+                static_cast<std::uint8_t>(s), 0, 0});
+  const State from = state_;
+  state_ = s;
+  if (s == State::kResisting && from != State::kResistingTimer) restart_ramp_ = true;  // §3.3.3
+  if (s != State::kNonResisting) releasing_ = false;
+  if (s == State::kIdle || s == State::kReeling || s == State::kManualReel || s == State::kMotorError) {
+    releasing_ = false;
+  }
+}
+
+void Supervisor::accept(const OperatorCommand& cmd, double t_s, EventSink& ev) noexcept {
+  ev.push(Event{EventKind::kCommandAccepted, t_s, Side::kResisted, static_cast<std::uint8_t>(cmd.kind), 0,
+                cmd.seq, 0});
+}
+
+void Supervisor::reject(const OperatorCommand& cmd, RejectReason why, double t_s, EventSink& ev) noexcept {
+  if (cmd.kind == CommandKind::kNone) return;
+  ev.push(Event{EventKind::kCommandRejected, t_s, Side::kResisted, static_cast<std::uint8_t>(cmd.kind),
+                static_cast<std::uint8_t>(why), cmd.seq, 0});
+}
+
+RejectReason Supervisor::validate_param(const OperatorCommand& cmd) const noexcept {
+  const double v = cmd.value;
+  if (!finite(v)) return RejectReason::kNotFinite;
+  switch (cmd.param) {
+    case ParamId::kRampTime_s:
+      return (v >= 0.0 && v <= ParamBounds::kRampMax_s) ? RejectReason::kNone : RejectReason::kOutOfRange;
+    case ParamId::kReelSpeed_rad_s:
+      return (v >= ParamBounds::kReelSpeedMin_rad_s && v <= ParamBounds::kReelSpeedMax_rad_s)
+                 ? RejectReason::kNone
+                 : RejectReason::kOutOfRange;
+    case ParamId::kReelTau0_Nm:
+      return (v >= 0.0 && v <= ParamBounds::kTau0Max_Nm) ? RejectReason::kNone : RejectReason::kOutOfRange;
+    case ParamId::kFrictionComp_Nm:
+      return (v >= 0.0 && v <= ParamBounds::kFrictionCompMax_Nm) ? RejectReason::kNone
+                                                                  : RejectReason::kOutOfRange;
+    case ParamId::kForce_N:
+      return (v >= 0.0 && v <= p_.supervisor.max_force_N) ? RejectReason::kNone : RejectReason::kOutOfRange;
+    case ParamId::kWalkingAngle_rad:
+      return std::fabs(v) < ParamBounds::kWalkingAngleMax_rad ? RejectReason::kNone
+                                                              : RejectReason::kOutOfRange;
+    case ParamId::kNone:
+      break;
+  }
+  return RejectReason::kUnknownCommand;
+}
+
+// Returns true iff the command changed the state.
+bool Supervisor::handle_command(const SupervisorInput& in, const OperatorCommand& cmd, EventSink& ev) noexcept {
+  const double t = in.t_s;
+  const State before = state_;
+  switch (cmd.kind) {
+    case CommandKind::kNone:
+      return false;
+    case CommandKind::kStart: {
+      if (state_ != State::kIdle) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
+      if (!finite(cmd.force_N)) return reject(cmd, RejectReason::kNotFinite, t, ev), false;
+      if (cmd.force_N < 0.0 || cmd.force_N > p_.supervisor.max_force_N)
+        return reject(cmd, RejectReason::kOutOfRange, t, ev), false;
+      const bool display = p_.profile == DeviceProfile::kForceDisplay;
+      if (display) {
+        if (!finite(cmd.stiffness_N_m) || !finite(cmd.damping_Ns_m))
+          return reject(cmd, RejectReason::kNotFinite, t, ev), false;
+        if (static_cast<std::uint8_t>(cmd.haptic) > static_cast<std::uint8_t>(HapticKind::kDamper) ||
+            cmd.stiffness_N_m < 0.0 || cmd.stiffness_N_m > ParamBounds::kStiffnessMax_N_m ||
+            cmd.damping_Ns_m < 0.0 || cmd.damping_Ns_m > ParamBounds::kDampingMax_Ns_m)
+          return reject(cmd, RejectReason::kOutOfRange, t, ev), false;
+        haptic_ = cmd.haptic;
+        stiffness_N_m_ = cmd.stiffness_N_m;
+        damping_Ns_m_ = cmd.damping_Ns_m;
+      }
+      accept(cmd, t, ev);
+      theta_zero_rad_ = in.theta_raw_rad;  // §3.3.4: "the GPT zeros the motor encoder reading"
+      subject_ = cmd.subject;
+      rt_.force_N = cmd.force_N;
+      force_set_N_ = cmd.force_N;
+      force_slew_N_s_ = 0.0;
+      faults_ &= ~kFaultReelTimeout;
+      set_state(display ? State::kResisting : State::kNonResisting, t, ev);
+      if (display) restart_ramp_ = true;
+      break;
+    }
+    case CommandKind::kStop:
+      if (state_ == State::kIdle) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
+      accept(cmd, t, ev);
+      set_state(State::kIdle, t, ev);
+      break;
+    case CommandKind::kReel:
+      if (state_ != State::kIdle) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
+      accept(cmd, t, ev);
+      reel_start_s_ = t;
+      faults_ &= ~kFaultReelTimeout;
+      set_state(State::kReeling, t, ev);
+      break;
+    case CommandKind::kManualReelStart:
+      if (state_ != State::kIdle) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
+      accept(cmd, t, ev);
+      set_state(State::kManualReel, t, ev);
+      break;
+    case CommandKind::kManualReelStop:
+      if (state_ != State::kManualReel) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
+      accept(cmd, t, ev);
+      set_state(State::kIdle, t, ev);
+      break;
+    case CommandKind::kSetParam: {
+      const RejectReason why = validate_param(cmd);
+      if (why != RejectReason::kNone) return reject(cmd, why, t, ev), false;
+      accept(cmd, t, ev);
+      pending_ = true;  // takes effect from the next tick
+      pending_id_ = cmd.param;
+      pending_value_ = cmd.value;
+      break;
+    }
+    default:
+      reject(cmd, RejectReason::kUnknownCommand, t, ev);
+      return false;
+  }
+  return state_ != before;
+}
+
+// [control thread]
+Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd, EventSink& ev) noexcept {
+  const double t = in.t_s;
+  const double dt = in.dt_s;
+  // 0. A SetParam accepted on the previous tick takes effect now.
+  if (pending_) {
+    pending_ = false;
+    switch (pending_id_) {
+      case ParamId::kRampTime_s: rt_.ramp_time_s = pending_value_; break;
+      case ParamId::kReelSpeed_rad_s: rt_.reel_speed_rad_s = pending_value_; break;
+      case ParamId::kReelTau0_Nm: rt_.reel_tau0_Nm = pending_value_; break;
+      case ParamId::kFrictionComp_Nm: rt_.friction_comp_Nm = pending_value_; break;
+      case ParamId::kWalkingAngle_rad: rt_.walking_angle_rad = pending_value_; break;
+      case ParamId::kForce_N: {
+        rt_.force_N = pending_value_;
+        // Slew to the new force over one ramp time, never as a step.
+        const double tr = rt_.ramp_time_s > dt ? rt_.ramp_time_s : dt;
+        force_slew_N_s_ = std::fabs(rt_.force_N - force_set_N_) / tr;
+        break;
+      }
+      case ParamId::kNone: break;
+    }
+  }
+
+  // 1. Motor Error detection (§3.3.4: highest priority, from every state).
+  if (state_ != State::kMotorError) {
+    const bool reel_commanded =
+        state_ == State::kReeling || state_ == State::kManualReel || in.display_reel_recent;
+    bool runaway = false;
+    if (!in.encoder_stale && finite(in.omega_rad_s)) {
+      runaway = reel_commanded ? (-in.omega_rad_s > p_.supervisor.reel_overspeed_rad_s)
+                               : (in.omega_rad_s < -p_.supervisor.motor_error_speed_rad_s);
+    }
+    runaway_s_ = runaway ? runaway_s_ + dt : 0.0;
+    if (runaway && runaway_s_ + kTimeEps_s >= p_.supervisor.motor_error_window_s) {
+      faults_ |= kFaultMotorRunaway;
+      set_state(State::kMotorError, t, ev);
+    }
+  }
+  if (state_ == State::kMotorError) {
+    reject(cmd, RejectReason::kMotorErrorLatched, t, ev);
+    return decide(in);
+  }
+
+  // 2. The operator command.
+  const bool changed = handle_command(in, cmd, ev);
+
+  // 3. Automatic transitions (skipped when the command changed the state).
+  if (!changed) {
+    const GaitStatus& g = in.gait;
+    const bool gpt = p_.profile == DeviceProfile::kGpt;
+    switch (state_) {
+      case State::kNonResisting:
+        if (gpt && g.link_ok && g.r_on && !g.ur_on) set_state(State::kResisting, t, ev);
+        break;
+      case State::kResisting:
+        if (!gpt) break;
+        if (!g.link_ok || (!g.r_on && !g.ur_on)) {
+          timer_entry_s_ = t;
+          timer_entry_stamp_s_ = in.radio_stamp_s;
+          set_state(State::kResistingTimer, t, ev);
+        } else if (!g.r_on && g.ur_on) {
+          set_state(State::kNonResisting, t, ev);
+        }
+        break;
+      case State::kResistingTimer: {
+        const bool fresh = g.link_ok && in.radio_stamp_s > timer_entry_stamp_s_;
+        if (fresh && g.r_on) {
+          set_state(State::kResisting, t, ev);  // brake was held: no ramp restart
+        } else if (fresh && g.ur_on) {
+          set_state(State::kNonResisting, t, ev);
+        } else if (t - timer_entry_s_ + kTimeEps_s >= p_.supervisor.resisting_timer_s) {
+          set_state(State::kNonResisting, t, ev);
+          releasing_ = true;  // DESIGN §9.4: release smoothly over t_r
+          release_end_s_ = t + rt_.ramp_time_s;
+        }
+        break;
+      }
+      case State::kReeling: {
+        const double theta = in.theta_raw_rad - theta_zero_rad_;
+        if (in.encoder_stale) {
+          set_state(State::kIdle, t, ev);
+        } else if (theta <= p_.supervisor.reel_done_angle_rad) {
+          set_state(State::kIdle, t, ev);
+        } else if (t - reel_start_s_ + kTimeEps_s >= p_.supervisor.reel_timeout_s) {
+          faults_ |= kFaultReelTimeout;
+          set_state(State::kIdle, t, ev);
+        }
+        break;
+      }
+      case State::kManualReel:
+        if (in.encoder_stale) set_state(State::kIdle, t, ev);
+        break;
+      default:
+        break;
+    }
+  }
+
+  // 4. Current (non-latched) faults.
+  const bool gpt = p_.profile == DeviceProfile::kGpt;
+  std::uint32_t live = 0;
+  if (gpt && is_walking() && !in.gait.link_ok) live |= kFaultRadioStale;
+  if (gpt && is_walking() && in.gait.link_ok && !in.gait.r_on && !in.gait.ur_on) live |= kFaultSwitchImplausible;
+  if (in.encoder_stale) live |= kFaultEncoderStale;
+  if (!gpt && state_ == State::kResisting && in.sonar_stale) live |= kFaultSonarStale;
+  constexpr std::uint32_t kLive =
+      kFaultRadioStale | kFaultSwitchImplausible | kFaultEncoderStale | kFaultSonarStale;
+  faults_ = (faults_ & ~kLive) | live;
+  return decide(in);
+}
+
+Decision Supervisor::decide(const SupervisorInput& in) noexcept {
+  Decision d;
+  d.state = state_;
+  const bool gpt = p_.profile == DeviceProfile::kGpt;
+  switch (state_) {
+    case State::kIdle:
+      break;
+    case State::kNonResisting:
+      d.motor = in.encoder_stale ? MotorMode::kOff : MotorMode::kFrictionComp;
+      if (releasing_ && in.t_s < release_end_s_ + kTimeEps_s) {
+        d.brake = BrakeMode::kRelease;
+      } else {
+        releasing_ = false;
+      }
+      break;
+    case State::kResisting:
+    case State::kResistingTimer:
+      d.brake = BrakeMode::kResist;
+      if (gpt) {
+        d.motor = in.encoder_stale ? MotorMode::kOff : MotorMode::kFrictionComp;
+      } else {
+        d.motor = MotorMode::kHaptic;
+        d.allow_reel = true;  // §2.4.2 reel strategy (display_reel limits it)
+      }
+      break;
+    case State::kReeling:
+    case State::kManualReel:
+      d.motor = MotorMode::kReel;
+      d.allow_reel = true;
+      break;
+    case State::kMotorError:
+      d.brake = BrakeMode::kLock;
+      break;
+  }
+  // Force setpoint: slews to the target while resisting; outside, follows it.
+  if (d.brake == BrakeMode::kResist && !restart_ramp_) {
+    const double step = force_slew_N_s_ * in.dt_s;
+    if (force_set_N_ < rt_.force_N) {
+      force_set_N_ = (rt_.force_N - force_set_N_ <= step) ? rt_.force_N : force_set_N_ + step;
+    } else if (force_set_N_ > rt_.force_N) {
+      force_set_N_ = (force_set_N_ - rt_.force_N <= step) ? rt_.force_N : force_set_N_ - step;
+    }
+  } else {
+    force_set_N_ = rt_.force_N;
+  }
+  d.force_N = force_set_N_;
+  d.restart_ramp = restart_ramp_ && d.brake == BrakeMode::kResist;
+  if (d.brake == BrakeMode::kResist) restart_ramp_ = false;
+  return d;
+}
+
+void Supervisor::on_non_finite(double t_s, EventSink& ev) noexcept {
+  faults_ |= kFaultNonFinite;
+  if (state_ != State::kMotorError) set_state(State::kIdle, t_s, ev);
+}
+
+void Supervisor::publish_faults(double t_s, EventSink& ev) noexcept {
+  const std::uint32_t raised = faults_ & ~published_faults_;
+  const std::uint32_t cleared = published_faults_ & ~faults_;
+  if (raised) ev.push(Event{EventKind::kFaultRaised, t_s, Side::kResisted, 0, 0, 0, raised});
+  if (cleared) ev.push(Event{EventKind::kFaultCleared, t_s, Side::kResisted, 0, 0, 0, cleared});
+  published_faults_ = faults_;
+}
+
+}  // namespace gpt::core

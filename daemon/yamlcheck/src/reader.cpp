@@ -1,0 +1,285 @@
+#include "gpt/yamlcheck/reader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace gpt::yamlcheck {
+
+std::string Issue::str() const {
+  std::ostringstream os;
+  os << file;
+  if (line > 0) os << ':' << line << ':' << column;
+  os << ": ";
+  if (!path.empty()) os << path << ": ";
+  os << message;
+  return os.str();
+}
+
+std::string ErrorList::str() const {
+  std::string s;
+  for (const auto& i : issues_) s += i.str() + "\n";
+  return s;
+}
+
+LoadError::LoadError(ErrorList errors)
+    : std::runtime_error(errors.str()), errors_(std::move(errors)) {}
+
+static YAML::Node parse_impl(std::istream& in, const std::string& name, ErrorList& errs) {
+  try {
+    YAML::Node n = YAML::Load(in);
+    if (!n.IsDefined() || n.IsNull()) return YAML::Node(YAML::NodeType::Map);
+    if (!n.IsMap()) {
+      errs.add({name, n.Mark().line + 1, n.Mark().column + 1, "", "top level must be a mapping of keys"});
+      return YAML::Node();
+    }
+    return n;
+  } catch (const YAML::Exception& e) {
+    errs.add({name, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg});
+    return YAML::Node();
+  }
+}
+
+YAML::Node parse_file(const std::string& file, ErrorList& errs) {
+  std::ifstream in(file);
+  if (!in) {
+    errs.add({file, 0, 0, "", "cannot open file"});
+    return YAML::Node();
+  }
+  return parse_impl(in, file, errs);
+}
+
+YAML::Node parse_string(const std::string& text, const std::string& name, ErrorList& errs) {
+  std::istringstream in(text);
+  return parse_impl(in, name, errs);
+}
+
+Reader::Reader(YAML::Node node, std::string file, std::string path, ErrorList& errs)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), errs_(&errs) {
+  if (!node_.IsDefined() || node_.IsNull()) {
+    node_ = YAML::Node(YAML::NodeType::Map);
+  } else if (!node_.IsMap()) {
+    issue_at(node_, path_, "must be a mapping of keys");
+    node_ = YAML::Node(YAML::NodeType::Map);
+  }
+}
+
+std::string Reader::sub(const char* key) const { return path_.empty() ? std::string(key) : path_ + "." + key; }
+
+void Reader::issue_at(const YAML::Node& n, const std::string& p, const std::string& msg) {
+  ok_ = false;
+  int line = 0, col = 0;
+  if (n.IsDefined() && n.Mark().line >= 0) {
+    line = n.Mark().line + 1;
+    col = n.Mark().column + 1;
+  }
+  errs_->add({file_, line, col, p, msg});
+}
+
+void Reader::error(const std::string& message, const char* key) {
+  if (key && has(key)) {
+    issue_at(node_[key], sub(key), message);
+  } else {
+    issue_at(node_, key ? sub(key) : path_, message);
+  }
+}
+
+bool Reader::has(const char* key) const { return node_.IsMap() && node_[key].IsDefined(); }
+
+YAML::Node Reader::lookup(const char* key, bool required) {
+  used_.insert(key);
+  YAML::Node n = node_[key];
+  if (!n.IsDefined()) {
+    if (required) issue_at(node_, sub(key), "required key is missing");
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+  return n;
+}
+
+bool Reader::check_range(const YAML::Node& n, const std::string& p, double v, Range r) {
+  const bool lo_bad = r.lo_open ? !(v > r.lo) : !(v >= r.lo);
+  const bool hi_bad = r.hi_open ? !(v < r.hi) : !(v <= r.hi);
+  if (lo_bad || hi_bad) {
+    std::ostringstream os;
+    os << "value " << v << " is out of range " << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi
+       << (r.hi_open ? ")" : "]");
+    issue_at(n, p, os.str());
+    return false;
+  }
+  return true;
+}
+
+bool Reader::scalar_double(const YAML::Node& n, const std::string& p, double& out, Range r) {
+  if (!n.IsScalar()) {
+    issue_at(n, p, "expected a number");
+    return false;
+  }
+  const std::string& s = n.Scalar();
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end == s.c_str() || *end != '\0') {
+    issue_at(n, p, "expected a number, got '" + s + "'");
+    return false;
+  }
+  if (!std::isfinite(v)) {
+    issue_at(n, p, "value must be finite");
+    return false;
+  }
+  if (!check_range(n, p, v, r)) return false;
+  out = v;
+  return true;
+}
+
+bool Reader::get(const char* key, double& out, Range r) {
+  YAML::Node n = lookup(key, true);
+  return n.IsDefined() && scalar_double(n, sub(key), out, r);
+}
+bool Reader::opt(const char* key, double& out, Range r) {
+  YAML::Node n = lookup(key, false);
+  return n.IsDefined() && scalar_double(n, sub(key), out, r);
+}
+
+static bool parse_int(const std::string& s, long long& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtoll(s.c_str(), &end, 10);
+  return end != s.c_str() && *end == '\0';
+}
+
+bool Reader::get(const char* key, int& out, Range r) {
+  YAML::Node n = lookup(key, true);
+  if (!n.IsDefined()) return false;
+  long long v = 0;
+  if (!n.IsScalar() || !parse_int(n.Scalar(), v)) {
+    issue_at(n, sub(key), "expected an integer");
+    return false;
+  }
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+    issue_at(n, sub(key), "integer out of range");
+    return false;
+  }
+  if (!check_range(n, sub(key), static_cast<double>(v), r)) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+bool Reader::opt(const char* key, int& out, Range r) {
+  if (!has(key)) {
+    used_.insert(key);
+    return false;
+  }
+  return get(key, out, r);
+}
+
+static bool parse_bool(const std::string& s, bool& b) {
+  if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on") return b = true, true;
+  if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off") return b = false, true;
+  return false;
+}
+
+bool Reader::get(const char* key, bool& out) {
+  YAML::Node n = lookup(key, true);
+  if (!n.IsDefined()) return false;
+  bool b = false;
+  if (!n.IsScalar() || !parse_bool(n.Scalar(), b)) {
+    issue_at(n, sub(key), "expected true or false");
+    return false;
+  }
+  out = b;
+  return true;
+}
+bool Reader::opt(const char* key, bool& out) {
+  if (!has(key)) {
+    used_.insert(key);
+    return false;
+  }
+  return get(key, out);
+}
+
+bool Reader::get(const char* key, std::string& out) {
+  YAML::Node n = lookup(key, true);
+  if (!n.IsDefined()) return false;
+  if (!n.IsScalar()) {
+    issue_at(n, sub(key), "expected a string");
+    return false;
+  }
+  out = n.Scalar();
+  return true;
+}
+bool Reader::opt(const char* key, std::string& out) {
+  if (!has(key)) {
+    used_.insert(key);
+    return false;
+  }
+  return get(key, out);
+}
+
+bool Reader::get_enum(const char* key, int& out, const std::vector<std::string>& names) {
+  std::string s;
+  if (!get(key, s)) return false;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == s) {
+      out = static_cast<int>(i);
+      return true;
+    }
+  }
+  std::string list;
+  for (const auto& nm : names) list += (list.empty() ? "" : ", ") + nm;
+  issue_at(node_[key], sub(key), "'" + s + "' is not one of: " + list);
+  return false;
+}
+bool Reader::opt_enum(const char* key, int& out, const std::vector<std::string>& names) {
+  if (!has(key)) {
+    used_.insert(key);
+    return false;
+  }
+  return get_enum(key, out, names);
+}
+
+Reader Reader::child(const char* key, bool required) {
+  YAML::Node n = lookup(key, required);
+  if (n.IsDefined() && !n.IsMap() && !n.IsNull()) {
+    issue_at(n, sub(key), "must be a mapping of keys");
+    return Reader(YAML::Node(YAML::NodeType::Map), file_, sub(key), *errs_);
+  }
+  return Reader(n, file_, sub(key), *errs_);
+}
+
+std::vector<Reader> Reader::sequence(const char* key, bool required) {
+  std::vector<Reader> out;
+  YAML::Node n = lookup(key, required);
+  if (!n.IsDefined() || n.IsNull()) return out;
+  if (!n.IsSequence()) {
+    issue_at(n, sub(key), "must be a list");
+    return out;
+  }
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    out.emplace_back(n[i], file_, sub(key) + "[" + std::to_string(i) + "]", *errs_);
+  }
+  return out;
+}
+
+bool Reader::opt_numbers(const char* key, std::vector<double>& out, Range r) {
+  YAML::Node n = lookup(key, false);
+  if (!n.IsDefined()) return false;
+  if (!n.IsSequence()) {
+    issue_at(n, sub(key), "must be a list of numbers");
+    return false;
+  }
+  std::vector<double> v;
+  bool good = true;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    double d = 0;
+    if (scalar_double(n[i], sub(key) + "[" + std::to_string(i) + "]", d, r)) v.push_back(d); else good = false;
+  }
+  if (good) out = std::move(v);
+  return good;
+}
+
+void Reader::finish() {
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (!used_.count(k)) issue_at(it->first, sub(k.c_str()), "unknown key");
+  }
+}
+
+}  // namespace gpt::yamlcheck

@@ -1,0 +1,153 @@
+// Device profile / controller parameter loading (gpt/config).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "gpt/config/config.hpp"
+#include "gpt/yamlcheck/reader.hpp"
+
+namespace {
+
+using gpt::config::Config;
+using gpt::yamlcheck::LoadError;
+
+// Load `text` and return the error text, or "" when it loaded.
+std::string errors_of(const std::string& text) {
+  try {
+    (void)gpt::config::load_string(text, "test.yaml");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, ShippedFileEqualsEmbeddedDefaults) {
+  const Config file = gpt::config::load_file(std::string(GPT_SOURCE_DIR) + "/config/gpt.yaml");
+  EXPECT_EQ(gpt::config::to_yaml(file), gpt::config::to_yaml(gpt::config::defaults()));
+  EXPECT_EQ(gpt::config::digest(file), gpt::config::digest(gpt::config::defaults()));
+}
+
+TEST(Config, EmptyDocumentGivesDefaults) {
+  const Config c = gpt::config::load_string("", "empty.yaml");
+  EXPECT_EQ(gpt::config::to_yaml(c), gpt::config::to_yaml(gpt::config::defaults()));
+  EXPECT_EQ(c.source, "empty.yaml");
+}
+
+TEST(Config, SeedValuesAreTheDefaults) {
+  const auto p = gpt::config::defaults().params;
+  EXPECT_DOUBLE_EQ(p.spool.radius_m, 0.0159);        // §3.3.2
+  EXPECT_DOUBLE_EQ(p.brake.ramp_time_s, 0.060);      // §3.3.3
+  EXPECT_DOUBLE_EQ(p.brake.gpt.c0_A, -0.05951);      // eq. 3.3.2
+  EXPECT_DOUBLE_EQ(p.brake.gpt.c3_A, -0.09759);      // eq. 3.3.2
+  EXPECT_DOUBLE_EQ(p.brake.rising.c2_A, -10.48);     // eq. 2.3.1
+  EXPECT_DOUBLE_EQ(p.brake.falling.c3_A, 5.458);     // eq. 2.3.2
+  EXPECT_DOUBLE_EQ(p.motor.friction_comp_Nm, 0.06);  // §3.3.3
+  EXPECT_DOUBLE_EQ(p.motor.reel_gain_Nms, 1.27e-4);  // eq. 3.3.1
+  EXPECT_DOUBLE_EQ(p.motor.reel_speed_rad_s, 25.13); // eq. 3.3.1
+  EXPECT_DOUBLE_EQ(p.motor.kt_Nm_A, 0.08);           // eq. 3.3.1
+  EXPECT_DOUBLE_EQ(p.motor.max_current_A, 3.94);     // §2.5.1
+  EXPECT_DOUBLE_EQ(p.force_display.reel_threshold_rad, 3.0);  // eq. 2.4.1
+}
+
+TEST(Config, OverridesApply) {
+  const Config c = gpt::config::load_string("brake:\n  ramp_time_s: 0.08\nmotor:\n  reel_tau0_Nm: 0.12\n", "o.yaml");
+  EXPECT_DOUBLE_EQ(c.params.brake.ramp_time_s, 0.08);
+  EXPECT_DOUBLE_EQ(c.params.motor.reel_tau0_Nm, 0.12);
+  EXPECT_NE(gpt::config::digest(c), gpt::config::digest(gpt::config::defaults()));
+}
+
+TEST(Config, UnknownKeyNamesFileLineColumnAndPath) {
+  const std::string e = errors_of("brake:\n  ramp_time_s: 0.06\n  ramp_tim_s: 0.07\n");
+  EXPECT_NE(e.find("test.yaml:3:3: brake.ramp_tim_s: unknown key"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownTopLevelKey) {
+  const std::string e = errors_of("motorr:\n  kt_Nm_A: 0.08\n");
+  EXPECT_NE(e.find("test.yaml:1:1: motorr: unknown key"), std::string::npos) << e;
+}
+
+TEST(Config, WrongTypeIsNamed) {
+  const std::string e = errors_of("motor:\n  friction_comp_Nm: lots\n");
+  EXPECT_NE(e.find("test.yaml:2:21: motor.friction_comp_Nm: expected a number, got 'lots'"), std::string::npos) << e;
+}
+
+TEST(Config, SectionMustBeAMapping) {
+  const std::string e = errors_of("motor: 3\n");
+  EXPECT_NE(e.find("motor: must be a mapping"), std::string::npos) << e;
+}
+
+TEST(Config, OutOfRangeIsNamed) {
+  const std::string e = errors_of("brake:\n  ramp_time_s: 2.0\n");
+  EXPECT_NE(e.find("test.yaml:2:16: brake.ramp_time_s: value 2 is out of range [0, 0.5]"), std::string::npos) << e;
+}
+
+TEST(Config, NonFiniteIsRejected) {
+  EXPECT_NE(errors_of("spool:\n  radius_m: .nan\n").find("spool.radius_m"), std::string::npos);
+  EXPECT_NE(errors_of("spool:\n  radius_m: .inf\n").find("spool.radius_m"), std::string::npos);
+}
+
+TEST(Config, BadEnumListsChoices) {
+  const std::string e = errors_of("profile: treadmill\n");
+  EXPECT_NE(e.find("profile: 'treadmill' is not one of: gpt, force_display"), std::string::npos) << e;
+}
+
+TEST(Config, IntegerFieldRejectsFraction) {
+  const std::string e = errors_of("spool:\n  encoder_counts_per_rev: 4000.5\n");
+  EXPECT_NE(e.find("spool.encoder_counts_per_rev: expected an integer"), std::string::npos) << e;
+}
+
+TEST(Config, EveryErrorIsReportedAtOnce) {
+  const std::string e = errors_of("brake:\n  ramp_time_s: -1\nmotor:\n  kt_Nm_A: x\nbogus: 1\n");
+  EXPECT_NE(e.find("brake.ramp_time_s"), std::string::npos) << e;
+  EXPECT_NE(e.find("motor.kt_Nm_A"), std::string::npos) << e;
+  EXPECT_NE(e.find("bogus: unknown key"), std::string::npos) << e;
+}
+
+TEST(Config, CrossFieldChecks) {
+  EXPECT_NE(errors_of("brake:\n  lock_torque_Nm: 7.0\n").find("brake.lock_torque_Nm: must not exceed"),
+            std::string::npos);
+  EXPECT_NE(errors_of("supervisor:\n  reel_overspeed_rad_s: 20\n").find("supervisor.reel_overspeed_rad_s"),
+            std::string::npos);
+  EXPECT_NE(errors_of("supervisor:\n  max_force_N: 500\n").find("supervisor.max_force_N"), std::string::npos);
+  EXPECT_NE(errors_of("daemon:\n  telemetry_rate_Hz: 2000\n").find("daemon.telemetry_rate_Hz"), std::string::npos);
+}
+
+TEST(Config, SyntaxErrorNamesLine) {
+  const std::string e = errors_of("brake:\n  ramp_time_s: [0.06\n");
+  EXPECT_NE(e.find("test.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
+}
+
+TEST(Config, MissingFileIsNamed) {
+  try {
+    (void)gpt::config::load_file("/nonexistent/gpt.yaml");
+    FAIL() << "expected LoadError";
+  } catch (const LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/gpt.yaml: cannot open file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, FailedLoadLeavesNothingHalfApplied) {
+  Config c = gpt::config::defaults();
+  const std::string before = gpt::config::to_yaml(c);
+  try {
+    c = gpt::config::load_string("brake:\n  ramp_time_s: 0.09\nmotor:\n  kt_Nm_A: -1\n", "bad.yaml");
+  } catch (const LoadError&) {
+  }
+  EXPECT_EQ(gpt::config::to_yaml(c), before);
+}
+
+TEST(Config, ForceDisplayProfileStartsFromItsOwnDefaults) {
+  const Config c = gpt::config::load_string("profile: force_display\n", "fd.yaml");
+  EXPECT_EQ(c.params.profile, gpt::core::DeviceProfile::kForceDisplay);
+  EXPECT_DOUBLE_EQ(c.params.spool.radius_m, 0.0127);  // §2.2.1
+  EXPECT_EQ(c.params.brake.model, gpt::core::BrakeModel::kForceDisplayHysteresis);
+}
+
+TEST(Config, RoundTripThroughCanonicalYaml) {
+  const Config c = gpt::config::load_string("brake:\n  ramp_time_s: 0.075\nprofile: gpt\n", "r.yaml");
+  const Config again = gpt::config::load_string(gpt::config::to_yaml(c), "again.yaml");
+  EXPECT_EQ(gpt::config::to_yaml(again), gpt::config::to_yaml(c));
+}
+
+}  // namespace
