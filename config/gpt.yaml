@@ -42,6 +42,7 @@ supervisor:
   motor_error_speed_rad_s: 3.0  # §3.3.4 Motor Error: reel-direction speed no state commanded ...
   motor_error_window_s: 0.02    # ... sustained this long
   reel_overspeed_rad_s: 60.0    # runaway while reeling: faster than this
+  reel_coast_s: 0.3             # after a reel the unpowered spool may coast down, never speed up
   reel_done_angle_rad: 0.5      # §3.3.4 Reeling ends when the cable is back (angle since Start)
   reel_timeout_s: 60.0          # Reeling gives up after this long
   max_force_N: 140.0            # cable force command limit (100 % of the 140 N baseline, §3.4.1)

@@ -97,6 +97,7 @@ Config read(const YAML::Node& root, const std::string& file, ErrorList& errs) {
     r.opt("motor_error_speed_rad_s", s.motor_error_speed_rad_s, above_upto(0, 100));
     r.opt("motor_error_window_s", s.motor_error_window_s, between(0, 1));
     r.opt("reel_overspeed_rad_s", s.reel_overspeed_rad_s, above_upto(0, 1000));
+    r.opt("reel_coast_s", s.reel_coast_s, between(0, 5));
     r.opt("reel_done_angle_rad", s.reel_done_angle_rad, between(0, 100));
     r.opt("reel_timeout_s", s.reel_timeout_s, above_upto(0, 3600));
     r.opt("max_force_N", s.max_force_N, above_upto(0, 1000));
@@ -219,6 +220,7 @@ std::string to_yaml(const Config& c) {
      << "\n  motor_error_speed_rad_s: " << num(s.motor_error_speed_rad_s)
      << "\n  motor_error_window_s: " << num(s.motor_error_window_s)
      << "\n  reel_overspeed_rad_s: " << num(s.reel_overspeed_rad_s)
+     << "\n  reel_coast_s: " << num(s.reel_coast_s)
      << "\n  reel_done_angle_rad: " << num(s.reel_done_angle_rad) << "\n  reel_timeout_s: " << num(s.reel_timeout_s)
      << "\n  max_force_N: " << num(s.max_force_N) << "\n";
   const auto& f = p.force_display;

@@ -31,6 +31,9 @@ void Supervisor::reset() noexcept {
   pending_id_ = ParamId::kNone;
   pending_value_ = 0.0;
   runaway_s_ = 0.0;
+  last_omega_rad_s_ = 0.0;
+  coast_until_s_ = -1.0;
+  coast_limit_rad_s_ = 0.0;
   timer_entry_s_ = 0.0;
   timer_entry_stamp_s_ = -1.0;
   reel_start_s_ = 0.0;
@@ -52,6 +55,14 @@ void Supervisor::set_state(State s, double t_s, EventSink& ev) noexcept {
                 static_cast<std::uint8_t>(s), 0, 0});
   const State from = state_;
   state_ = s;
+  const bool reel_from = from == State::kReeling || from == State::kManualReel;
+  const bool reel_to = s == State::kReeling || s == State::kManualReel;
+  if (reel_from && !reel_to) {
+    // The motor is off from now on; the spool may only coast down.
+    coast_until_s_ = t_s + p_.supervisor.reel_coast_s;
+    const double reel_speed = last_omega_rad_s_ < 0.0 ? -last_omega_rad_s_ : 0.0;
+    coast_limit_rad_s_ = reel_speed + p_.supervisor.motor_error_speed_rad_s;
+  }
   if (s == State::kResisting && from != State::kResistingTimer) restart_ramp_ = true;  // §3.3.3
   if (s != State::kNonResisting) releasing_ = false;
   if (s == State::kIdle || s == State::kReeling || s == State::kManualReel || s == State::kMotorError) {
@@ -197,10 +208,17 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   if (state_ != State::kMotorError) {
     const bool reel_commanded =
         state_ == State::kReeling || state_ == State::kManualReel || in.display_reel_recent;
+    const bool coasting = !reel_commanded && t < coast_until_s_;
     bool runaway = false;
     if (!in.encoder_stale && finite(in.omega_rad_s)) {
-      runaway = reel_commanded ? (-in.omega_rad_s > p_.supervisor.reel_overspeed_rad_s)
-                               : (in.omega_rad_s < -p_.supervisor.motor_error_speed_rad_s);
+      const double reel_speed = -in.omega_rad_s;
+      if (reel_commanded) {
+        runaway = reel_speed > p_.supervisor.reel_overspeed_rad_s;
+      } else if (coasting) {
+        runaway = reel_speed > coast_limit_rad_s_ || reel_speed > p_.supervisor.reel_overspeed_rad_s;
+      } else {
+        runaway = reel_speed > p_.supervisor.motor_error_speed_rad_s;
+      }
     }
     runaway_s_ = runaway ? runaway_s_ + dt : 0.0;
     if (runaway && runaway_s_ + kTimeEps_s >= p_.supervisor.motor_error_window_s) {
@@ -208,6 +226,7 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
       set_state(State::kMotorError, t, ev);
     }
   }
+  if (finite(in.omega_rad_s)) last_omega_rad_s_ = in.omega_rad_s;
   if (state_ == State::kMotorError) {
     reject(cmd, RejectReason::kMotorErrorLatched, t, ev);
     return decide(in);

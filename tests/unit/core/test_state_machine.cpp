@@ -322,6 +322,60 @@ TEST(StateMachine, ReelingRegulatesAndStopsAtZero) {
   EXPECT_LE(r.tick().theta_rad, 0.5 + 0.05);
 }
 
+// The plant showed it: when Reeling ends at the zero angle the unpowered
+// spool coasts from v_des to rest in ~20 ms, and the lagging speed estimate
+// still reads reel-direction motion after the 20 ms window. Coasting down
+// is not a runaway; speeding up after the reel ended is.
+static State coast_after_reel(double reel_coast_s) {
+  Params p;
+  p.supervisor.reel_coast_s = reel_coast_s;
+  Rig r(p);
+  enter(r, State::kReeling);
+  r.omega_true = -25.13;
+  r.run(0.2);
+  r.c.step(r.frame(), r.cmd(CommandKind::kStop), r.dt);  // motor off; spool still turning
+  EXPECT_EQ(r.c.state(), State::kIdle);
+  for (int i = 0; i < 40; ++i) {  // decelerate to rest over 40 ms
+    r.omega_true = -25.13 * (1.0 - (i + 1) / 40.0);
+    r.tick();
+  }
+  r.run(0.5);
+  return r.c.state();
+}
+
+TEST(StateMachine, CoastDownAfterReelIsNotARunaway) {
+  EXPECT_EQ(coast_after_reel(0.3), State::kIdle);
+  // Without the coast window the same coast-down trips Motor Error: the
+  // scenario above really exercises the window.
+  EXPECT_EQ(coast_after_reel(0.0), State::kMotorError);
+}
+
+TEST(StateMachine, SpeedingUpAfterReelIsARunaway) {
+  Rig r;
+  enter(r, State::kReeling);
+  r.omega_true = -25.13;
+  r.run(0.2);
+  r.c.step(r.frame(), r.cmd(CommandKind::kStop), r.dt);
+  ASSERT_EQ(r.c.state(), State::kIdle);
+  r.omega_true = -35.0;  // the driver keeps reeling with the motor commanded off
+  r.run(0.1);
+  EXPECT_EQ(r.c.state(), State::kMotorError);
+}
+
+TEST(StateMachine, ReelDirectionMotionAfterCoastWindowIsARunaway) {
+  Rig r;
+  enter(r, State::kReeling);
+  r.omega_true = -25.13;
+  r.run(0.2);
+  r.c.step(r.frame(), r.cmd(CommandKind::kStop), r.dt);
+  r.omega_true = 0.0;
+  r.run(0.5);  // beyond reel_coast_s
+  ASSERT_EQ(r.c.state(), State::kIdle);
+  r.omega_true = -5.0;
+  r.run(0.05);
+  EXPECT_EQ(r.c.state(), State::kMotorError);
+}
+
 TEST(StateMachine, ReelTimeoutRaisesFault) {
   Params p;
   p.supervisor.reel_timeout_s = 0.5;

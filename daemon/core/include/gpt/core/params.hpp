@@ -89,6 +89,13 @@ struct SupervisorParams {
   double motor_error_window_s = 0.02;
   /// In Reeling/Manual Reel, reel speed above this is a runaway too.
   double reel_overspeed_rad_s = 60.0;
+  /// After Reeling/Manual Reel ends the motor is off and the spool coasts
+  /// down (≈20 ms from v_des on the calibrated plant, longer than
+  /// motor_error_window_s). For this long after a reel, reel-direction
+  /// motion is a runaway only if the reel speed RISES above its value when
+  /// the reel ended (+ motor_error_speed_rad_s) or exceeds
+  /// reel_overspeed_rad_s: an unpowered spool can only slow down.
+  double reel_coast_s = 0.3;
   /// Reeling ends (→ Idle) when the shaft is back within this angle of the
   /// zero set at Start.
   double reel_done_angle_rad = 0.5;

@@ -142,6 +142,9 @@ class Supervisor {
   double pending_value_ = 0.0;
   // timers
   double runaway_s_ = 0.0;
+  double last_omega_rad_s_ = 0.0;   ///< speed estimate of the previous tick
+  double coast_until_s_ = -1.0;     ///< end of the post-reel coast-down window
+  double coast_limit_rad_s_ = 0.0;  ///< reel speed that counts as runaway while coasting
   double timer_entry_s_ = 0.0;
   double timer_entry_stamp_s_ = -1.0;
   double reel_start_s_ = 0.0;

@@ -1,0 +1,159 @@
+// gpt/plant/scenario.hpp — everything a simulated session needs:
+// rig (which device, physical parameters), subject, walk plan, sensors,
+// faults, the operator script and the end time.
+//
+// Loaded from YAML (config/scenarios/*.yaml) by load_scenario(), validated
+// with gpt::yamlcheck (every error names file, line, column and key path),
+// never half-applied. Every field has a default so a scenario file only
+// states what differs. Units are SI and in every name.
+//
+// The plant never includes control-core headers: the operator script is
+// kept in the plant's own terms (ScriptCommand) and the runtime translates.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gpt::plant {
+
+enum class RigKind : std::uint8_t {
+  kGpt = 0,           ///< chapter 3 rig: S90MPA-B45D75S brake, r = 1.59 cm
+  kForceDisplay = 1,  ///< chapter 2 rig: B28D37H38 brake, r = 1.27 cm
+};
+
+/// Physical parameters of the rig (the plant's truth, not the controller's
+/// belief). Defaults: the GPT rig of §3.3.2 with the motor of §2.2.1/§2.3.2.
+/// The plant owner documents each in docs/plant.md.
+struct RigParams {
+  RigKind kind = RigKind::kGpt;
+  double spool_radius_m = 0.0159;          ///< §3.3.2
+  double inertia_kgm2 = 1.0e-4;            ///< total shaft inertia (motor+coupler+brake rotor+spool), plant owner documents
+  double damping_Nms = 7.45e-5;            ///< §2.3.2 b
+  double motor_kt_Nm_A = 0.076;            ///< §2.3.2 K_t (true), the controller believes 0.08
+  double motor_friction_Nm = 0.021;        ///< §2.3.2 τ_f
+  double motor_current_lag_s = 0.0005;     ///< current amplifier (OPA548 linear driver) lag
+  double motor_max_current_A = 3.94;       ///< §2.5.1 continuous limit (driver saturates here)
+  double brake_friction_Nm = 0.11;         ///< §3.3.2 inherent friction (0.034 for the force display)
+  double brake_max_torque_Nm = 6.78;       ///< §3.3.2
+  int encoder_counts_per_rev = 4000;       ///< §2.2.1
+  double cable_EA_N = 10000.0;             ///< braided line ≈0.8 % strain at 85 N, NOTES "Physics" (plant owner documents: docs/plant.md)
+  double cable_damping_ratio = 0.1;        ///< ζ, NOTES "Physics"
+  double cable_initial_length_m = 1.0;     ///< cable out when the harness is at start_x_m
+  // The brake's true curve, field lags and overshoot are plant-internal
+  // (calibrated, see docs/plant.md); overrides may be added by the plant owner.
+};
+
+/// The person (or, for the force display, the hand-held user).
+struct SubjectParams {
+  double mass_kg = 70.0;                   ///< body mass (point-mass pelvis)
+  double speed_m_s = 1.2;                  ///< preferred over-ground walking speed
+  double cadence_steps_min = 110.0;        ///< steps per minute (two steps per stride)
+  double stance_fraction = 0.60;           ///< of the stride, DESIGN §7
+  /// Hemiparesis (Bowden et al. 2006): paretic share of total propulsion;
+  /// 0.5 = symmetric. The paretic leg also gets a shorter single-limb stance.
+  double paretic_propulsion_share = 0.5;
+  double paretic_stance_scale = 1.0;       ///< paretic stance duration × this (≤ 1)
+  bool paretic_is_resisted = true;         ///< the resisted leg is the paretic one
+  double walking_angle_rad = 0.0;          ///< §3.7 angle α to the device axis
+  double reaction_time_s = 0.5;            ///< Start pressed → first step
+  double stride_variability = 0.02;        ///< relative stride-time noise (σ)
+  /// Stride-to-stride regulator: fraction of the speed error corrected per
+  /// stride, and how much extra propulsion the person can find (× normal).
+  double regulator_gain = 0.5;
+  double max_propulsion_scale = 2.0;
+};
+
+enum class SubjectKind : std::uint8_t { kWalker = 0, kHand = 1 };
+
+/// What the person does in each trial.
+struct WalkPlan {
+  SubjectKind kind = SubjectKind::kWalker;
+  double start_x_m = 0.5;                  ///< standing distance from the device
+  double distance_m = 10.0;                ///< §3.4: 10 m walkway
+  double detach_delay_s = 2.0;             ///< after stopping: unhook the harness
+  double return_speed_m_s = 1.0;           ///< walking back (cable detached)
+  // Hand-held user (§2.5): away and back at this speed, pausing between.
+  double hand_speed_m_s = 0.3;             ///< slow ≈ 0.3, fast ≈ 1.0 (§2.5.1)
+  double hand_travel_m = 1.5;
+  double hand_pause_s = 1.0;
+};
+
+/// Sensor models (§2.2.2, §3.3.1).
+struct SensorParams {
+  double radio_rate_Hz = 100.0;            ///< XBee foot-switch frames, §3.3.1
+  double radio_latency_s = 0.008;          ///< mean air+UART latency (NOTES: ~0.5 ms + 32 µs/B, retries up to 40 ms)
+  double radio_latency_jitter_s = 0.003;
+  double radio_loss_rate = 0.01;           ///< independent frame loss probability
+  double heel_switch_delay_s = 0.082;      ///< heel switch closes after true heel contact (Table 3.2)
+  double heel_switch_delay_sd_s = 0.019;
+  double toe_switch_lead_s = 0.005;        ///< metatarsal switches open before true toe-off (Table 3.2: −0.005 s)
+  double toe_switch_lead_sd_s = 0.013;
+  double encoder_rate_Hz = 1000.0;         ///< microcontroller encoder updates to the host
+  double sonar_rate_Hz = 25.0;             ///< §2.2.2
+  double sonar_resolution_m = 0.01;        ///< §2.2.2
+  double load_cell_rate_Hz = 62.5;         ///< §2.2.2
+  double load_cell_noise_N = 0.3;
+};
+
+enum class FaultKind : std::uint8_t {
+  kRadioLoss = 0,      ///< frame loss probability `value` during the window
+  kRadioBurst = 1,     ///< no frames at all during the window (burst dropout)
+  kSwitchStuckOn = 2,  ///< switch bits in `mask` read on
+  kSwitchDead = 3,     ///< switch bits in `mask` read off
+  kMotorRunaway = 4,   ///< driver adds `value` A in the reel direction (negative)
+  kEncoderGlitch = 5,  ///< encoder jumps by `value` counts at t_s (once)
+  kCableSnap = 6,      ///< cable tension 0 from t_s on (permanent)
+  kSerialUnplug = 7,   ///< encoder/serial data stop updating during the window
+};
+
+struct FaultEvent {
+  double t_s = 0.0;
+  double duration_s = 0.0;   ///< 0 = until the end (where it makes sense)
+  FaultKind kind = FaultKind::kRadioLoss;
+  double value = 0.0;
+  std::uint16_t mask = 0;    ///< switch mask (frame.hpp layout) for switch faults
+};
+
+enum class ScriptKind : std::uint8_t {
+  kStart = 0, kStop = 1, kReel = 2, kManualReelStart = 3, kManualReelStop = 4, kSet = 5,
+};
+
+/// One operator action at a time. `start` takes subject and a force given
+/// either as force_N or as percent_bl of baseline_N (resolved at load time).
+struct ScriptCommand {
+  double t_s = 0.0;
+  ScriptKind kind = ScriptKind::kStart;
+  int subject = 0;
+  double force_N = 0.0;
+  std::string param;   ///< kSet: ramp_time_s | reel_speed_rad_s | reel_tau0_Nm | friction_comp_Nm | force_N
+  double value = 0.0;  ///< kSet
+};
+
+struct Scenario {
+  std::string name = "default";
+  std::string description;
+  std::string source = "<embedded default scenario>";  ///< file it came from
+  std::uint64_t seed = 1;
+  double end_time_s = 40.0;
+  RigParams rig;
+  SubjectParams subject;
+  WalkPlan walk;
+  SensorParams sensors;
+  std::vector<FaultEvent> faults;     ///< sorted by t_s
+  std::vector<ScriptCommand> script;  ///< sorted by t_s
+};
+
+/// Load and validate. Throws gpt::yamlcheck::LoadError listing every problem.
+Scenario load_scenario(const std::string& path);
+Scenario load_scenario_string(const std::string& text, const std::string& display_name);
+/// The embedded default: one 40 %-BL trial (56 N) started at t = 1.0 s,
+/// stop after the walk, detach, reel; end after the cable is in.
+Scenario default_scenario();
+/// Canonical YAML of every value (recordings embed it).
+std::string to_yaml(const Scenario& s);
+
+const char* to_string(ScriptKind k) noexcept;
+const char* to_string(FaultKind k) noexcept;
+
+}  // namespace gpt::plant

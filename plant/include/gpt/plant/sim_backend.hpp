@@ -1,0 +1,70 @@
+// gpt/plant/sim_backend.hpp — the virtual plant behind the Backend interface.
+//
+//   write(ActuatorCommand) → held (zero-order hold) → CVODE-integrated model
+//   (gpt/plant/model.hpp) with the walker's forces → TruthSample →
+//   SensorModel (gpt/plant/sensors.hpp) → read(now_s) → SensorFrame
+//
+// read(now_s) integrates from the plant's current time to now_s in chunks of
+// at most one control period (virtual time: now_s = k·dt; wall-clock time:
+// any increasing now_s). Faults from the scenario's timeline act on the
+// dynamics here (motor runaway adds its current, cable snap); the sensor
+// faults act in SensorModel. on_trial_event(kStarted) makes the person walk.
+// ground_truth() exposes the true contacts, tension, pelvis, GRFs, torques.
+//
+// No allocation in read()/write() (everything is built in the constructor).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "gpt/backend/backend.hpp"
+#include "gpt/plant/model.hpp"
+#include "gpt/plant/scenario.hpp"
+#include "gpt/plant/sensors.hpp"
+#include "gpt/plant/stepper.hpp"
+#include "gpt/plant/walker.hpp"
+
+namespace gpt::plant {
+
+class SimBackend : public gpt::Backend {
+ public:
+  /// Throws std::invalid_argument for a non-positive period, std::runtime_error if SUNDIALS fails.
+  /// `rtol`: CVODE relative tolerance (1e-4 default: the verification
+  /// statistics agree with 1e-6 to < 1 %, see tests/integration/plant).
+  SimBackend(const Scenario& s, double control_period_s, double rtol = 1e-4);
+  ~SimBackend() override;
+
+  const char* name() const noexcept override { return "sim"; }
+  /// [control thread]
+  bool ground_truth(GroundTruth& out) const noexcept override;
+  /// [control thread]
+  void on_trial_event(TrialEvent e, double now_s) noexcept override;
+
+  // --- for tests, recording and benchmarks ---
+  double time_s() const noexcept;
+  const StateVec& state() const noexcept;
+  const ModelOutputs& outputs() const noexcept;
+  const TruthSample& truth() const noexcept;
+  const ModelParams& model_params() const noexcept;
+  const Walker& walker() const noexcept;
+  StepperStats stats() const noexcept;
+  /// The command the plant actually applies (after clamp and runaway fault).
+  ActuatorCommand applied_command() const noexcept;
+  /// The switch mask the wearable reads (before the radio), for delay analysis.
+  std::uint16_t wearable_switches() const noexcept;
+  /// The integrator failed (read() then returns kError).
+  bool failed() const noexcept;
+
+ protected:
+  BackendStatus do_configure() override { return BackendStatus::kOk; }
+  BackendStatus do_activate() override { return BackendStatus::kOk; }
+  BackendStatus do_deactivate() override { return BackendStatus::kOk; }
+  BackendStatus do_read(double now_s, SensorFrame& out) noexcept override;
+  BackendStatus do_write(const ActuatorCommand& cmd) noexcept override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gpt::plant

@@ -1,0 +1,562 @@
+// plant/src/scenario.cpp — scenario loader, canonical YAML writer, default.
+//
+// YAML layout (also in docs/scenarios.md). Key names are the struct field
+// names of gpt/plant/scenario.hpp; every key is optional (the struct default
+// applies) except where marked REQUIRED.
+//
+//   name: verification-40bl        # default: file name without directory/extension
+//   description: "..."
+//   seed: 1                        # unsigned 64-bit integer
+//   end_time_s: 250                # REQUIRED, > 0
+//   rig:      { kind: gpt|force_display, spool_radius_m, inertia_kgm2, damping_Nms,
+//               motor_kt_Nm_A, motor_friction_Nm, motor_current_lag_s,
+//               motor_max_current_A, brake_friction_Nm, brake_max_torque_Nm,
+//               encoder_counts_per_rev, cable_EA_N, cable_damping_ratio,
+//               cable_initial_length_m }
+//   subject:  { mass_kg, speed_m_s, cadence_steps_min, stance_fraction,
+//               paretic_propulsion_share, paretic_stance_scale, paretic_is_resisted,
+//               walking_angle_rad, reaction_time_s, stride_variability,
+//               regulator_gain, max_propulsion_scale }
+//   walk:     { kind: walker|hand, start_x_m, distance_m, detach_delay_s,
+//               return_speed_m_s, hand_speed_m_s, hand_travel_m, hand_pause_s }
+//   sensors:  { radio_rate_Hz, radio_latency_s, radio_latency_jitter_s, radio_loss_rate,
+//               heel_switch_delay_s, heel_switch_delay_sd_s, toe_switch_lead_s,
+//               toe_switch_lead_sd_s, encoder_rate_Hz, sonar_rate_Hz,
+//               sonar_resolution_m, load_cell_rate_Hz, load_cell_noise_N }
+//   faults:                        # list; sorted by t_s on load (stable)
+//     - { t_s (REQUIRED), duration_s (>= 0, 0 = until the end),
+//         kind (REQUIRED): radio_loss|radio_burst|switch_stuck_on|switch_dead|
+//                          motor_runaway|encoder_glitch|cable_snap|serial_unplug,
+//         value (radio_loss: loss probability [0,1]; motor_runaway: A, < 0 = reel
+//                direction; encoder_glitch: counts, integer, != 0),
+//         mask (switch_stuck_on/switch_dead only, REQUIRED there: 12-bit switch
+//               mask, frame.hpp layout, != 0; decimal, 0x.. hex or 0b.. binary) }
+//   script:                        # list; MUST be sorted by t_s
+//     - { t_s (REQUIRED), command (REQUIRED): start|stop|reel|manual_reel_start|
+//                                             manual_reel_stop|set,
+//         subject (start only, >= 0),
+//         force_N | percent_bl + baseline_N (start only, exactly one form;
+//                                            force_N = percent_bl * baseline_N / 100),
+//         param (set only, REQUIRED there): ramp_time_s|reel_speed_rad_s|
+//                                           reel_tau0_Nm|friction_comp_Nm|force_N,
+//         value (set only, REQUIRED there, >= 0) }
+//
+// Consistency checks: script sorted by t_s; no script command or fault start
+// beyond end_time_s; a key that does not apply to a command/fault kind is an
+// error (e.g. mask on a radio_burst) rather than silently ignored.
+//
+// Every problem is collected (file:line:col: key.path: message) and thrown
+// at once as yamlcheck::LoadError; a Scenario is returned only when there
+// were none. Not for the control thread.
+#include "gpt/plant/scenario.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "gpt/yamlcheck/reader.hpp"
+
+namespace gpt::plant {
+
+namespace yc = gpt::yamlcheck;
+
+namespace {
+
+const std::vector<std::string> kRigKinds = {"gpt", "force_display"};
+const std::vector<std::string> kSubjectKinds = {"walker", "hand"};
+const std::vector<std::string> kFaultKinds = {"radio_loss",    "radio_burst",    "switch_stuck_on",
+                                              "switch_dead",   "motor_runaway",  "encoder_glitch",
+                                              "cable_snap",    "serial_unplug"};
+const std::vector<std::string> kScriptKinds = {"start",  "stop", "reel", "manual_reel_start",
+                                               "manual_reel_stop", "set"};
+const std::vector<std::string> kSetParams = {"ramp_time_s", "reel_speed_rad_s", "reel_tau0_Nm",
+                                             "friction_comp_Nm", "force_N"};
+
+std::string stem_of(const std::string& path) {
+  std::string s = path;
+  const auto slash = s.find_last_of('/');
+  if (slash != std::string::npos) s = s.substr(slash + 1);
+  const auto dot = s.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+  return s.empty() ? std::string("scenario") : s;
+}
+
+void read_rig(yc::Reader r, RigParams& p) {
+  int kind = static_cast<int>(p.kind);
+  if (r.opt_enum("kind", kind, kRigKinds)) p.kind = static_cast<RigKind>(kind);
+  r.opt("spool_radius_m", p.spool_radius_m, yc::between(0.001, 0.2));
+  r.opt("inertia_kgm2", p.inertia_kgm2, yc::Range{0.0, 1.0, true, false});
+  r.opt("damping_Nms", p.damping_Nms, yc::between(0.0, 1.0));
+  r.opt("motor_kt_Nm_A", p.motor_kt_Nm_A, yc::Range{0.0, 5.0, true, false});
+  r.opt("motor_friction_Nm", p.motor_friction_Nm, yc::between(0.0, 5.0));
+  r.opt("motor_current_lag_s", p.motor_current_lag_s, yc::between(0.0, 1.0));
+  r.opt("motor_max_current_A", p.motor_max_current_A, yc::Range{0.0, 100.0, true, false});
+  r.opt("brake_friction_Nm", p.brake_friction_Nm, yc::between(0.0, 5.0));
+  r.opt("brake_max_torque_Nm", p.brake_max_torque_Nm, yc::Range{0.0, 100.0, true, false});
+  r.opt("encoder_counts_per_rev", p.encoder_counts_per_rev, yc::between(1, 1 << 24));
+  r.opt("cable_EA_N", p.cable_EA_N, yc::Range{0.0, 1e7, true, false});
+  r.opt("cable_damping_ratio", p.cable_damping_ratio, yc::between(0.0, 2.0));
+  r.opt("cable_initial_length_m", p.cable_initial_length_m, yc::Range{0.0, 100.0, true, false});
+  if (p.brake_friction_Nm >= p.brake_max_torque_Nm) r.error("must be below brake_max_torque_Nm", "brake_friction_Nm");
+  r.finish();
+}
+
+void read_subject(yc::Reader r, SubjectParams& p) {
+  r.opt("mass_kg", p.mass_kg, yc::between(10.0, 300.0));
+  r.opt("speed_m_s", p.speed_m_s, yc::Range{0.0, 3.0, true, false});
+  r.opt("cadence_steps_min", p.cadence_steps_min, yc::between(20.0, 200.0));
+  r.opt("stance_fraction", p.stance_fraction, yc::Range{0.5, 0.9, true, true});
+  r.opt("paretic_propulsion_share", p.paretic_propulsion_share, yc::between(0.0, 1.0));
+  r.opt("paretic_stance_scale", p.paretic_stance_scale, yc::Range{0.0, 1.0, true, false});
+  r.opt("paretic_is_resisted", p.paretic_is_resisted);
+  r.opt("walking_angle_rad", p.walking_angle_rad, yc::Range{-1.2, 1.2, false, false});
+  r.opt("reaction_time_s", p.reaction_time_s, yc::between(0.0, 10.0));
+  r.opt("stride_variability", p.stride_variability, yc::between(0.0, 0.2));
+  r.opt("regulator_gain", p.regulator_gain, yc::between(0.0, 1.0));
+  r.opt("max_propulsion_scale", p.max_propulsion_scale, yc::between(1.0, 5.0));
+  r.finish();
+}
+
+void read_walk(yc::Reader r, WalkPlan& p) {
+  int kind = static_cast<int>(p.kind);
+  if (r.opt_enum("kind", kind, kSubjectKinds)) p.kind = static_cast<SubjectKind>(kind);
+  r.opt("start_x_m", p.start_x_m, yc::between(0.0, 10.0));
+  r.opt("distance_m", p.distance_m, yc::Range{0.0, 100.0, true, false});
+  r.opt("detach_delay_s", p.detach_delay_s, yc::between(0.0, 60.0));
+  r.opt("return_speed_m_s", p.return_speed_m_s, yc::Range{0.0, 3.0, true, false});
+  r.opt("hand_speed_m_s", p.hand_speed_m_s, yc::Range{0.0, 3.0, true, false});
+  r.opt("hand_travel_m", p.hand_travel_m, yc::Range{0.0, 10.0, true, false});
+  r.opt("hand_pause_s", p.hand_pause_s, yc::between(0.0, 60.0));
+  r.finish();
+}
+
+void read_sensors(yc::Reader r, SensorParams& p) {
+  r.opt("radio_rate_Hz", p.radio_rate_Hz, yc::Range{0.0, 1000.0, true, false});
+  r.opt("radio_latency_s", p.radio_latency_s, yc::between(0.0, 1.0));
+  r.opt("radio_latency_jitter_s", p.radio_latency_jitter_s, yc::between(0.0, 0.5));
+  r.opt("radio_loss_rate", p.radio_loss_rate, yc::between(0.0, 1.0));
+  r.opt("heel_switch_delay_s", p.heel_switch_delay_s, yc::between(0.0, 0.5));
+  r.opt("heel_switch_delay_sd_s", p.heel_switch_delay_sd_s, yc::between(0.0, 0.2));
+  r.opt("toe_switch_lead_s", p.toe_switch_lead_s, yc::between(-0.2, 0.2));
+  r.opt("toe_switch_lead_sd_s", p.toe_switch_lead_sd_s, yc::between(0.0, 0.2));
+  r.opt("encoder_rate_Hz", p.encoder_rate_Hz, yc::Range{0.0, 100000.0, true, false});
+  r.opt("sonar_rate_Hz", p.sonar_rate_Hz, yc::Range{0.0, 1000.0, true, false});
+  r.opt("sonar_resolution_m", p.sonar_resolution_m, yc::Range{0.0, 1.0, true, false});
+  r.opt("load_cell_rate_Hz", p.load_cell_rate_Hz, yc::Range{0.0, 100000.0, true, false});
+  r.opt("load_cell_noise_N", p.load_cell_noise_N, yc::between(0.0, 100.0));
+  r.finish();
+}
+
+bool uses_value(FaultKind k) {
+  return k == FaultKind::kRadioLoss || k == FaultKind::kMotorRunaway || k == FaultKind::kEncoderGlitch;
+}
+bool uses_mask(FaultKind k) { return k == FaultKind::kSwitchStuckOn || k == FaultKind::kSwitchDead; }
+
+// A 12-bit switch mask: decimal, 0x hex or 0b binary (YAML ints as people write masks).
+bool read_mask(yc::Reader& r, long long& out) {
+  std::string text;
+  if (!r.opt("mask", text)) return false;
+  int base = 10;
+  std::size_t skip = 0;
+  if (text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X')) base = 16, skip = 2;
+  else if (text.size() > 2 && text[0] == '0' && (text[1] == 'b' || text[1] == 'B')) base = 2, skip = 2;
+  long long v = 0;
+  const char* b = text.data() + skip;
+  const char* e = text.data() + text.size();
+  auto res = std::from_chars(b, e, v, base);
+  if (text.empty() || b == e || res.ec != std::errc() || res.ptr != e || v < 0) {
+    r.error("expected a switch mask (non-negative integer, 0x.. or 0b..), got '" + text + "'", "mask");
+    return false;
+  }
+  if (v > 0x0FFF) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "mask 0x%llX has bits beyond the 12 switches (max 0xFFF)", v);
+    r.error(buf, "mask");
+    return false;
+  }
+  out = v;
+  return true;
+}
+
+bool read_fault(yc::Reader& r, FaultEvent& f) {
+  const bool ok_t = r.get("t_s", f.t_s, yc::at_least(0.0));
+  r.opt("duration_s", f.duration_s, yc::at_least(0.0));
+  int kind = 0;
+  const bool ok_kind = r.get_enum("kind", kind, kFaultKinds);
+  if (ok_kind) f.kind = static_cast<FaultKind>(kind);
+  const bool has_value = r.has("value");
+  const bool has_mask = r.has("mask");
+  bool ok_value = true;
+  if (ok_kind && has_value && !uses_value(f.kind)) {
+    r.opt("value", f.value);
+    r.error(std::string("'value' does not apply to fault kind ") + kFaultKinds[kind], "value");
+    ok_value = false;
+  } else if (ok_kind && f.kind == FaultKind::kRadioLoss) {
+    ok_value = r.get("value", f.value, yc::between(0.0, 1.0));
+  } else if (ok_kind && f.kind == FaultKind::kMotorRunaway) {
+    ok_value = r.get("value", f.value, yc::Range{-100.0, 0.0, false, true});
+  } else if (ok_kind && f.kind == FaultKind::kEncoderGlitch) {
+    int counts = 0;
+    ok_value = r.get("value", counts, yc::between(-(1 << 30), 1 << 30));
+    if (ok_value && counts == 0) {
+      r.error("an encoder glitch of 0 counts does nothing", "value");
+      ok_value = false;
+    }
+    f.value = counts;
+  } else {
+    r.opt("value", f.value);  // kind unknown: consume, the kind error is reported
+  }
+  bool ok_mask = true;
+  long long mask = 0;
+  if (ok_kind && has_mask && !uses_mask(f.kind)) {
+    read_mask(r, mask);
+    r.error(std::string("'mask' applies only to switch_stuck_on and switch_dead, not ") + kFaultKinds[kind], "mask");
+    ok_mask = false;
+  } else if (ok_kind && uses_mask(f.kind)) {
+    if (!has_mask) {
+      r.error("a switch fault needs 'mask' (12-bit switch mask, frame.hpp layout)", nullptr);
+      ok_mask = false;
+    } else {
+      ok_mask = read_mask(r, mask);
+      if (ok_mask && mask == 0) {
+        r.error("a switch fault needs a non-zero 12-bit mask", "mask");
+        ok_mask = false;
+      }
+    }
+  } else if (has_mask) {
+    read_mask(r, mask);
+  } else {
+    std::string dummy;
+    r.opt("mask", dummy);
+  }
+  f.mask = static_cast<std::uint16_t>(mask);
+  if (ok_kind && f.kind == FaultKind::kCableSnap && f.duration_s != 0.0) {
+    r.error("a cable snap is permanent: duration_s must be 0", "duration_s");
+    ok_mask = false;
+  }
+  r.finish();
+  return ok_t && ok_kind && ok_value && ok_mask;
+}
+
+bool read_command(yc::Reader& r, ScriptCommand& c) {
+  const bool ok_t = r.get("t_s", c.t_s, yc::at_least(0.0));
+  int kind = 0;
+  const bool ok_kind = r.get_enum("command", kind, kScriptKinds);
+  if (ok_kind) c.kind = static_cast<ScriptKind>(kind);
+  const bool is_start = ok_kind && c.kind == ScriptKind::kStart;
+  const bool is_set = ok_kind && c.kind == ScriptKind::kSet;
+  bool ok = ok_t && ok_kind;
+  const char* cmd = ok_kind ? kScriptKinds[kind].c_str() : "?";
+  auto not_for = [&](const char* key) {
+    if (ok_kind && r.has(key)) {
+      r.error(std::string("'") + key + "' does not apply to command " + cmd, key);
+      ok = false;
+    }
+  };
+  if (!is_start) {
+    not_for("subject");
+    not_for("force_N");
+    not_for("percent_bl");
+    not_for("baseline_N");
+  }
+  if (!is_set) {
+    not_for("param");
+    not_for("value");
+  }
+  // Consume keys (with type checks) in any case so that finish() reports only truly unknown ones.
+  ok = r.opt("subject", c.subject, yc::at_least(0)) || !r.has("subject") ? ok : false;
+  double force_N = 0.0, percent_bl = 0.0, baseline_N = 0.0;
+  const bool has_force = r.has("force_N"), has_pct = r.has("percent_bl"), has_base = r.has("baseline_N");
+  if (has_force && !r.opt("force_N", force_N, yc::between(0.0, 1000.0))) ok = false;
+  if (has_pct && !r.opt("percent_bl", percent_bl, yc::between(0.0, 100.0))) ok = false;
+  if (has_base && !r.opt("baseline_N", baseline_N, yc::Range{0.0, 1000.0, true, false})) ok = false;
+  if (!has_force) r.opt("force_N", force_N);
+  if (!has_pct) r.opt("percent_bl", percent_bl);
+  if (!has_base) r.opt("baseline_N", baseline_N);
+  if (is_start) {
+    if (has_force && has_pct) {
+      r.error("give the start force either as force_N or as percent_bl + baseline_N, not both", "percent_bl");
+      ok = false;
+    } else if (has_pct && !has_base) {
+      r.error("percent_bl needs baseline_N", "percent_bl");
+      ok = false;
+    } else if (has_base && !has_pct) {
+      r.error("baseline_N without percent_bl", "baseline_N");
+      ok = false;
+    } else if (!has_force && !has_pct) {
+      r.error("start needs force_N or percent_bl + baseline_N", nullptr);
+      ok = false;
+    } else if (has_pct) {
+      // percent × baseline / 100 (in this order: 40 × 140 / 100 = 56 exactly).
+      c.force_N = percent_bl * baseline_N / 100.0;
+    } else {
+      c.force_N = force_N;
+    }
+  }
+  int param = 0;
+  if (is_set) {
+    if (r.get_enum("param", param, kSetParams)) c.param = kSetParams[param]; else ok = false;
+    if (!r.get("value", c.value, yc::at_least(0.0))) ok = false;
+    if (c.param == "reel_speed_rad_s" && c.value <= 0.0) {
+      r.error("reel_speed_rad_s must be > 0", "value");
+      ok = false;
+    }
+  } else {
+    std::string dummy;
+    r.opt("param", dummy);
+    double v = 0.0;
+    r.opt("value", v);
+  }
+  r.finish();
+  return ok;
+}
+
+Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorList& errs) {
+  Scenario s;
+  s.source = file;
+  s.name = stem_of(file);
+  yc::Reader r(root, file, "", errs);
+  r.opt("name", s.name);
+  r.opt("description", s.description);
+  if (r.has("seed")) {
+    std::string seed_text;
+    r.opt("seed", seed_text);
+    const char* b = seed_text.data();
+    const char* e = b + seed_text.size();
+    std::uint64_t v = 0;
+    auto res = std::from_chars(b, e, v, 10);
+    if (seed_text.empty() || res.ec != std::errc() || res.ptr != e) {
+      r.error("expected an unsigned 64-bit integer, got '" + seed_text + "'", "seed");
+    } else {
+      s.seed = v;
+    }
+  } else {
+    r.opt("seed", s.name);  // mark consumed (absent)
+  }
+  const bool have_end = r.get("end_time_s", s.end_time_s, yc::Range{0.0, 1e6, true, false});
+  read_rig(r.child("rig"), s.rig);
+  read_subject(r.child("subject"), s.subject);
+  read_walk(r.child("walk"), s.walk);
+  read_sensors(r.child("sensors"), s.sensors);
+
+  auto faults = r.sequence("faults");
+  for (auto& fr : faults) {
+    FaultEvent f;
+    const bool ok = read_fault(fr, f);
+    if (ok && have_end && f.t_s > s.end_time_s) fr.error("fault starts after end_time_s", "t_s");
+    s.faults.push_back(f);
+  }
+  std::stable_sort(s.faults.begin(), s.faults.end(),
+                   [](const FaultEvent& a, const FaultEvent& b) { return a.t_s < b.t_s; });
+
+  auto cmds = r.sequence("script");
+  double last_t = -1.0;
+  for (auto& cr : cmds) {
+    ScriptCommand c;
+    const bool ok = read_command(cr, c);
+    if (cr.has("t_s") && ok) {
+      if (c.t_s < last_t) cr.error("script is not sorted by time (previous command at t_s = " +
+                                       std::to_string(last_t) + ")", "t_s");
+      if (have_end && c.t_s > s.end_time_s) cr.error("command after end_time_s", "t_s");
+      last_t = std::max(last_t, c.t_s);
+    }
+    s.script.push_back(c);
+  }
+  r.finish();
+  return s;
+}
+
+// ---- canonical YAML writer --------------------------------------------------
+
+std::string num(double v) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
+  return std::string(buf, res.ptr);
+}
+
+std::string quote(const std::string& s) {
+  std::string o = "\"";
+  for (unsigned char ch : s) {
+    switch (ch) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      case '\r': o += "\\r"; break;
+      default:
+        if (ch < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\x%02x", ch);
+          o += b;
+        } else {
+          o += static_cast<char>(ch);
+        }
+    }
+  }
+  return o + "\"";
+}
+
+}  // namespace
+
+const char* to_string(ScriptKind k) noexcept {
+  switch (k) {
+    case ScriptKind::kStart: return "start";
+    case ScriptKind::kStop: return "stop";
+    case ScriptKind::kReel: return "reel";
+    case ScriptKind::kManualReelStart: return "manual_reel_start";
+    case ScriptKind::kManualReelStop: return "manual_reel_stop";
+    case ScriptKind::kSet: return "set";
+  }
+  return "?";
+}
+
+const char* to_string(FaultKind k) noexcept {
+  switch (k) {
+    case FaultKind::kRadioLoss: return "radio_loss";
+    case FaultKind::kRadioBurst: return "radio_burst";
+    case FaultKind::kSwitchStuckOn: return "switch_stuck_on";
+    case FaultKind::kSwitchDead: return "switch_dead";
+    case FaultKind::kMotorRunaway: return "motor_runaway";
+    case FaultKind::kEncoderGlitch: return "encoder_glitch";
+    case FaultKind::kCableSnap: return "cable_snap";
+    case FaultKind::kSerialUnplug: return "serial_unplug";
+  }
+  return "?";
+}
+
+Scenario load_scenario(const std::string& path) {
+  yc::ErrorList errs;
+  YAML::Node root = yc::parse_file(path, errs);
+  if (!errs.empty()) throw yc::LoadError(std::move(errs));
+  Scenario s = from_node(root, path, errs);
+  if (!errs.empty()) throw yc::LoadError(std::move(errs));
+  return s;
+}
+
+Scenario load_scenario_string(const std::string& text, const std::string& display_name) {
+  yc::ErrorList errs;
+  YAML::Node root = yc::parse_string(text, display_name, errs);
+  if (!errs.empty()) throw yc::LoadError(std::move(errs));
+  Scenario s = from_node(root, display_name, errs);
+  if (!errs.empty()) throw yc::LoadError(std::move(errs));
+  return s;
+}
+
+Scenario default_scenario() {
+  Scenario s;  // rig, subject, walk, sensors: struct defaults (GPT rig §3.3.2, healthy walker)
+  s.name = "default";
+  s.description =
+      "One trial at 40 % of a 140 N baseline (56 N, Table 3.3) by a healthy walker over the 10 m "
+      "walkway (section 3.4): start, stop after the walk, detach, reel, end when the cable is in.";
+  s.source = "<embedded default scenario>";
+  s.seed = 1;
+  // Walk: Start at 1.0 s + reaction 0.5 s; nominal 10 m at 1.2 m/s ≈ 8.3 s. The plant's walker
+  // (gait start, stopping steps, speed sag under 56 N) was measured to end the walk at ≈ 15.1 s and
+  // to detach at ≈ 17.1 s (walk end + detach_delay_s = 2 s; plant + control core, 2026-12-12).
+  // Stop at 19.0 s ≥ 1.5 s + 2 × 8.3 s (twice the nominal walk); Reel at 22.0 s, after detaching.
+  // Reel: 10 m of cable at v_des·r = 25.13 s⁻¹ × 0.0159 m ≈ 0.40 m/s (eq. 3.3.1) = 25 s, +20 %
+  // → in by ≈ 52 s; end at 55 s.
+  s.end_time_s = 55.0;
+  ScriptCommand start;
+  start.t_s = 1.0;
+  start.kind = ScriptKind::kStart;
+  start.subject = 0;
+  start.force_N = 40.0 * 140.0 / 100.0;  // 40 % BL of 140 N (§3.4.1) = 56 N
+  ScriptCommand stop;
+  stop.t_s = 19.0;
+  stop.kind = ScriptKind::kStop;
+  ScriptCommand reel;
+  reel.t_s = 22.0;
+  reel.kind = ScriptKind::kReel;
+  s.script = {start, stop, reel};
+  return s;
+}
+
+std::string to_yaml(const Scenario& s) {
+  std::ostringstream o;
+  o << "# canonical scenario (gpt::plant::to_yaml); source is not part of the values\n";
+  o << "name: " << quote(s.name) << "\n";
+  o << "description: " << quote(s.description) << "\n";
+  o << "seed: " << s.seed << "\n";
+  o << "end_time_s: " << num(s.end_time_s) << "\n";
+  const RigParams& g = s.rig;
+  o << "rig:\n"
+    << "  kind: " << kRigKinds[static_cast<int>(g.kind)] << "\n"
+    << "  spool_radius_m: " << num(g.spool_radius_m) << "\n"
+    << "  inertia_kgm2: " << num(g.inertia_kgm2) << "\n"
+    << "  damping_Nms: " << num(g.damping_Nms) << "\n"
+    << "  motor_kt_Nm_A: " << num(g.motor_kt_Nm_A) << "\n"
+    << "  motor_friction_Nm: " << num(g.motor_friction_Nm) << "\n"
+    << "  motor_current_lag_s: " << num(g.motor_current_lag_s) << "\n"
+    << "  motor_max_current_A: " << num(g.motor_max_current_A) << "\n"
+    << "  brake_friction_Nm: " << num(g.brake_friction_Nm) << "\n"
+    << "  brake_max_torque_Nm: " << num(g.brake_max_torque_Nm) << "\n"
+    << "  encoder_counts_per_rev: " << g.encoder_counts_per_rev << "\n"
+    << "  cable_EA_N: " << num(g.cable_EA_N) << "\n"
+    << "  cable_damping_ratio: " << num(g.cable_damping_ratio) << "\n"
+    << "  cable_initial_length_m: " << num(g.cable_initial_length_m) << "\n";
+  const SubjectParams& p = s.subject;
+  o << "subject:\n"
+    << "  mass_kg: " << num(p.mass_kg) << "\n"
+    << "  speed_m_s: " << num(p.speed_m_s) << "\n"
+    << "  cadence_steps_min: " << num(p.cadence_steps_min) << "\n"
+    << "  stance_fraction: " << num(p.stance_fraction) << "\n"
+    << "  paretic_propulsion_share: " << num(p.paretic_propulsion_share) << "\n"
+    << "  paretic_stance_scale: " << num(p.paretic_stance_scale) << "\n"
+    << "  paretic_is_resisted: " << (p.paretic_is_resisted ? "true" : "false") << "\n"
+    << "  walking_angle_rad: " << num(p.walking_angle_rad) << "\n"
+    << "  reaction_time_s: " << num(p.reaction_time_s) << "\n"
+    << "  stride_variability: " << num(p.stride_variability) << "\n"
+    << "  regulator_gain: " << num(p.regulator_gain) << "\n"
+    << "  max_propulsion_scale: " << num(p.max_propulsion_scale) << "\n";
+  const WalkPlan& w = s.walk;
+  o << "walk:\n"
+    << "  kind: " << kSubjectKinds[static_cast<int>(w.kind)] << "\n"
+    << "  start_x_m: " << num(w.start_x_m) << "\n"
+    << "  distance_m: " << num(w.distance_m) << "\n"
+    << "  detach_delay_s: " << num(w.detach_delay_s) << "\n"
+    << "  return_speed_m_s: " << num(w.return_speed_m_s) << "\n"
+    << "  hand_speed_m_s: " << num(w.hand_speed_m_s) << "\n"
+    << "  hand_travel_m: " << num(w.hand_travel_m) << "\n"
+    << "  hand_pause_s: " << num(w.hand_pause_s) << "\n";
+  const SensorParams& n = s.sensors;
+  o << "sensors:\n"
+    << "  radio_rate_Hz: " << num(n.radio_rate_Hz) << "\n"
+    << "  radio_latency_s: " << num(n.radio_latency_s) << "\n"
+    << "  radio_latency_jitter_s: " << num(n.radio_latency_jitter_s) << "\n"
+    << "  radio_loss_rate: " << num(n.radio_loss_rate) << "\n"
+    << "  heel_switch_delay_s: " << num(n.heel_switch_delay_s) << "\n"
+    << "  heel_switch_delay_sd_s: " << num(n.heel_switch_delay_sd_s) << "\n"
+    << "  toe_switch_lead_s: " << num(n.toe_switch_lead_s) << "\n"
+    << "  toe_switch_lead_sd_s: " << num(n.toe_switch_lead_sd_s) << "\n"
+    << "  encoder_rate_Hz: " << num(n.encoder_rate_Hz) << "\n"
+    << "  sonar_rate_Hz: " << num(n.sonar_rate_Hz) << "\n"
+    << "  sonar_resolution_m: " << num(n.sonar_resolution_m) << "\n"
+    << "  load_cell_rate_Hz: " << num(n.load_cell_rate_Hz) << "\n"
+    << "  load_cell_noise_N: " << num(n.load_cell_noise_N) << "\n";
+  o << "faults:" << (s.faults.empty() ? " []" : "") << "\n";
+  for (const FaultEvent& f : s.faults) {
+    o << "  - {t_s: " << num(f.t_s) << ", duration_s: " << num(f.duration_s) << ", kind: " << to_string(f.kind);
+    if (f.kind == FaultKind::kEncoderGlitch) o << ", value: " << static_cast<long long>(f.value);
+    else if (uses_value(f.kind)) o << ", value: " << num(f.value);
+    if (uses_mask(f.kind)) {
+      char b[16];
+      std::snprintf(b, sizeof b, "0x%03X", static_cast<unsigned>(f.mask));
+      o << ", mask: " << b;
+    }
+    o << "}\n";
+  }
+  o << "script:" << (s.script.empty() ? " []" : "") << "\n";
+  for (const ScriptCommand& c : s.script) {
+    o << "  - {t_s: " << num(c.t_s) << ", command: " << to_string(c.kind);
+    if (c.kind == ScriptKind::kStart) o << ", subject: " << c.subject << ", force_N: " << num(c.force_N);
+    if (c.kind == ScriptKind::kSet) o << ", param: " << quote(c.param) << ", value: " << num(c.value);
+    o << "}\n";
+  }
+  return o.str();
+}
+
+}  // namespace gpt::plant

@@ -1,0 +1,19 @@
+# Validation of the virtual plant (issue 3): closed loop with the control
+# core (linked here only; the plant itself never includes gpt/core headers).
+if(NOT TARGET gpt_plant OR NOT TARGET gpt_core)
+  message(STATUS "tests/integration/plant: gpt_plant or gpt_core not defined, skipping")
+  return()
+endif()
+gpt_add_gtest(NAME gpt_plant_integration_test
+  SOURCES test_verification.cpp test_physics.cpp test_backend.cpp
+  LIBS gpt_plant gpt_core
+  LABELS integration
+  TIMEOUT 200)
+target_compile_definitions(gpt_plant_integration_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Own executable: it replaces malloc/operator new for the whole binary.
+gpt_add_gtest(NAME gpt_plant_no_alloc_test
+  SOURCES test_no_alloc.cpp
+  LIBS gpt_plant
+  LABELS integration
+  TIMEOUT 60)
+target_compile_definitions(gpt_plant_no_alloc_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,216 @@
+// SimBackend behaviour: determinism, wall-clock stepping, repeated trials and
+// Start at any time, faults acting on the dynamics, the §3.3.3 overshoot, the
+// hand-held user of §2.5. Open-loop drivers (no controller) unless noted.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "analysis.hpp"
+#include "gpt/plant/sim_backend.hpp"
+
+using namespace gpt::plant;
+using namespace gpt::plant::test;
+
+namespace {
+
+Scenario load(const char* file) { return load_scenario(std::string(GPT_SOURCE_DIR) + "/config/scenarios/" + file); }
+
+// One walking trial without the controller: motor at the seed's 0.75 A
+// friction compensation (§3.3.3), brake from `brake(t)`.
+template <class BrakeFn>
+std::vector<double> open_loop_tension(const Scenario& s, double t_end, BrakeFn brake, SimBackend** keep = nullptr) {
+  auto* be = new SimBackend(s, 1e-3);
+  be->configure();
+  be->activate();
+  be->on_trial_event(gpt::TrialEvent::kStarted, 0.0);
+  std::vector<double> T;
+  gpt::SensorFrame f;
+  const long n = std::lround(t_end / 1e-3);
+  for (long k = 1; k <= n; ++k) {
+    const double t = static_cast<double>(k) * 1e-3;
+    be->read(t, f);
+    T.push_back(be->outputs().tension_N);
+    be->write(gpt::ActuatorCommand{brake(t), 0.75});
+  }
+  if (keep) *keep = be; else delete be;
+  return T;
+}
+
+TEST(SimBackend, DeterministicSameSeedSameBytes) {
+  Scenario s = load("verification-40bl.yaml");
+  const RunResult a = run_closed_loop(s, seed_params(), 30.0);
+  const RunResult b = run_closed_loop(s, seed_params(), 30.0);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  EXPECT_EQ(0, std::memcmp(a.samples.data(), b.samples.data(), a.samples.size() * sizeof(Sample)));
+  EXPECT_EQ(a.stats.rhs_evals, b.stats.rhs_evals);
+  s.seed += 1;  // a different seed changes the run (the test above could fail)
+  const RunResult c = run_closed_loop(s, seed_params(), 30.0);
+  bool differ = false;
+  for (std::size_t k = 0; k < a.samples.size() && !differ; ++k) differ = a.samples[k].tension_N != c.samples[k].tension_N;
+  EXPECT_TRUE(differ);
+}
+
+TEST(SimBackend, DefaultToleranceAgreesWithTightTolerance) {
+  // rtol 1e-4 (the default, for speed) vs 1e-6 on one 40 % BL trial.
+  const Scenario s = load("verification-40bl.yaml");
+  const Verification a = analyse(run_closed_loop(s, seed_params(), 25.0, true, 1e-4).samples);
+  const Verification b = analyse(run_closed_loop(s, seed_params(), 25.0, true, 1e-6).samples);
+  std::printf("rtol 1e-4: %.3f N, %.4f s; rtol 1e-6: %.3f N, %.4f s\n", a.active_tension_N.mean(), a.termination_s.mean(),
+              b.active_tension_N.mean(), b.termination_s.mean());
+  ASSERT_GT(a.episodes, 5);
+  EXPECT_NEAR(a.active_tension_N.mean(), b.active_tension_N.mean(), 0.01 * b.active_tension_N.mean());
+  EXPECT_NEAR(a.onset_s.mean(), b.onset_s.mean(), 0.002);
+  EXPECT_NEAR(a.termination_s.mean(), b.termination_s.mean(), 0.002);
+}
+
+TEST(SimBackend, WallClockIrregularReadsMatchVirtualTime) {
+  // now_s arbitrary and increasing (a real-time `gptd --sim`): reads every
+  // 0.3–2.9 ms; the plant integrates in ≤ 1 ms chunks with the command held.
+  Scenario s = load("verification-0bl.yaml");
+  SimBackend be(s, 1e-3);
+  be.configure();
+  be.activate();
+  be.on_trial_event(gpt::TrialEvent::kStarted, 0.0);
+  gpt::SensorFrame f;
+  double t = 0.0, sum = 0.0;
+  long n = 0;
+  unsigned lcg = 12345;
+  while (t < 8.0) {
+    lcg = lcg * 1103515245u + 12345u;
+    t += 0.0003 + 0.0026 * ((lcg >> 16) % 1000) / 1000.0;
+    ASSERT_EQ(be.read(t, f), gpt::BackendStatus::kOk);
+    EXPECT_NEAR(be.time_s(), t, 1e-12);
+    be.write(gpt::ActuatorCommand{0.0, 0.75});
+    if (be.walker().mode() == WalkerMode::kWalking) { sum += be.outputs().tension_N; ++n; }
+  }
+  ASSERT_GT(n, 1000);
+  EXPECT_GT(be.state()[kPos], 5.0) << "the person walked";
+  EXPECT_NEAR(sum / static_cast<double>(n), 4.9, 1.0) << "same residual as in virtual time";
+  EXPECT_GT(be.stats().periods, 8000u) << "chunks of at most one control period";
+}
+
+TEST(SimBackend, RepeatedTrialsAndStartWhileReturning) {
+  // Closed loop: trial 1 as shipped; Start again while the walker is still
+  // walking back: the person finishes returning, is re-attached and walks again.
+  Scenario s = load("verification-20bl.yaml");
+  s.script.resize(2);  // start at 1 s, stop at 13 s
+  ScriptCommand again;
+  again.t_s = 17.0;  // detached at ≈ 11 s, back at ≈ 22 s
+  again.kind = ScriptKind::kStart;
+  again.force_N = 28.0;
+  s.script.push_back(again);
+  const RunResult rr = run_closed_loop(s, seed_params(), 45.0);
+  EXPECT_EQ(rr.trials_started, 2);
+  double t_back = -1, t_walk2 = -1, x_max2 = 0;
+  for (const auto& a : rr.samples) {
+    if (a.t_s > 17.0 && t_back < 0 && a.mode == WalkerMode::kWaiting) t_back = a.t_s;
+    if (t_back > 0 && t_walk2 < 0 && a.mode == WalkerMode::kWalking) t_walk2 = a.t_s;
+    if (t_walk2 > 0) x_max2 = std::max(x_max2, a.x_m);
+  }
+  ASSERT_GT(t_back, 17.0) << "second Start honoured after the walker came back";
+  EXPECT_GT(t_walk2, t_back);
+  EXPECT_GT(x_max2, 8.0) << "second walk reached the far end";
+}
+
+TEST(SimBackend, CableSnapDropsTensionForGood) {
+  Scenario s = load("verification-0bl.yaml");
+  FaultEvent snap;
+  snap.t_s = 4.0;
+  snap.kind = FaultKind::kCableSnap;
+  s.faults = {snap};
+  const auto T = open_loop_tension(s, 8.0, [](double) { return 0.1; });
+  double before = 0, after = 0;
+  for (std::size_t k = 2500; k < 3990; ++k) before = std::max(before, T[k]);
+  for (std::size_t k = 4001; k < 8000; ++k) after = std::max(after, T[k]);
+  EXPECT_GT(before, 20.0);
+  EXPECT_EQ(after, 0.0);
+}
+
+TEST(SimBackend, MotorRunawayAddsReelCurrent) {
+  Scenario s = load("verification-0bl.yaml");
+  FaultEvent f;
+  f.t_s = 0.5;
+  f.duration_s = 1.0;
+  f.kind = FaultKind::kMotorRunaway;
+  f.value = -2.0;
+  s.faults = {f};
+  SimBackend be(s, 1e-3);
+  be.configure();
+  be.activate();
+  gpt::SensorFrame fr;
+  double w_min = 0, t_before = 0, t_during = 0;
+  for (int k = 1; k <= 2000; ++k) {
+    be.read(k * 1e-3, fr);
+    be.write(gpt::ActuatorCommand{-1.0, 0.0});  // brake current clamped to ≥ 0
+    if (k == 1000) {
+      EXPECT_DOUBLE_EQ(be.applied_command().motor_current_A, -2.0);
+      EXPECT_DOUBLE_EQ(be.applied_command().brake_current_A, 0.0);
+    }
+    w_min = std::min(w_min, be.state()[kOmega]);
+    if (k < 500) t_before = std::max(t_before, be.outputs().tension_N);
+    else if (k < 1500) t_during = std::max(t_during, be.outputs().tension_N);
+  }
+  EXPECT_DOUBLE_EQ(be.applied_command().motor_current_A, 0.0) << "fault window over";
+  // The standing person is attached: the runaway motor pulls on them
+  // (K_t·2 A = 0.15 N·m, minus friction) — what Motor Error must catch.
+  EXPECT_LT(w_min, -0.5) << "the runaway turns the spool in the reel direction";
+  EXPECT_LT(t_before, 0.5);
+  EXPECT_GT(t_during, 1.0);
+}
+
+TEST(SimBackend, StepFromZeroOvershootsRampDoesNot) {
+  // §3.3.3: a brake current jump from 0 A behaves like static friction: "an
+  // initial load torque higher than the steady-state torque is needed to
+  // start the shaft rotation"; the 60 ms ramp avoids it. The brake is applied
+  // while the spool stands (the person waits, reaction_time_s = 0.5 s) and the
+  // person then walks off: peak tension at breakaway, step vs ramp.
+  const Scenario s = load("verification-0bl.yaml");
+  const double t0 = 0.35, i = 0.1445;
+  auto step = [&](double t) { return (t >= t0 && t < t0 + 0.6) ? i : 0.0; };
+  auto ramp = [&](double t) { return (t >= t0 && t < t0 + 0.6) ? i * std::min(1.0, (t - t0) / 0.06) : 0.0; };
+  const auto Ts = open_loop_tension(s, 1.0, step);
+  const auto Tr = open_loop_tension(s, 1.0, ramp);
+  double ps = 0, pr = 0;
+  for (std::size_t k = 350; k < 950; ++k) { ps = std::max(ps, Ts[k]); pr = std::max(pr, Tr[k]); }
+  std::printf("peak tension: step %.1f N, ramp %.1f N\n", ps, pr);
+  EXPECT_GT(ps, 1.08 * pr) << "without the overshoot model the two peaks agree within ~1 %";
+}
+
+TEST(SimBackend, HandHeldUserForceDisplay) {
+  // §2.5: the chapter-2 rig, a hand moving away and back at 0.3 m/s. With a
+  // constant brake current the tension away from the base is the curve's
+  // torque over r; moving back the cable goes slack (no motor).
+  Scenario s;
+  s.rig.kind = RigKind::kForceDisplay;
+  s.rig.spool_radius_m = 0.0127;        // §2.2.1
+  s.rig.brake_friction_Nm = 0.034;      // §2.2.1
+  s.rig.brake_max_torque_Nm = 1.69;     // §2.2.1
+  s.rig.inertia_kgm2 = 8.03e-5;         // Table 2.1 hybrid device
+  s.walk.kind = SubjectKind::kHand;
+  s.walk.start_x_m = 0.3;
+  SimBackend be(s, 1e-3);
+  be.configure();
+  be.activate();
+  be.on_trial_event(gpt::TrialEvent::kStarted, 0.0);
+  gpt::SensorFrame f;
+  double sum = 0, x_max = 0, t_back_max = 0;
+  int n = 0;
+  for (int k = 1; k <= 14000; ++k) {
+    const double t = k * 1e-3;
+    be.read(t, f);
+    be.write(gpt::ActuatorCommand{0.1217, 0.0});  // eqs. 2.3.1: 60 N rising (NOTES reference value)
+    if (t > 1.5 && t < 4.5) { sum += be.outputs().tension_N; ++n; }
+    if (t > 7.0 && t < 10.0) t_back_max = std::max(t_back_max, be.outputs().tension_N);
+    x_max = std::max(x_max, be.state()[kPos]);
+  }
+  const double mean = sum / n;
+  std::printf("hand: mean tension away %.1f N, x_max %.2f m, back max %.2f N\n", mean, x_max, t_back_max);
+  EXPECT_NEAR(x_max, 0.3 + 1.5, 0.1);
+  EXPECT_NEAR(mean, 60.0, 6.0) << "eq. 2.3.1 is the rising branch of this rig's curve";
+  EXPECT_LT(t_back_max, 1.0);
+  EXPECT_NEAR(be.state()[kPos], 0.3, 0.05) << "back and stopped";
+}
+
+}  // namespace

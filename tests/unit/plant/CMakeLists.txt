@@ -1,0 +1,13 @@
+# Unit tests of the plant's sensor models, fault timeline and scenario loader
+# (issue 3). Fast (label unit); link gpt_plant.
+if(NOT TARGET gpt_plant)
+  message(STATUS "tests/unit/plant: gpt_plant not defined, skipping")
+  return()
+endif()
+gpt_add_gtest(NAME gpt_plant_sensors_scenario_test
+  SOURCES test_scenario.cpp test_sensors.cpp test_no_alloc.cpp
+  LIBS gpt_plant
+  LABELS unit
+  TIMEOUT 60)
+target_compile_definitions(gpt_plant_sensors_scenario_test PRIVATE
+  GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
