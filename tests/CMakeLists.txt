@@ -8,7 +8,9 @@ function(gpt_add_gtest)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 300)
   endif()
+  # Every test that touches DDS stays on the loopback interface.
   gtest_discover_tests(${A_NAME} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT}
+    ENVIRONMENT "CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/config/dds/loopback.xml"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

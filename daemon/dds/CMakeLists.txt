@@ -1,0 +1,16 @@
+# DDS bridge (issue 5): IDL types, the gpt_dds library (telemetry/events/
+# status publisher, command validator). Cyclone DDS C API used from C++.
+idlc_generate(TARGET gpt_dds_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/gpt.idl
+  DEFAULT_EXTENSIBILITY final)
+
+add_library(gpt_dds STATIC src/bridge.cpp src/client.cpp src/names.cpp src/qos.cpp)
+target_include_directories(gpt_dds PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  # header-only parts of the runtime (SpscRing, TelemetrySample, mailbox)
+  ${PROJECT_SOURCE_DIR}/daemon/runtime/include)
+target_link_libraries(gpt_dds PUBLIC gpt_dds_types CycloneDDS::ddsc gpt_core gpt_backend Threads::Threads
+  PRIVATE gpt_warnings)
+
+install(FILES idl/gpt.idl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt/dds)
+install(DIRECTORY include/gpt/dds DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gpt.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt/dds)

@@ -1,0 +1,141 @@
+// gpt/dds/bridge.hpp — the daemon's DDS side (issue 5; docs/dds.md).
+//
+//   control thread ──TelemetryRing──► [publisher thread] ──► gpt_telemetry (decimated)
+//                                            │              ──► gpt_events (state, gait,
+//                                            │                  faults, command acks)
+//                                            │              ──► gpt_status (on change)
+//   control thread ◄──CommandRing──── [command thread]  ◄── gpt_commands (waitset)
+//                                            └─ rejects ──► gpt_events (immediately)
+//
+// Inputs : the CONSUMER end of a TelemetryRing (every control tick; the
+//          runtime's control loop is the producer) and gpt_commands samples.
+// Outputs: the PRODUCER end of a CommandRing (polled by the control thread
+//          through runtime::CommandMailbox) and the four topics.
+// State  : per-sender last sequence number (bounded table), the pending
+//          table internal seq → (sender, seq), the latest telemetry state,
+//          the status sample.
+//
+// The control thread never calls into the Bridge. Every public method is
+// for non-real-time threads; construction throws std::runtime_error when DDS
+// cannot be set up (setup time only). Nothing received from the network can
+// throw, crash the daemon or put a non-finite number into an
+// OperatorCommand: every command is validated (CommandValidator) and answered
+// by exactly one CommandAccepted / CommandRejected event naming its sender
+// and sequence number.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "gpt/core/params.hpp"
+#include "gpt/core/types.hpp"
+#include "gpt/dds/names.hpp"
+#include "gpt/runtime/mailbox.hpp"
+#include "gpt/runtime/telemetry.hpp"
+
+struct gpt_dds_Command;  // generated from idl/gpt.idl
+
+namespace gpt::dds {
+
+/// Commands the bridge posts carry internal sequence numbers with this tag
+/// in the top bits, so their core acknowledgements can be told from those of
+/// other producers (operator script, console): other producers keep seq < 2^31.
+inline constexpr std::uint32_t kInternalSeqTag = 0xC0000000u;
+inline constexpr std::uint32_t kInternalSeqMask = 0x3FFFFFFFu;
+
+struct BridgeOptions {
+  std::uint32_t domain_id = 0;
+  double control_rate_Hz = 1000.0;     ///< core::Params::control_rate_Hz
+  double telemetry_rate_Hz = 100.0;    ///< config::DaemonConfig::telemetry_rate_Hz (issue 5: default 100 Hz)
+  core::DeviceProfile profile = core::DeviceProfile::kGpt;
+  double max_force_N = 140.0;          ///< core::SupervisorParams::max_force_N
+  std::string software_version = "unknown";
+  std::string backend = "sim";
+  std::string config_digest;           ///< config::digest()
+  std::string rt_status = "unknown";   ///< may be updated by set_rt_status()
+  bool degraded = false;
+  std::string daemon_id;               ///< "" = random 16 hex digits
+  double poll_period_s = 0.0005;       ///< publisher thread sleep when the ring is empty
+};
+
+/// Pure command validation (no DDS, no clocks): what the command thread
+/// checks before a command may reach the control thread. Mirrors the core's
+/// own checks (supervisor.cpp) so that a rejection is immediate; the core
+/// stays the authority (it re-checks and its verdict is the final ack).
+class CommandValidator {
+ public:
+  static constexpr std::size_t kMaxSenders = 64;  ///< least recently used sender is forgotten beyond
+
+  CommandValidator(double max_force_N, double control_rate_Hz, core::DeviceProfile profile) noexcept;
+
+  /// Reason::kNone if `c` may be posted, given the latest known state.
+  /// Records the sender's sequence number (also for rejected commands, so a
+  /// resend of the same seq is a duplicate).
+  Reason check(const gpt_dds_Command& c, core::State state) noexcept;
+  /// Same checks without touching the sequence-number table.
+  Reason check_fields(const gpt_dds_Command& c, core::State state) const noexcept;
+
+ private:
+  struct SenderSeq {
+    char name[49] = {};
+    std::uint32_t last_seq = 0;
+    std::uint64_t used = 0;  ///< LRU stamp; 0 = free slot
+  };
+  Reason check_seq(const gpt_dds_Command& c) noexcept;
+  double max_force_N_;
+  double control_rate_Hz_;
+  core::DeviceProfile profile_;
+  SenderSeq senders_[kMaxSenders];
+  std::uint64_t clock_ = 0;
+};
+
+/// Is command kind `k` allowed in state `s` (Fig. 3.6, supervisor.cpp)?
+bool command_allowed(core::CommandKind k, core::State s) noexcept;
+
+class Bridge {
+ public:
+  struct Counters {
+    std::uint64_t telemetry_in = 0;        ///< samples taken from the ring
+    std::uint64_t telemetry_published = 0;
+    std::uint64_t events_published = 0;
+    std::uint64_t commands_received = 0;
+    std::uint64_t commands_posted = 0;     ///< to the CommandRing
+    std::uint64_t rejected_by_bridge = 0;
+    std::uint64_t acks_from_core = 0;      ///< core accept/reject events mapped back to a sender
+    std::uint64_t write_errors = 0;        ///< dds_write failures
+  };
+
+  /// Creates the participant, topics, readers and writers and publishes the
+  /// first status. Throws std::runtime_error (setup time). The rings must
+  /// outlive the Bridge; the Bridge is their only consumer / producer.
+  Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, runtime::CommandRing& commands_out);
+  ~Bridge();  ///< stop()s
+  Bridge(const Bridge&) = delete;
+  Bridge& operator=(const Bridge&) = delete;
+
+  /// Start the publisher and command threads (once).
+  void start();
+  /// Drain the telemetry ring, publish a last status (running = false), join
+  /// both threads. Idempotent.
+  void stop();
+
+  /// Recorder callbacks (any non-real-time thread): publish TrialStarted /
+  /// TrialSaved events naming the file, and update the status.
+  void trial_started(std::uint32_t trial, const std::string& file, double t_s);
+  void trial_saved(std::uint32_t trial, const std::string& file, double t_s);
+  /// The real-time result is known only once the control thread runs.
+  void set_rt_status(const std::string& text, bool degraded);
+
+  const std::string& daemon_id() const noexcept;
+  double telemetry_rate_Hz() const noexcept;
+  Counters counters() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gpt::dds

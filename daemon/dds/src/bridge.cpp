@@ -1,0 +1,659 @@
+// bridge.cpp — gpt::dds::Bridge: telemetry/events/status publisher and the
+// command validator/forwarder (issue 5). Runs on two non-real-time threads;
+// the control thread only pushes into the TelemetryRing and pops from the
+// CommandRing (DESIGN §3).
+#include "gpt/dds/bridge.hpp"
+
+#include <dds/dds.h>
+#include <dds/version.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+#include <random>
+
+#include "gpt/core/supervisor.hpp"  // core::ParamBounds: the core's own SetParam bounds
+#include "gpt/dds/qos.hpp"
+
+namespace gpt::dds {
+
+namespace {
+
+bool finite_all(const gpt_dds_Command& c) noexcept {
+  return std::isfinite(c.force_N) && std::isfinite(c.value) && std::isfinite(c.stiffness_N_m) &&
+         std::isfinite(c.damping_Ns_m);
+}
+
+/// Sender must be a non-empty, terminated, printable-ASCII string.
+bool sender_ok(const char (&s)[49]) noexcept {
+  const void* nul = std::memchr(s, '\0', sizeof s);
+  if (nul == nullptr || s[0] == '\0') return false;
+  for (const char* p = s; *p != '\0'; ++p) {
+    const auto ch = static_cast<unsigned char>(*p);
+    if (ch < 0x20 || ch > 0x7e) return false;
+  }
+  return true;
+}
+
+/// A printable copy of a possibly hostile sender field (for the reject event).
+void sanitize_sender(const char (&in)[49], char (&out)[49]) noexcept {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < sizeof in - 1 && in[i] != '\0'; ++i) {
+    const auto ch = static_cast<unsigned char>(in[i]);
+    out[n++] = (ch >= 0x20 && ch <= 0x7e) ? static_cast<char>(ch) : '?';
+  }
+  out[n] = '\0';
+}
+
+std::string random_id() {
+  std::random_device rd;
+  const std::uint64_t v = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+bool in_range(double v, double lo, double hi) noexcept { return v >= lo && v <= hi; }
+
+}  // namespace
+
+// ---------------------------------------------------------------- validation
+
+bool command_allowed(core::CommandKind k, core::State s) noexcept {
+  using core::State;
+  const bool walking = s == State::kNonResisting || s == State::kResisting || s == State::kResistingTimer;
+  const bool reeling = s == State::kReeling || s == State::kManualReel;
+  if (s == State::kMotorError) return false;
+  switch (k) {
+    case core::CommandKind::kStart:            // Fig. 3.6: System Idle → Start
+    case core::CommandKind::kReel:             // Idle → Reeling
+    case core::CommandKind::kManualReelStart:  // Idle → Manual Reel
+      return s == State::kIdle;
+    case core::CommandKind::kStop: return walking || reeling;
+    case core::CommandKind::kManualReelStop: return s == State::kManualReel;
+    case core::CommandKind::kSetParam: return true;
+    case core::CommandKind::kNone: break;
+  }
+  return false;
+}
+
+CommandValidator::CommandValidator(double max_force_N, double control_rate_Hz, core::DeviceProfile profile) noexcept
+    : max_force_N_(max_force_N), control_rate_Hz_(control_rate_Hz), profile_(profile) {}
+
+Reason CommandValidator::check_fields(const gpt_dds_Command& c, core::State state) const noexcept {
+  using core::CommandKind;
+  using core::ParamId;
+  if (!sender_ok(c.sender) || c.seq == 0) return Reason::kMalformed;
+  if (c.kind < static_cast<std::uint8_t>(CommandKind::kStart) || c.kind > static_cast<std::uint8_t>(CommandKind::kSetParam))
+    return Reason::kUnknownCommand;
+  const auto kind = static_cast<CommandKind>(c.kind);
+  if (kind == CommandKind::kSetParam) {
+    const bool core_param = c.param >= static_cast<std::uint8_t>(ParamId::kRampTime_s) &&
+                            c.param <= static_cast<std::uint8_t>(ParamId::kWalkingAngle_rad);
+    if (!core_param && c.param != kParamTelemetryRate_Hz) return Reason::kUnknownCommand;
+  }
+  if (!finite_all(c)) return Reason::kNotFinite;
+  const bool bridge_local = kind == CommandKind::kSetParam && c.param == kParamTelemetryRate_Hz;
+  if (!bridge_local) {
+    if (state == core::State::kMotorError) return Reason::kMotorErrorLatched;
+    if (!command_allowed(kind, state)) return Reason::kNotAllowedInState;
+  }
+  switch (kind) {
+    case CommandKind::kStart:
+      if (c.subject < 0) return Reason::kOutOfRange;
+      if (!in_range(c.force_N, 0.0, max_force_N_)) return Reason::kOutOfRange;
+      if (profile_ == core::DeviceProfile::kForceDisplay) {
+        // Haptic element of a force-display Start (§2.5.2), bounds of core::ParamBounds.
+        if (c.haptic > static_cast<std::uint8_t>(core::HapticKind::kDamper)) return Reason::kOutOfRange;
+        if (!in_range(c.stiffness_N_m, 0.0, core::ParamBounds::kStiffnessMax_N_m) ||
+            !in_range(c.damping_Ns_m, 0.0, core::ParamBounds::kDampingMax_Ns_m))
+          return Reason::kOutOfRange;
+      }
+      break;
+    case CommandKind::kSetParam: {
+      // Bounds of the core's SetParam (core::ParamBounds, supervisor.hpp; GUI fields of Fig. 3.5).
+      using B = core::ParamBounds;
+      const double v = c.value;
+      bool ok = false;
+      switch (c.param) {
+        case static_cast<std::uint8_t>(ParamId::kRampTime_s): ok = in_range(v, 0.0, B::kRampMax_s); break;  // t_r, §3.3.3
+        case static_cast<std::uint8_t>(ParamId::kReelSpeed_rad_s):  // v_des, eq. 3.3.1
+          ok = in_range(v, B::kReelSpeedMin_rad_s, B::kReelSpeedMax_rad_s);
+          break;
+        case static_cast<std::uint8_t>(ParamId::kReelTau0_Nm): ok = in_range(v, 0.0, B::kTau0Max_Nm); break;  // τ_m0, eq. 3.3.1
+        case static_cast<std::uint8_t>(ParamId::kFrictionComp_Nm):  // §3.3.3
+          ok = in_range(v, 0.0, B::kFrictionCompMax_Nm);
+          break;
+        case static_cast<std::uint8_t>(ParamId::kForce_N): ok = in_range(v, 0.0, max_force_N_); break;
+        case static_cast<std::uint8_t>(ParamId::kWalkingAngle_rad): ok = std::fabs(v) < B::kWalkingAngleMax_rad; break;  // §3.7
+        case kParamTelemetryRate_Hz: ok = in_range(v, 1.0, control_rate_Hz_); break;
+        default: ok = false; break;
+      }
+      if (!ok) return Reason::kOutOfRange;
+      break;
+    }
+    default: break;
+  }
+  return Reason::kNone;
+}
+
+Reason CommandValidator::check_seq(const gpt_dds_Command& c) noexcept {
+  ++clock_;
+  SenderSeq* slot = nullptr;
+  SenderSeq* lru = &senders_[0];
+  for (auto& s : senders_) {
+    if (s.used != 0 && std::strncmp(s.name, c.sender, sizeof s.name) == 0) {
+      slot = &s;
+      break;
+    }
+    if (s.used < lru->used) lru = &s;
+  }
+  if (slot != nullptr) {
+    slot->used = clock_;
+    if (c.seq == slot->last_seq) return Reason::kDuplicateSeq;
+    if (c.seq < slot->last_seq) return Reason::kStaleSeq;
+    slot->last_seq = c.seq;
+    return Reason::kNone;
+  }
+  // New sender: take a free slot or forget the least recently used one.
+  std::memset(lru->name, 0, sizeof lru->name);
+  std::memcpy(lru->name, c.sender, sizeof lru->name - 1);
+  lru->last_seq = c.seq;
+  lru->used = clock_;
+  return Reason::kNone;
+}
+
+Reason CommandValidator::check(const gpt_dds_Command& c, core::State state) noexcept {
+  if (!sender_ok(c.sender) || c.seq == 0) return Reason::kMalformed;
+  const Reason s = check_seq(c);
+  if (s != Reason::kNone) return s;
+  return check_fields(c, state);
+}
+
+// -------------------------------------------------------------------- bridge
+
+struct Bridge::Impl {
+  struct Pending {
+    std::uint32_t internal_seq = 0;
+    std::uint32_t seq = 0;
+    std::uint8_t kind = 0;
+    char sender[49] = {};
+    bool used = false;
+  };
+  static constexpr std::size_t kPending = 128;
+  static constexpr int kTakeBatch = 16;
+
+  BridgeOptions opt;
+  runtime::TelemetryRing& tel_in;
+  runtime::CommandRing& cmd_out;
+  CommandValidator validator;
+
+  Entity participant;
+  dds_entity_t tel_writer = 0, ev_writer = 0, st_writer = 0, cmd_reader = 0;
+  dds_entity_t waitset = 0, guard = 0, readcond = 0;
+
+  std::thread pub_thread, cmd_thread;
+  std::atomic<bool> stop_req{false};
+  bool started = false, stopped = false;
+
+  std::atomic<std::uint8_t> state{0};
+  std::atomic<std::uint32_t> cur_trial{0};
+  std::atomic<double> last_t_s{0.0};
+  std::atomic<double> rate_Hz{100.0};
+
+  std::mutex ev_mu;  // event id order == write order
+  std::uint64_t event_id = 0;
+
+  std::mutex st_mu;  // status sample
+  gpt_dds_Status status{};
+
+  std::mutex pend_mu;  // internal seq → (sender, seq)
+  Pending pending[kPending];
+  std::size_t pend_next = 0;
+  std::uint32_t internal_counter = 0;  // command thread only
+
+  // publisher-thread state
+  bool have_published = false;
+  std::uint64_t next_tick = 0;
+  std::uint8_t last_pub_state = 0xff;
+  gpt_dds_Telemetry tel{};
+
+  std::atomic<std::uint64_t> c_tel_in{0}, c_tel_pub{0}, c_ev_pub{0}, c_cmd_rx{0}, c_cmd_posted{0}, c_rej_bridge{0},
+      c_acks{0}, c_write_err{0}, c_accepted{0}, c_rejected{0};
+
+  Impl(const BridgeOptions& o, runtime::TelemetryRing& t, runtime::CommandRing& c)
+      : opt(o), tel_in(t), cmd_out(c), validator(o.max_force_N, o.control_rate_Hz, o.profile) {}
+
+  // ---- writing helpers (non-real-time threads) ----
+  void write_event(gpt_dds_Event& ev) {
+    std::lock_guard<std::mutex> lk(ev_mu);
+    set_string(ev.daemon_id, opt.daemon_id);
+    ev.id = ++event_id;
+    if (dds_write(ev_writer, &ev) < 0) {
+      c_write_err.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      c_ev_pub.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+
+  void write_status_locked() {
+    status.telemetry_rate_Hz = rate_Hz.load();
+    status.commands_accepted = c_accepted.load();
+    status.commands_rejected = c_rejected.load();
+    if (dds_write(st_writer, &status) < 0) c_write_err.fetch_add(1, std::memory_order_relaxed);
+  }
+
+  void publish_status() {
+    std::lock_guard<std::mutex> lk(st_mu);
+    write_status_locked();
+  }
+
+  // ---- command acknowledgements ----
+  void ack_event(bool accepted, const char* sender, std::uint32_t seq, std::uint8_t kind, std::uint8_t reason,
+                 double t_s, const char* detail) {
+    gpt_dds_Event ev{};
+    ev.t_s = t_s;
+    ev.kind = static_cast<std::uint8_t>(accepted ? EventKind::kCommandAccepted : EventKind::kCommandRejected);
+    ev.a = kind;
+    ev.b = reason;
+    ev.seq = seq;
+    ev.trial = cur_trial.load(std::memory_order_relaxed);
+    std::snprintf(ev.sender, sizeof ev.sender, "%s", sender);
+    if (accepted) {
+      std::snprintf(ev.text, sizeof ev.text, "%s accepted%s%s", command_name(kind), detail[0] ? ": " : "", detail);
+    } else {
+      std::snprintf(ev.text, sizeof ev.text, "%s rejected: %s%s%s", command_name(kind), reason_name(reason),
+                    detail[0] ? " " : "", detail);
+    }
+    (accepted ? c_accepted : c_rejected).fetch_add(1, std::memory_order_relaxed);
+    write_event(ev);
+  }
+
+  bool take_pending(std::uint32_t internal_seq, std::uint8_t kind, Pending& out) {
+    std::lock_guard<std::mutex> lk(pend_mu);
+    for (auto& p : pending) {
+      if (p.used && p.internal_seq == internal_seq && p.kind == kind) {
+        out = p;
+        p.used = false;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void add_pending(std::uint32_t internal_seq, const gpt_dds_Command& c) {
+    std::lock_guard<std::mutex> lk(pend_mu);
+    Pending* slot = nullptr;
+    for (auto& p : pending)
+      if (!p.used) {
+        slot = &p;
+        break;
+      }
+    if (slot == nullptr) {  // full: overwrite the oldest insertion (its ack is long overdue)
+      slot = &pending[pend_next];
+      pend_next = (pend_next + 1) % kPending;
+    }
+    slot->internal_seq = internal_seq;
+    slot->seq = c.seq;
+    slot->kind = c.kind;
+    std::memcpy(slot->sender, c.sender, sizeof slot->sender);
+    slot->sender[sizeof slot->sender - 1] = '\0';
+    slot->used = true;
+  }
+
+  void drop_pending(std::uint32_t internal_seq) {
+    std::lock_guard<std::mutex> lk(pend_mu);
+    for (auto& p : pending)
+      if (p.used && p.internal_seq == internal_seq) p.used = false;
+  }
+
+  // ---- publisher thread ----
+  void core_event(const runtime::TelemetrySample& s, const core::Event& e) {
+    const auto kind = static_cast<std::uint8_t>(e.kind);
+    if (e.kind == core::EventKind::kCommandAccepted || e.kind == core::EventKind::kCommandRejected) {
+      const bool accepted = e.kind == core::EventKind::kCommandAccepted;
+      Pending p;
+      char detail[64] = "";
+      if (!accepted && e.b == static_cast<std::uint8_t>(core::RejectReason::kNotAllowedInState))
+        std::snprintf(detail, sizeof detail, "(%s)", state_name(static_cast<std::uint8_t>(s.state)));
+      if ((e.seq & ~kInternalSeqMask) == kInternalSeqTag && take_pending(e.seq, e.a, p)) {
+        c_acks.fetch_add(1, std::memory_order_relaxed);
+        ack_event(accepted, p.sender, p.seq, e.a, e.b, e.t_s, detail);
+      } else {
+        ack_event(accepted, "", e.seq, e.a, e.b, e.t_s, detail);  // another producer (script, console)
+      }
+      return;
+    }
+    gpt_dds_Event ev{};
+    ev.t_s = e.t_s;
+    ev.kind = kind;
+    ev.side = static_cast<std::uint8_t>(e.side);
+    ev.a = e.a;
+    ev.b = e.b;
+    ev.bits = e.bits;
+    ev.seq = e.seq;
+    ev.trial = s.trial;
+    const char* side = e.side == core::Side::kResisted ? "resisted" : "unresisted";
+    switch (e.kind) {
+      case core::EventKind::kStateChanged:
+        std::snprintf(ev.text, sizeof ev.text, "%s -> %s", state_name(e.a), state_name(e.b));
+        break;
+      case core::EventKind::kHeelStrike: std::snprintf(ev.text, sizeof ev.text, "heel strike (%s)", side); break;
+      case core::EventKind::kToeOff: std::snprintf(ev.text, sizeof ev.text, "toe off (%s)", side); break;
+      case core::EventKind::kFaultRaised: std::snprintf(ev.text, sizeof ev.text, "faults raised 0x%x", e.bits); break;
+      case core::EventKind::kFaultCleared: std::snprintf(ev.text, sizeof ev.text, "faults cleared 0x%x", e.bits); break;
+      default: break;
+    }
+    write_event(ev);
+  }
+
+  void fill_telemetry(const runtime::TelemetrySample& s) {
+    gpt_dds_Telemetry& t = tel;
+    t.tick = s.tick;
+    t.t_s = s.t_s;
+    t.state = static_cast<std::uint8_t>(s.state);
+    t.r_stance = s.r_on;
+    t.ur_stance = s.ur_on;
+    t.link_ok = s.link_ok;
+    t.switches = s.switches;
+    t.link_age_s = s.link_age_s;
+    t.theta_rad = s.theta_rad;
+    t.omega_rad_s = s.omega_rad_s;
+    t.force_des_N = s.force_des_N;
+    t.brake_cmd_A = s.brake_cmd_A;
+    t.motor_cmd_A = s.motor_cmd_A;
+    t.faults = s.faults;
+    t.limits = s.limits;
+    t.read_status = static_cast<std::uint8_t>(s.read_status);
+    t.write_status = static_cast<std::uint8_t>(s.write_status);
+    t.flags = s.flags;
+    t.trial = s.trial;
+    t.subject = s.op.subject;
+    t.trial_force_N = s.op.force_N;
+    t.ramp_time_s = s.op.ramp_time_s;
+    t.reel_speed_rad_s = s.op.reel_speed_rad_s;
+    t.reel_tau0_Nm = s.op.reel_tau0_Nm;
+    t.friction_comp_Nm = s.op.friction_comp_Nm;
+    t.latency_p50_s = s.loop.latency.p50_s;
+    t.latency_p99_s = s.loop.latency.p99_s;
+    t.latency_max_s = s.loop.latency.max_s;
+    t.exec_p50_s = s.loop.exec.p50_s;
+    t.exec_p99_s = s.loop.exec.p99_s;
+    t.exec_max_s = s.loop.exec.max_s;
+    t.run_max_latency_s = s.loop.max_latency_s;
+    t.overruns = s.loop.overruns;
+    t.missed_cycles = s.loop.missed_cycles;
+    t.degraded = s.degraded();
+    t.telemetry_drops = tel_in.dropped();
+    t.truth_valid = s.truth.valid;
+    t.true_tension_N = s.truth.tension_N;
+    t.true_pelvis_x_m = s.truth.pelvis_x_m;
+    t.true_pelvis_v_m_s = s.truth.pelvis_v_m_s;
+    t.true_r_contact = s.truth.r_contact;
+    t.true_ur_contact = s.truth.ur_contact;
+    t.true_grf_r_N = s.truth.grf_r_N;
+    t.true_grf_ur_N = s.truth.grf_ur_N;
+    t.true_brake_torque_Nm = s.truth.brake_torque_Nm;
+    t.true_motor_torque_Nm = s.truth.motor_torque_Nm;
+  }
+
+  void process(const runtime::TelemetrySample& s) {
+    c_tel_in.fetch_add(1, std::memory_order_relaxed);
+    state.store(static_cast<std::uint8_t>(s.state), std::memory_order_release);
+    cur_trial.store(s.trial, std::memory_order_relaxed);
+    last_t_s.store(s.t_s, std::memory_order_relaxed);
+
+    const int n = s.n_events < core::kMaxEventsPerStep ? s.n_events : core::kMaxEventsPerStep;
+    for (int i = 0; i < n; ++i) core_event(s, s.events[i]);
+    if (s.events_dropped > 0) {
+      gpt_dds_Event ev{};
+      ev.t_s = s.t_s;
+      ev.kind = static_cast<std::uint8_t>(EventKind::kEventsDropped);
+      ev.bits = s.events_dropped;
+      ev.trial = s.trial;
+      std::snprintf(ev.text, sizeof ev.text, "%u events dropped in the control core", s.events_dropped);
+      write_event(ev);
+    }
+
+    // Decimation by tick number: every N-th control tick (N = control rate /
+    // telemetry rate); state changes and the final sample always go out.
+    const double rate = rate_Hz.load(std::memory_order_relaxed);
+    const auto every = static_cast<std::uint64_t>(
+        std::max(1.0, std::round(opt.control_rate_Hz / (rate > 0.0 ? rate : 1.0))));
+    const auto st = static_cast<std::uint8_t>(s.state);
+    if (!have_published || s.tick >= next_tick || st != last_pub_state || (s.flags & runtime::kSampleFinal) != 0) {
+      fill_telemetry(s);
+      if (dds_write(tel_writer, &tel) < 0) {
+        c_write_err.fetch_add(1, std::memory_order_relaxed);
+      } else {
+        c_tel_pub.fetch_add(1, std::memory_order_relaxed);
+      }
+      have_published = true;
+      last_pub_state = st;
+      next_tick = (s.tick / every + 1) * every;
+    }
+
+    // Status on change.
+    std::lock_guard<std::mutex> lk(st_mu);
+    const bool in_trial = s.in_trial();
+    const bool degraded = s.degraded() || opt.degraded;
+    if (status.state != st || status.faults != s.faults || status.trial != s.trial || status.in_trial != in_trial ||
+        status.degraded != degraded) {
+      status.state = st;
+      status.faults = s.faults;
+      status.trial = s.trial;
+      status.in_trial = in_trial;
+      status.degraded = degraded;
+      write_status_locked();
+    }
+  }
+
+  void publisher_loop() {
+    runtime::TelemetrySample s;
+    const auto nap = std::chrono::duration<double>(opt.poll_period_s > 0.0 ? opt.poll_period_s : 0.0005);
+    for (;;) {
+      bool any = false;
+      while (tel_in.try_pop(s)) {
+        any = true;
+        process(s);
+      }
+      if (stop_req.load(std::memory_order_acquire)) {
+        while (tel_in.try_pop(s)) process(s);
+        break;
+      }
+      if (!any) std::this_thread::sleep_for(nap);
+    }
+  }
+
+  // ---- command thread ----
+  void handle_command(const gpt_dds_Command& c) {
+    c_cmd_rx.fetch_add(1, std::memory_order_relaxed);
+    const auto st = static_cast<core::State>(state.load(std::memory_order_acquire));
+    Reason r = validator.check(c, st);
+    char sender[49];
+    sanitize_sender(c.sender, sender);
+    char detail[64] = "";
+    if (r == Reason::kNotAllowedInState || r == Reason::kMotorErrorLatched)
+      std::snprintf(detail, sizeof detail, "(%s)", state_name(static_cast<std::uint8_t>(st)));
+
+    if (r == Reason::kNone && c.kind == static_cast<std::uint8_t>(core::CommandKind::kSetParam) &&
+        c.param == kParamTelemetryRate_Hz) {
+      rate_Hz.store(c.value, std::memory_order_relaxed);
+      char d[64];
+      std::snprintf(d, sizeof d, "telemetry_rate_Hz = %g", c.value);
+      ack_event(true, sender, c.seq, c.kind, 0, last_t_s.load(std::memory_order_relaxed), d);
+      publish_status();
+      return;
+    }
+    if (r == Reason::kNone) {
+      core::OperatorCommand oc{};
+      oc.kind = static_cast<core::CommandKind>(c.kind);
+      internal_counter = (internal_counter + 1) & kInternalSeqMask;
+      if (internal_counter == 0) internal_counter = 1;
+      oc.seq = kInternalSeqTag | internal_counter;
+      // Only the fields of this kind are copied; the rest stay zero.
+      if (oc.kind == core::CommandKind::kStart) {
+        oc.subject = c.subject;
+        oc.force_N = c.force_N;
+        if (opt.profile == core::DeviceProfile::kForceDisplay) {
+          oc.haptic = static_cast<core::HapticKind>(c.haptic);
+          oc.stiffness_N_m = c.stiffness_N_m;
+          oc.damping_Ns_m = c.damping_Ns_m;
+        }
+      } else if (oc.kind == core::CommandKind::kSetParam) {
+        oc.param = static_cast<core::ParamId>(c.param);
+        oc.value = c.value;
+      }
+      add_pending(oc.seq, c);  // before the push: the core may answer at once
+      if (cmd_out.try_push(oc)) {
+        c_cmd_posted.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      drop_pending(oc.seq);
+      r = Reason::kBusy;
+    }
+    c_rej_bridge.fetch_add(1, std::memory_order_relaxed);
+    ack_event(false, sender, c.seq, c.kind, static_cast<std::uint8_t>(r), last_t_s.load(std::memory_order_relaxed), detail);
+    publish_status();
+  }
+
+  void command_loop() {
+    gpt_dds_Command buf[kTakeBatch];
+    void* ptrs[kTakeBatch];
+    dds_sample_info_t info[kTakeBatch];
+    for (int i = 0; i < kTakeBatch; ++i) ptrs[i] = &buf[i];
+    while (!stop_req.load(std::memory_order_acquire)) {
+      (void)dds_waitset_wait(waitset, nullptr, 0, DDS_MSECS(500));
+      for (;;) {
+        const dds_return_t n = dds_take(cmd_reader, ptrs, info, kTakeBatch, kTakeBatch);
+        if (n <= 0) break;
+        for (dds_return_t i = 0; i < n; ++i)
+          if (info[i].valid_data) handle_command(buf[i]);
+      }
+    }
+  }
+};
+
+Bridge::Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, runtime::CommandRing& commands_out)
+    : impl_(std::make_unique<Impl>(opt, telemetry_in, commands_out)) {
+  Impl& m = *impl_;
+  if (!(opt.control_rate_Hz > 0.0) || !(opt.telemetry_rate_Hz >= 1.0) || opt.telemetry_rate_Hz > opt.control_rate_Hz)
+    throw std::runtime_error("dds bridge: telemetry_rate_Hz must be within [1, control_rate_Hz]");
+  if (opt.domain_id > 230) throw std::runtime_error("dds bridge: domain id must be 0..230");
+  if (m.opt.daemon_id.empty()) m.opt.daemon_id = random_id();
+  m.rate_Hz.store(opt.telemetry_rate_Hz);
+
+  m.participant = Entity(check(dds_create_participant(opt.domain_id, nullptr, nullptr), "dds_create_participant"));
+  const dds_entity_t pp = m.participant;
+  const dds_entity_t t_tel = create_topic(pp, TopicId::kTelemetry);
+  const dds_entity_t t_ev = create_topic(pp, TopicId::kEvents);
+  const dds_entity_t t_cmd = create_topic(pp, TopicId::kCommands);
+  const dds_entity_t t_st = create_topic(pp, TopicId::kStatus);
+  m.tel_writer = create_writer(pp, t_tel, TopicId::kTelemetry);
+  m.ev_writer = create_writer(pp, t_ev, TopicId::kEvents);
+  m.st_writer = create_writer(pp, t_st, TopicId::kStatus);
+  m.cmd_reader = create_reader(pp, t_cmd, TopicId::kCommands);
+  m.waitset = check(dds_create_waitset(pp), "dds_create_waitset");
+  m.guard = check(dds_create_guardcondition(pp), "dds_create_guardcondition");
+  m.readcond = check(dds_create_readcondition(m.cmd_reader, DDS_ANY_STATE), "dds_create_readcondition");
+  check(dds_waitset_attach(m.waitset, m.readcond, 0), "dds_waitset_attach");
+  check(dds_waitset_attach(m.waitset, m.guard, 1), "dds_waitset_attach");
+
+  gpt_dds_Status& st = m.status;
+  set_string(st.daemon_id, m.opt.daemon_id);
+  set_string(st.software_version, opt.software_version);
+  set_string(st.dds_version, std::string("Cyclone DDS ") + DDS_VERSION);
+  set_string(st.device_profile, opt.profile == core::DeviceProfile::kGpt ? "gpt" : "force_display");
+  set_string(st.backend, opt.backend);
+  set_string(st.config_digest, opt.config_digest);
+  set_string(st.rt_status, opt.rt_status);
+  st.degraded = opt.degraded;
+  st.state = static_cast<std::uint8_t>(core::State::kIdle);
+  st.running = true;
+  st.control_rate_Hz = opt.control_rate_Hz;
+  st.max_force_N = opt.max_force_N;
+  m.publish_status();
+}
+
+Bridge::~Bridge() {
+  stop();
+  impl_->participant.reset();
+}
+
+void Bridge::start() {
+  Impl& m = *impl_;
+  if (m.started) return;
+  m.started = true;
+  m.pub_thread = std::thread([&m] { m.publisher_loop(); });
+  m.cmd_thread = std::thread([&m] { m.command_loop(); });
+}
+
+void Bridge::stop() {
+  Impl& m = *impl_;
+  if (m.stopped) return;
+  m.stopped = true;
+  m.stop_req.store(true, std::memory_order_release);
+  (void)dds_set_guardcondition(m.guard, true);
+  if (m.pub_thread.joinable()) m.pub_thread.join();
+  if (m.cmd_thread.joinable()) m.cmd_thread.join();
+  std::lock_guard<std::mutex> lk(m.st_mu);
+  m.status.running = false;
+  m.write_status_locked();
+}
+
+void Bridge::trial_started(std::uint32_t trial, const std::string& file, double t_s) {
+  Impl& m = *impl_;
+  gpt_dds_Event ev{};
+  ev.t_s = t_s;
+  ev.kind = static_cast<std::uint8_t>(EventKind::kTrialStarted);
+  ev.trial = trial;
+  set_string(ev.text, file);
+  m.write_event(ev);
+  std::lock_guard<std::mutex> lk(m.st_mu);
+  set_string(m.status.last_trial_file, file);
+  m.write_status_locked();
+}
+
+void Bridge::trial_saved(std::uint32_t trial, const std::string& file, double t_s) {
+  Impl& m = *impl_;
+  gpt_dds_Event ev{};
+  ev.t_s = t_s;
+  ev.kind = static_cast<std::uint8_t>(EventKind::kTrialSaved);
+  ev.trial = trial;
+  set_string(ev.text, file);
+  m.write_event(ev);
+  std::lock_guard<std::mutex> lk(m.st_mu);
+  set_string(m.status.last_trial_file, file);
+  m.write_status_locked();
+}
+
+void Bridge::set_rt_status(const std::string& text, bool degraded) {
+  Impl& m = *impl_;
+  std::lock_guard<std::mutex> lk(m.st_mu);
+  m.opt.degraded = degraded;
+  set_string(m.status.rt_status, text);
+  m.status.degraded = degraded || m.status.degraded;
+  m.write_status_locked();
+}
+
+const std::string& Bridge::daemon_id() const noexcept { return impl_->opt.daemon_id; }
+double Bridge::telemetry_rate_Hz() const noexcept { return impl_->rate_Hz.load(); }
+
+Bridge::Counters Bridge::counters() const noexcept {
+  const Impl& m = *impl_;
+  Counters c;
+  c.telemetry_in = m.c_tel_in.load();
+  c.telemetry_published = m.c_tel_pub.load();
+  c.events_published = m.c_ev_pub.load();
+  c.commands_received = m.c_cmd_rx.load();
+  c.commands_posted = m.c_cmd_posted.load();
+  c.rejected_by_bridge = m.c_rej_bridge.load();
+  c.acks_from_core = m.c_acks.load();
+  c.write_errors = m.c_write_err.load();
+  return c;
+}
+
+}  // namespace gpt::dds

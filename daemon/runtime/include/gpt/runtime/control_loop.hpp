@@ -1,0 +1,128 @@
+// gpt/runtime/control_loop.hpp — the fixed-rate control loop (DESIGN §3).
+//
+// One tick:  backend.read(t) → Controller::step → backend.write(cmd)
+//            → TelemetrySample into the recorder ring (and, decimated, the
+//              status ring).
+// Inputs:  a Backend (configured and active), a Controller (reset, in Idle),
+//          a timed operator script (injected at its virtual time, so runs
+//          are deterministic), a CommandMailbox polled every tick.
+// Outputs: telemetry rings; ticks() as the watchdog's progress counter;
+//          stats() after the thread has finished.
+// Time:    real time: absolute deadlines start + k·period (clock_nanosleep
+//          TIMER_ABSTIME); a cycle that ends after the next deadline is an
+//          overrun and the missed deadlines are skipped forward (tick and t_s
+//          jump, never compressed). Fast mode: t_s = tick·period, never sleeps;
+//          a full recorder ring makes it yield and retry so recordings are
+//          complete and deterministic. Real time: a full ring drops and counts.
+// Stop:    request_stop() (signal), end_time_s reached, or stall (test-only):
+//          the loop writes safe off (brake 0, motor 0) first, publishes a
+//          final sample and returns.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "gpt/backend/backend.hpp"
+#include "gpt/core/controller.hpp"
+#include "gpt/runtime/loop_stats.hpp"
+#include "gpt/runtime/mailbox.hpp"
+#include "gpt/runtime/rt.hpp"
+#include "gpt/runtime/telemetry.hpp"
+
+namespace gpt::runtime {
+
+/// An operator command due at virtual time t_s.
+struct ScriptEntry {
+  double t_s = 0.0;
+  core::OperatorCommand cmd;
+};
+
+struct LoopOptions {
+  double period_s = 1e-3;          ///< 1 / control_rate_Hz (DESIGN §3: 1 kHz)
+  bool fast = false;               ///< virtual time, never sleep
+  double end_time_s = -1.0;        ///< stop when t_s reaches it; < 0: run until request_stop()
+  double stall_after_s = -1.0;     ///< TEST ONLY: stop ticking at this t_s (watchdog test); < 0: off
+  double stats_window_s = 1.0;     ///< DaemonConfig::stats_window_s
+  std::uint32_t status_decimation = 10;  ///< every n-th sample to the status ring
+  RtRequest rt;                    ///< ignored (not requested) in fast mode
+};
+
+enum class LoopEnd : std::uint8_t { kRunning = 0, kEndTime = 1, kStopRequested = 2, kBackendFailure = 3 };
+const char* to_string(LoopEnd e) noexcept;
+
+class ControlLoop {
+ public:
+  /// Throws std::invalid_argument on bad options (setup time). The rings and
+  /// mailbox must outlive the loop; status_ring and mailbox may be null.
+  ControlLoop(Backend& backend, core::Controller& controller, std::vector<ScriptEntry> script,
+              const LoopOptions& opt, TelemetryRing& recorder_ring, TelemetryRing* status_ring,
+              CommandMailbox* mailbox);
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
+
+  /// Setup time only (before run()): one more consumer that gets every
+  /// sample, dropped and counted when full, also in fast mode (e.g. the DDS
+  /// bridge). At most kMaxExtraRings. Throws std::length_error beyond.
+  static constexpr int kMaxExtraRings = 4;
+  void add_telemetry_ring(TelemetryRing& ring);
+
+  /// [control thread] Runs the loop until it ends; the thread body.
+  void run() noexcept;
+
+  /// Any thread (signal path): ask the loop to go safe and return.
+  void request_stop() noexcept { stop_.store(true, std::memory_order_release); }
+
+  // Progress and results, readable from any thread.
+  std::uint64_t ticks() const noexcept { return ticks_done_.load(std::memory_order_acquire); }
+  bool started() const noexcept { return started_.load(std::memory_order_acquire); }
+  bool finished() const noexcept { return finished_.load(std::memory_order_acquire); }
+  bool stalled() const noexcept { return stalled_.load(std::memory_order_acquire); }
+  LoopEnd end_reason() const noexcept { return end_.load(std::memory_order_acquire); }
+  /// Valid once started().
+  const RtResult& rt_result() const noexcept { return rt_; }
+  /// Read after finished().
+  const LoopStats& stats() const noexcept { return stats_; }
+  double last_t_s() const noexcept { return last_t_s_; }
+  std::uint64_t backend_errors() const noexcept { return backend_errors_; }
+  std::uint64_t script_index() const noexcept { return script_next_; }
+  /// CLOCK_MONOTONIC ns of tick 0 (t_s = 0); valid once started().
+  std::int64_t t0_ns() const noexcept { return t0_ns_; }
+
+ private:
+  void tick_once(double t_s, double latency_s) noexcept;  // [control thread]
+  void publish(const TelemetrySample& s) noexcept;        // [control thread]
+  void go_safe_and_publish_final(double t_s, bool shutdown) noexcept;  // [control thread]
+
+  Backend& backend_;
+  core::Controller& ctl_;
+  std::vector<ScriptEntry> script_;
+  std::size_t script_next_ = 0;
+  LoopOptions opt_;
+  TelemetryRing& rec_ring_;
+  TelemetryRing* status_ring_;
+  CommandMailbox* mailbox_;
+  TelemetryRing* extra_[kMaxExtraRings] = {};
+  int n_extra_ = 0;
+
+  LoopStats stats_;
+  RtResult rt_;
+  std::uint64_t tick_ = 0;
+  std::uint32_t trial_ = 0;
+  bool in_trial_ = false;
+  bool reeling_ = false;
+  std::uint64_t backend_errors_ = 0;
+  double last_t_s_ = 0.0;
+  std::int64_t t0_ns_ = 0;
+  TelemetrySample sample_{};   // scratch, reused every tick (no allocation)
+  SensorFrame frame_{};
+
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> started_{false};
+  std::atomic<bool> finished_{false};
+  std::atomic<bool> stalled_{false};
+  std::atomic<std::uint64_t> ticks_done_{0};
+  std::atomic<LoopEnd> end_{LoopEnd::kRunning};
+};
+
+}  // namespace gpt::runtime

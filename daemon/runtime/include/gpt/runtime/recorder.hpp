@@ -1,0 +1,91 @@
+// gpt/runtime/recorder.hpp — the recorder/logger thread.
+//
+// Consumes every TelemetrySample of the recorder ring (DESIGN §3) and
+//   * writes one trial per Start → back-in-Idle (§3.3.4: "after the operator
+//     clicks Stop ... all data collected during the walking trial ... are
+//     saved"): DIR/trial-NNNN.csv (a row per tick) and DIR/trial-NNNN.yaml
+//     (metadata; written at Start with `status: recording`, atomically
+//     replaced at the end with `status: complete`), NNNN continuing after the
+//     highest number already in DIR;
+//   * flushes the CSV at least every flush_interval_s of wall time so a
+//     kill -9 loses at most the last ~100 ms;
+//   * logs operator events (accepted/rejected commands, faults, trials) from
+//     this non-real-time thread; state changes at debug level.
+// Column list and formats: docs/recording.md. Not for the control thread.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gpt/runtime/telemetry.hpp"
+
+namespace gpt::runtime {
+
+struct RecorderMeta {
+  std::string dir;                 ///< "" = do not record (events are still logged)
+  bool fast = false;               ///< virtual time: no wall-clock values in files
+  bool sim = false;                ///< write the ground-truth columns
+  double period_s = 1e-3;
+  std::string software_version;
+  std::string backend;
+  std::string config_source, config_digest, config_yaml;
+  std::string scenario_source, scenario_name, scenario_yaml;  ///< empty without a scenario
+  std::uint64_t seed = 0;
+  double flush_interval_s = 0.02;  ///< wall time between fflush() calls
+  /// Called on the recorder thread when a trial file is created (saved=false)
+  /// and when it is complete (saved=true).
+  std::function<void(bool saved, std::uint32_t trial, const std::string& file, double t_s)> on_trial;
+};
+
+/// CSV header (without the truth columns unless `sim`), no trailing newline.
+std::string csv_header(bool sim);
+/// Format one CSV row (with '\n') into buf; returns its length (< len).
+/// [any thread] no allocation.
+int format_csv_row(const TelemetrySample& s, bool sim, char* buf, int len) noexcept;
+/// Highest NNNN of DIR/trial-NNNN.{csv,yaml}; 0 when none.
+unsigned highest_trial_number(const std::string& dir);
+
+class Recorder {
+ public:
+  /// Throws std::runtime_error if dir cannot be created (setup time).
+  Recorder(TelemetryRing& ring, RecorderMeta meta);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Thread body: consume until `producer_done` is set and the ring is empty.
+  void run(const std::atomic<bool>& producer_done);
+
+  // Results (read after run() returned).
+  std::uint64_t samples_seen() const noexcept { return samples_; }
+  const std::vector<std::string>& files_written() const noexcept { return files_; }
+  unsigned trials_completed() const noexcept { return trials_completed_; }
+  const std::string& error() const noexcept { return error_; }
+  const TelemetrySample& last_sample() const noexcept { return last_; }
+
+ private:
+  struct Trial;
+  void consume(const TelemetrySample& s);
+  void log_events(const TelemetrySample& s);
+  void begin_trial(const TelemetrySample& s);
+  void end_trial(const TelemetrySample& s);
+  void write_yaml(bool complete, const char* end_reason);
+
+  TelemetryRing& ring_;
+  RecorderMeta meta_;
+  Trial* trial_ = nullptr;
+  unsigned next_number_ = 1;
+  std::uint64_t samples_ = 0;
+  unsigned trials_completed_ = 0;
+  std::vector<std::string> files_;
+  std::string error_;
+  TelemetrySample last_{};
+  core::State last_state_ = core::State::kIdle;
+  std::uint32_t last_faults_ = 0;
+};
+
+}  // namespace gpt::runtime

@@ -1,0 +1,54 @@
+// gpt/runtime/rt.hpp — real-time setup of the control thread and its clock.
+//
+// Only the control thread is raised to SCHED_FIFO (pthread_setschedparam on
+// itself), never the process: DDS and logging threads must stay SCHED_OTHER
+// (NOTES "systemd 252"). Memory is locked (mlockall MCL_CURRENT|MCL_FUTURE)
+// and the stack prefaulted so the loop never page-faults. When the kernel
+// refuses (no CAP_SYS_NICE/LimitRTPRIO, no CAP_IPC_LOCK/LimitMEMLOCK), the
+// daemon runs anyway, flagged `degraded` (LinuxCNC's stance, STYLE.md).
+#pragma once
+
+#include <cstdint>
+#include <ctime>
+
+namespace gpt::runtime {
+
+struct RtRequest {
+  bool enable = true;      ///< false: skip everything (fast mode, tests)
+  int priority = 80;       ///< SCHED_FIFO priority 1..99 (DaemonConfig::rt_priority)
+  bool lock_memory = true; ///< mlockall
+  int cpu = -1;            ///< pin to this CPU; -1: no pinning
+  std::uint32_t prefault_stack_bytes = 256 * 1024;
+};
+
+struct RtResult {
+  bool requested = false;
+  bool sched_ok = false;
+  int sched_errno = 0;
+  bool mlock_ok = false;
+  int mlock_errno = 0;
+  bool cpu_ok = true;  ///< true when no pinning was requested
+  int cpu_errno = 0;
+  /// Requested but refused in part: run anyway, flag every sample.
+  bool degraded() const noexcept { return requested && (!sched_ok || !mlock_ok || !cpu_ok); }
+};
+
+/// [control thread] Call from the control thread itself, before its loop.
+/// Never throws; reports what the kernel refused.
+RtResult setup_control_thread_rt(const RtRequest& req) noexcept;
+
+/// [control thread] Touch `bytes` of stack so later use never faults.
+void prefault_stack(std::uint32_t bytes) noexcept;
+
+/// CLOCK_MONOTONIC in nanoseconds.
+std::int64_t monotonic_ns() noexcept;
+
+/// [control thread] Sleep until the absolute CLOCK_MONOTONIC time t_ns
+/// (clock_nanosleep TIMER_ABSTIME, restarted on EINTR).
+void sleep_until_ns(std::int64_t t_ns) noexcept;
+
+/// One-line human description ("SCHED_FIFO 80, memory locked" or what failed).
+/// Not for the control thread (formats a string).
+void describe(const RtResult& r, const RtRequest& req, char* buf, unsigned len) noexcept;
+
+}  // namespace gpt::runtime

@@ -1,0 +1,75 @@
+// gpt/runtime/telemetry.hpp — the one record the control thread publishes
+// per tick (DESIGN §3: "telemetry ring ... to DDS publisher, recorder, log").
+//
+// Plain, fixed-size, trivially copyable: it travels through SpscRing from
+// the control thread to the recorder/logger, the status line and (later)
+// the DDS bridge. Units are SI and in every name.
+#pragma once
+
+#include <cstdint>
+
+#include "gpt/backend/backend.hpp"
+#include "gpt/backend/frame.hpp"
+#include "gpt/core/types.hpp"
+#include "gpt/runtime/loop_stats.hpp"
+#include "gpt/runtime/spsc_ring.hpp"
+
+namespace gpt::runtime {
+
+/// Operator parameters in force this tick (the GUI fields of Fig. 3.5).
+struct OperatorParams {
+  std::int32_t subject = 0;        ///< subject number of the running trial
+  double force_N = 0.0;            ///< trial resistance force
+  double ramp_time_s = 0.0;        ///< t_r (§3.3.3)
+  double reel_speed_rad_s = 0.0;   ///< v_des (eq. 3.3.1)
+  double reel_tau0_Nm = 0.0;       ///< τ_m0 (eq. 3.3.1)
+  double friction_comp_Nm = 0.0;   ///< forward friction compensation (§3.3.3)
+};
+
+/// Sample flags (TelemetrySample::flags).
+enum SampleFlag : std::uint32_t {
+  kSampleDegraded = 1u << 0,    ///< real-time scheduling / memory locking refused
+  kSampleInTrial = 1u << 1,     ///< this tick belongs to trial `trial`
+  kSampleTrialBegin = 1u << 2,  ///< first tick of the trial (Start accepted)
+  kSampleTrialEnd = 1u << 3,    ///< last tick of the trial (back in Idle, or shutdown)
+  kSampleFinal = 1u << 4,       ///< last sample of the run: outputs were set to safe off
+  kSampleFastMode = 1u << 5,    ///< virtual time (--fast)
+  kSampleBackendError = 1u << 6,///< backend read or write did not return kOk
+  kSampleShutdown = 1u << 7,    ///< the run ends because of a signal (SIGTERM/SIGINT)
+};
+
+struct TelemetrySample {
+  std::uint64_t tick = 0;        ///< control-cycle index (skipped cycles advance it too)
+  double t_s = 0.0;              ///< tick · period (virtual or monotonic since start)
+  core::State state = core::State::kIdle;
+  bool r_on = false;             ///< Ron (resisted foot in stance per the switches)
+  bool ur_on = false;            ///< URon
+  bool link_ok = false;
+  std::uint16_t switches = 0;    ///< mask, frame.hpp layout
+  double link_age_s = 0.0;
+  double theta_rad = 0.0;
+  double omega_rad_s = 0.0;
+  double force_des_N = 0.0;
+  double brake_cmd_A = 0.0;      ///< what was written to the backend
+  double motor_cmd_A = 0.0;      ///< what was written to the backend (+ unwinds)
+  std::uint32_t faults = 0;      ///< core::FaultBit mask
+  std::uint32_t limits = 0;      ///< core::LimitBit mask
+  BackendStatus read_status = BackendStatus::kOk;
+  BackendStatus write_status = BackendStatus::kOk;
+  std::uint8_t n_events = 0;
+  core::Event events[core::kMaxEventsPerStep];
+  std::uint32_t events_dropped = 0;
+  std::uint32_t flags = 0;       ///< SampleFlag bits
+  std::uint32_t trial = 0;       ///< trials started since the daemon started (0: none yet)
+  OperatorParams op;
+  LoopStatsSnapshot loop;
+  std::uint64_t recorder_drops = 0;  ///< samples the recorder ring dropped so far (real time)
+  GroundTruth truth;             ///< valid only with a simulated backend
+
+  bool degraded() const noexcept { return (flags & kSampleDegraded) != 0; }
+  bool in_trial() const noexcept { return (flags & kSampleInTrial) != 0; }
+};
+
+using TelemetryRing = SpscRing<TelemetrySample>;
+
+}  // namespace gpt::runtime

@@ -1,0 +1,365 @@
+// gptd — the Gait Propulsion Trainer control daemon (issue 4, DESIGN §3, §8).
+//
+//   gptd [--config FILE] [--sim] [--scenario FILE] [--fast] [--duration S]
+//        [--record DIR] [--rate HZ] [--log-level L] [--check-config [FILE]]
+//        [--status] [--version] [--help]
+//
+// Threads: main (signals, readiness, shutdown), control (the only SCHED_FIFO
+// thread), recorder/logger, status line (--status), watchdog supervisor
+// (when $WATCHDOG_USEC is set). Exit codes: see kExit* below and
+// docs/daemon.md.
+#include <pthread.h>
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "gpt/config/config.hpp"
+#include "gpt/core/controller.hpp"
+#include "gpt/plant/scenario.hpp"
+#include "gpt/runtime/control_loop.hpp"
+#include "gpt/runtime/notify.hpp"
+#include "gpt/runtime/recorder.hpp"
+#include "gpt/runtime/script.hpp"
+#include "gpt/runtime/status_line.hpp"
+#include "gpt/yamlcheck/reader.hpp"
+#include "gpt/dds/bridge.hpp"
+
+#if __has_include("gpt/plant/sim_backend.hpp")
+#include "gpt/plant/sim_backend.hpp"
+#define GPT_HAVE_SIM_BACKEND 1
+#else
+#define GPT_HAVE_SIM_BACKEND 0
+#endif
+
+#ifndef GPT_VERSION_STRING
+#define GPT_VERSION_STRING "unknown"
+#endif
+
+namespace {
+
+// Stable exit codes (docs/daemon.md, --help footer).
+constexpr int kExitOk = 0;        // clean run or clean shutdown on SIGTERM/SIGINT
+constexpr int kExitOther = 1;     // internal error, recording failure
+constexpr int kExitUsage = 2;     // bad command line
+constexpr int kExitBadInput = 3;  // bad configuration, scenario or recording directory
+constexpr int kExitBackend = 4;   // no usable backend, or it failed to configure/activate/run
+
+constexpr const char* kFooter =
+    "Exit codes: 0 ok (also after SIGTERM/SIGINT), 1 other/internal or recording error, 2 bad command line, "
+    "3 bad configuration/scenario/recording directory (errors name file:line:column: key), "
+    "4 no usable backend (only --sim exists so far) or backend failure.\n"
+    "See docs/daemon.md and docs/recording.md.";
+
+void print_load_error(const char* what_kind, const gpt::yamlcheck::LoadError& e) {
+  std::fprintf(stderr, "gptd: invalid %s:\n", what_kind);
+  for (const auto& i : e.errors().issues()) std::fprintf(stderr, "  %s\n", i.str().c_str());
+  if (e.errors().empty()) std::fprintf(stderr, "  %s\n", e.what());
+}
+
+void print_stats(const gpt::runtime::ControlLoop& loop, bool fast, double wall_s) {
+  using gpt::runtime::StatsSummary;
+  const auto& st = loop.stats();
+  const StatsSummary lat = st.total_latency();
+  const StatsSummary ex = st.total_exec();
+  spdlog::info("loop: {} ticks, t = {:.3f} s ({} time), wall {:.3f} s{}", loop.ticks(), loop.last_t_s(),
+               fast ? "virtual" : "real", wall_s,
+               fast && wall_s > 0 ? fmt::format(", real-time factor {:.1f}x", loop.last_t_s() / wall_s) : "");
+  if (!fast) {
+    spdlog::info("loop: wake-up latency min {:.1f} mean {:.1f} p50 {:.1f} p99 {:.1f} p99.9 {:.1f} max {:.1f} us",
+                 lat.min_s * 1e6, lat.mean_s * 1e6, lat.p50_s * 1e6, lat.p99_s * 1e6, lat.p999_s * 1e6,
+                 lat.max_s * 1e6);
+  }
+  spdlog::info("loop: execution time min {:.1f} mean {:.1f} p50 {:.1f} p99 {:.1f} p99.9 {:.1f} max {:.1f} us",
+               ex.min_s * 1e6, ex.mean_s * 1e6, ex.p50_s * 1e6, ex.p99_s * 1e6, ex.p999_s * 1e6, ex.max_s * 1e6);
+  spdlog::info("loop: overruns {}, missed cycles {}, backend errors {}", st.overruns(), st.missed_cycles(),
+               loop.backend_errors());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gptd — control daemon of the Gait Propulsion Trainer"};
+  app.footer(kFooter);
+  app.set_version_flag("--version", std::string("gptd ") + GPT_VERSION_STRING);
+
+  std::string config_file, scenario_file, record_dir, log_level = "info", check_file;
+  bool sim = false, fast = false, status = false;
+  double duration_s = -1.0, rate_Hz = 0.0, stall_after_s = -1.0;
+  app.add_option("--config", config_file, "device/controller configuration (YAML); default: embedded seed values");
+  app.add_flag("--sim", sim, "use the in-process virtual plant (the only backend so far)");
+  app.add_option("--scenario", scenario_file, "simulation scenario (YAML); default: the embedded default scenario");
+  app.add_flag("--fast", fast, "virtual time: run as fast as possible, exit at the scenario's end_time_s");
+  app.add_option("--duration", duration_s, "stop after S seconds of (virtual or real) time")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--record", record_dir, "write DIR/trial-NNNN.csv and .yaml for every trial");
+  app.add_option("--rate", rate_Hz, "control rate in Hz (default: config control_rate_Hz, 1000)")
+      ->check(CLI::Range(1.0, 20000.0));
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|critical|off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  auto* check_opt = app.add_option("--check-config", check_file,
+                                   "validate the configuration (FILE or --config) and --scenario, then exit")
+                        ->expected(0, 1);
+  unsigned dds_domain = 0;
+  bool no_dds = false;
+  app.add_option("--dds-domain", dds_domain, "DDS domain id (0..230, default 0)")->check(CLI::Range(0u, 230u));
+  app.add_flag("--no-dds", no_dds, "run without DDS");
+  app.add_flag("--status", status, "show one refreshing status line on stderr (~10 Hz)");
+  app.add_option("--test-stall-after", stall_after_s,
+                 "TEST ONLY: the control thread stops ticking at this time (watchdog test)")
+      ->group("");  // hidden
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitUsage;
+  }
+
+  auto logger = spdlog::stderr_color_mt("gptd");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  const bool checking = check_opt->count() > 0;
+  if (checking && !check_file.empty()) {
+    if (!config_file.empty() && config_file != check_file) {
+      std::fprintf(stderr, "gptd: --check-config FILE and --config FILE disagree\n");
+      return kExitUsage;
+    }
+    config_file = check_file;
+  }
+
+  // --- configuration and scenario: all errors at once, nothing half-applied
+  gpt::config::Config cfg;
+  try {
+    cfg = config_file.empty() ? gpt::config::defaults() : gpt::config::load_file(config_file);
+  } catch (const gpt::yamlcheck::LoadError& e) {
+    print_load_error("configuration", e);
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gptd: %s: %s\n", config_file.c_str(), e.what());
+    return kExitBadInput;
+  }
+  std::optional<gpt::plant::Scenario> scenario;
+  try {
+    if (!scenario_file.empty()) scenario = gpt::plant::load_scenario(scenario_file);
+  } catch (const gpt::yamlcheck::LoadError& e) {
+    print_load_error("scenario", e);
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gptd: %s: %s\n", scenario_file.c_str(), e.what());
+    return kExitBadInput;
+  }
+  if (rate_Hz > 0.0) cfg.params.control_rate_Hz = rate_Hz;
+
+  if (checking) {
+    try {
+      gpt::core::Controller probe(cfg.params);  // the core's own consistency checks
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gptd: %s: invalid parameters: %s\n", cfg.source.c_str(), e.what());
+      return kExitBadInput;
+    }
+    std::printf("configuration ok: %s (digest %s)\n", cfg.source.c_str(), gpt::config::digest(cfg).c_str());
+    if (scenario) std::printf("scenario ok: %s (%s)\n", scenario->source.c_str(), scenario->name.c_str());
+    return kExitOk;
+  }
+
+  if (!sim) {
+    std::fprintf(stderr,
+                 "gptd: no hardware backend exists yet (config backend: '%s'); the only backend is the virtual "
+                 "plant: run with --sim (exit code %d)\n",
+                 cfg.daemon.backend.c_str(), kExitBackend);
+    return kExitBackend;
+  }
+  if (!scenario) scenario = gpt::plant::default_scenario();
+  if (record_dir.empty()) record_dir = cfg.daemon.record_dir;
+
+  const double period_s = 1.0 / cfg.params.control_rate_Hz;
+
+  std::unique_ptr<gpt::core::Controller> controller;
+  try {
+    controller = std::make_unique<gpt::core::Controller>(cfg.params);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gptd: %s: invalid parameters: %s\n", cfg.source.c_str(), e.what());
+    return kExitBadInput;
+  }
+  controller->reset();  // System Idle, outputs off (DESIGN §9.5)
+
+  std::vector<gpt::runtime::ScriptEntry> script;
+  try {
+    script = gpt::runtime::translate_script(scenario->script);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gptd: %s: %s\n", scenario->source.c_str(), e.what());
+    return kExitBadInput;
+  }
+
+  // --- backend
+#if GPT_HAVE_SIM_BACKEND
+  std::unique_ptr<gpt::Backend> backend;
+  try {
+    backend = std::make_unique<gpt::plant::SimBackend>(*scenario, period_s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gptd: sim backend: %s\n", e.what());
+    return kExitBackend;
+  }
+#else
+  std::fprintf(stderr, "gptd: this build has no sim backend (plant/include/gpt/plant/sim_backend.hpp missing)\n");
+  return kExitBackend;
+  std::unique_ptr<gpt::Backend> backend;
+#endif
+  if (const auto s = backend->configure(); s != gpt::BackendStatus::kOk) {
+    std::fprintf(stderr, "gptd: backend %s: configure failed: %s\n", backend->name(), gpt::to_string(s));
+    return kExitBackend;
+  }
+  if (const auto s = backend->activate(); s != gpt::BackendStatus::kOk) {
+    std::fprintf(stderr, "gptd: backend %s: activate failed: %s\n", backend->name(), gpt::to_string(s));
+    return kExitBackend;
+  }
+
+  // --- rings, recorder
+  gpt::runtime::TelemetryRing rec_ring(1u << 14);
+  gpt::runtime::TelemetryRing status_ring(256);
+  gpt::runtime::CommandMailbox mailbox;
+  gpt::runtime::TelemetryRing dds_ring(1u << 12);
+  std::unique_ptr<gpt::dds::Bridge> bridge;
+  if (!no_dds) {
+    gpt::dds::BridgeOptions bo;
+    bo.domain_id = dds_domain;
+    bo.control_rate_Hz = 1.0 / period_s;
+    bo.telemetry_rate_Hz = std::min(cfg.daemon.telemetry_rate_Hz, bo.control_rate_Hz);
+    bo.profile = cfg.params.profile;
+    bo.max_force_N = cfg.params.supervisor.max_force_N;
+    bo.software_version = GPT_VERSION_STRING;
+    bo.backend = backend->name();
+    bo.config_digest = gpt::config::digest(cfg);
+    bo.rt_status = "starting";
+    try {
+      bridge = std::make_unique<gpt::dds::Bridge>(bo, dds_ring, mailbox.add_producer());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gptd: DDS: %s\n", e.what());
+      (void)backend->deactivate();
+      return kExitBackend;
+    }
+  }
+
+  gpt::runtime::RecorderMeta meta;
+  meta.dir = record_dir;
+  meta.fast = fast;
+  meta.sim = true;
+  meta.period_s = period_s;
+  meta.software_version = GPT_VERSION_STRING;
+  meta.backend = backend->name();
+  meta.config_source = cfg.source;
+  meta.config_digest = gpt::config::digest(cfg);
+  meta.config_yaml = gpt::config::to_yaml(cfg);
+  meta.scenario_source = scenario->source;
+  meta.scenario_name = scenario->name;
+  meta.scenario_yaml = gpt::plant::to_yaml(*scenario);
+  meta.seed = scenario->seed;
+  if (bridge) {
+    meta.on_trial = [b = bridge.get()](bool saved, std::uint32_t trial, const std::string& file, double t_s) {
+      if (saved) b->trial_saved(trial, file, t_s);
+      else b->trial_started(trial, file, t_s);
+    };
+  }
+  std::unique_ptr<gpt::runtime::Recorder> recorder;
+  try {
+    recorder = std::make_unique<gpt::runtime::Recorder>(rec_ring, meta);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gptd: --record: %s\n", e.what());
+    (void)backend->deactivate();
+    return kExitBadInput;
+  }
+
+  gpt::runtime::LoopOptions lo;
+  lo.period_s = period_s;
+  lo.fast = fast;
+  lo.end_time_s = duration_s > 0 ? duration_s : (fast ? scenario->end_time_s : -1.0);
+  lo.stall_after_s = stall_after_s;
+  lo.stats_window_s = cfg.daemon.stats_window_s;
+  lo.status_decimation =
+      static_cast<std::uint32_t>(std::max(1.0, std::round(cfg.params.control_rate_Hz / cfg.daemon.telemetry_rate_Hz)));
+  lo.rt.enable = !fast;
+  lo.rt.priority = cfg.daemon.rt_priority;
+  lo.rt.lock_memory = cfg.daemon.lock_memory;
+  lo.rt.cpu = cfg.daemon.cpu;
+
+  gpt::runtime::ControlLoop loop(*backend, *controller, std::move(script), lo, rec_ring,
+                                 status ? &status_ring : nullptr, &mailbox);
+  if (bridge) loop.add_telemetry_ring(dds_ring);
+
+  // Signals are taken synchronously by the main thread only.
+  sigset_t sigs;
+  sigemptyset(&sigs);
+  sigaddset(&sigs, SIGINT);
+  sigaddset(&sigs, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
+
+  spdlog::info("gptd {} starting: backend {}, {} Hz, {} time, scenario '{}' ({}), config {} (digest {}){}",
+               GPT_VERSION_STRING, backend->name(), cfg.params.control_rate_Hz, fast ? "virtual" : "real",
+               scenario->name, scenario->source, cfg.source, meta.config_digest,
+               record_dir.empty() ? "" : ", recording to " + record_dir);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::atomic<bool> producer_done{false};
+  std::thread rec_thread([&] { recorder->run(producer_done); });
+  std::unique_ptr<gpt::runtime::StatusLine> status_line;
+  if (status) status_line = std::make_unique<gpt::runtime::StatusLine>(status_ring, true);
+  if (bridge) bridge->start();
+  std::thread ctl_thread([&] { loop.run(); });
+
+  // READY=1 only once the backend is active and the loop has ticked.
+  while (!loop.finished() && loop.ticks() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  {
+    char rtbuf[256];
+    gpt::runtime::describe(loop.rt_result(), lo.rt, rtbuf, sizeof rtbuf);
+    if (bridge) bridge->set_rt_status(rtbuf, loop.rt_result().degraded());
+    if (loop.rt_result().degraded()) spdlog::warn("control thread: {}", rtbuf);
+    else spdlog::info("control thread: {}", rtbuf);
+    spdlog::info("control loop t0: CLOCK_MONOTONIC {:.6f} s (t_s = 0)", static_cast<double>(loop.t0_ns()) * 1e-9);
+  }
+  gpt::runtime::notify_ready(fast ? "running (virtual time)" : "running");
+  gpt::runtime::WatchdogSupervisor watchdog([&loop] { return loop.ticks(); }, gpt::runtime::watchdog_usec());
+
+  bool stopping_sent = false;
+  const timespec poll{0, 100'000'000};
+  while (!loop.finished()) {
+    const int sig = sigtimedwait(&sigs, nullptr, &poll);
+    if (sig == SIGINT || sig == SIGTERM) {
+      spdlog::info("{} received: outputs to safe off, stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
+      gpt::runtime::notify_stopping();
+      stopping_sent = true;
+      loop.request_stop();
+      break;
+    }
+  }
+  ctl_thread.join();
+  if (!stopping_sent) gpt::runtime::notify_stopping();
+  watchdog.stop();
+  producer_done.store(true, std::memory_order_release);
+  rec_thread.join();
+  if (bridge) bridge->stop();
+  if (status_line) status_line->stop();
+  (void)backend->deactivate();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  print_stats(loop, fast, wall_s);
+  spdlog::info("recorder: {} samples, {} trials completed, {} recorder drops{}", recorder->samples_seen(),
+               recorder->trials_completed(), rec_ring.dropped(),
+               record_dir.empty() ? "" : ", files in " + record_dir);
+  if (loop.stalled()) spdlog::warn("control loop was stalled on purpose (--test-stall-after)");
+  spdlog::info("gptd stopped ({})", gpt::runtime::to_string(loop.end_reason()));
+  if (!recorder->error().empty()) return kExitOther;
+  return kExitOk;
+}

@@ -1,0 +1,85 @@
+#include "gpt/runtime/rt.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+namespace gpt::runtime {
+
+// [control thread]
+void prefault_stack(std::uint32_t bytes) noexcept {
+  constexpr std::uint32_t kChunk = 16 * 1024;
+  volatile unsigned char buf[kChunk];
+  for (std::uint32_t i = 0; i < kChunk; i += 4096) buf[i] = 0;
+  if (bytes > kChunk) prefault_stack(bytes - kChunk);  // recursion walks the stack down
+  buf[0] = buf[0];
+}
+
+// [control thread]
+RtResult setup_control_thread_rt(const RtRequest& req) noexcept {
+  RtResult r;
+  if (!req.enable) return r;
+  r.requested = true;
+  if (req.lock_memory) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+      r.mlock_ok = true;
+    } else {
+      r.mlock_errno = errno;
+    }
+  } else {
+    r.mlock_ok = true;  // not asked for
+  }
+  sched_param sp{};
+  sp.sched_priority = req.priority;
+  const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  r.sched_ok = (e == 0);
+  r.sched_errno = e;
+  if (req.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(static_cast<unsigned>(req.cpu), &set);
+    const int ce = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+    r.cpu_ok = (ce == 0);
+    r.cpu_errno = ce;
+  }
+  prefault_stack(req.prefault_stack_bytes);
+  return r;
+}
+
+std::int64_t monotonic_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+// [control thread]
+void sleep_until_ns(std::int64_t t_ns) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / 1000000000LL);
+  ts.tv_nsec = static_cast<long>(t_ns % 1000000000LL);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+void describe(const RtResult& r, const RtRequest& req, char* buf, unsigned len) noexcept {
+  if (!r.requested) {
+    std::snprintf(buf, len, "real-time setup not requested (virtual time or disabled)");
+    return;
+  }
+  char s[96], m[96], c[96];
+  if (r.sched_ok) std::snprintf(s, sizeof s, "SCHED_FIFO priority %d", req.priority);
+  else std::snprintf(s, sizeof s, "SCHED_FIFO %d refused (%s)", req.priority, std::strerror(r.sched_errno));
+  if (!req.lock_memory) std::snprintf(m, sizeof m, "memory locking off");
+  else if (r.mlock_ok) std::snprintf(m, sizeof m, "memory locked");
+  else std::snprintf(m, sizeof m, "mlockall refused (%s)", std::strerror(r.mlock_errno));
+  if (req.cpu < 0) std::snprintf(c, sizeof c, "not pinned");
+  else if (r.cpu_ok) std::snprintf(c, sizeof c, "pinned to CPU %d", req.cpu);
+  else std::snprintf(c, sizeof c, "pinning to CPU %d refused (%s)", req.cpu, std::strerror(r.cpu_errno));
+  std::snprintf(buf, len, "%s, %s, %s%s", s, m, c, r.degraded() ? " — DEGRADED" : "");
+}
+
+}  // namespace gpt::runtime

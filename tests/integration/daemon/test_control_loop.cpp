@@ -1,0 +1,251 @@
+// The control loop against a tiny fake backend and the real control core:
+// script injection in virtual time, trial flags, backend trial events, safe
+// off at the end, fast-mode back-pressure and determinism.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "gpt/core/controller.hpp"
+#include "gpt/runtime/control_loop.hpp"
+
+using namespace gpt;
+using namespace gpt::runtime;
+
+namespace {
+
+/// Walks in place: the resisted foot alternates stance with the other foot
+/// every 0.3 s; radio frames every 10 ms (100 Hz, §3.3.1); the encoder
+/// unwinds slowly while a trial runs so nothing looks like a runaway.
+class FakeBackend final : public Backend {
+ public:
+  const char* name() const noexcept override { return "fake"; }
+  void on_trial_event(TrialEvent e, double t) noexcept override {
+    if (n_events < 16) events[n_events++] = {e, t};
+  }
+  bool ground_truth(GroundTruth& g) const noexcept override {
+    g = GroundTruth{};
+    g.valid = true;
+    g.tension_N = last.brake_current_A * 100.0;
+    return true;
+  }
+  struct Ev {
+    TrialEvent e;
+    double t;
+  };
+  Ev events[16]{};
+  int n_events = 0;
+  ActuatorCommand last{};
+  int writes = 0;
+
+ protected:
+  BackendStatus do_configure() override { return BackendStatus::kOk; }
+  BackendStatus do_activate() override { return BackendStatus::kOk; }
+  BackendStatus do_deactivate() override { return BackendStatus::kOk; }
+  BackendStatus do_read(double now_s, SensorFrame& f) noexcept override {
+    f.t_s = now_s;
+    const double stamp = static_cast<double>(static_cast<long>(now_s / 0.01)) * 0.01;
+    const bool r_phase = static_cast<long>(now_s / 0.3) % 2 == 0;
+    f.switches = r_phase ? kResistedMask : kUnresistedMask;
+    f.switches_stamp_s = stamp;
+    f.radio_frames = static_cast<std::uint32_t>(now_s / 0.01);
+    f.encoder_counts = static_cast<std::int32_t>(now_s * 100.0);  // slow unwinding
+    f.encoder_stamp_s = now_s;
+    return BackendStatus::kOk;
+  }
+  BackendStatus do_write(const ActuatorCommand& c) noexcept override {
+    last = c;
+    ++writes;
+    return BackendStatus::kOk;
+  }
+};
+
+std::vector<ScriptEntry> start_stop_script() {
+  std::vector<ScriptEntry> s(2);
+  s[0].t_s = 0.1;
+  s[0].cmd.kind = core::CommandKind::kStart;
+  s[0].cmd.seq = 1;
+  s[0].cmd.subject = 4;
+  s[0].cmd.force_N = 56.0;
+  s[1].t_s = 1.5;
+  s[1].cmd.kind = core::CommandKind::kStop;
+  s[1].cmd.seq = 2;
+  return s;
+}
+
+struct LoopRun {
+  std::vector<TelemetrySample> samples;
+  FakeBackend backend;
+};
+
+void run_fast(LoopRun& r, double end_s, std::size_t ring_capacity) {
+  core::Controller ctl(core::Params{});
+  ctl.reset();
+  ASSERT_EQ(r.backend.configure(), BackendStatus::kOk);
+  ASSERT_EQ(r.backend.activate(), BackendStatus::kOk);
+  TelemetryRing ring(ring_capacity);
+  LoopOptions o;
+  o.fast = true;
+  o.end_time_s = end_s;
+  ControlLoop loop(r.backend, ctl, start_stop_script(), o, ring, nullptr, nullptr);
+  std::atomic<bool> done{false};
+  std::thread consumer([&] {
+    TelemetrySample s;
+    for (;;) {
+      if (ring.try_pop(s)) {
+        r.samples.push_back(s);
+      } else if (done.load()) {
+        if (ring.empty()) break;
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  });
+  loop.run();
+  done = true;
+  consumer.join();
+  EXPECT_EQ(loop.end_reason(), LoopEnd::kEndTime);
+  EXPECT_EQ(ring.dropped(), 0u);
+}
+
+}  // namespace
+
+TEST(ControlLoop, FastModeInjectsTheScriptAndMarksTheTrial) {
+  LoopRun r;
+  run_fast(r, 2.0, 64);  // a tiny ring: the fast loop must wait, never drop
+  // ticks 0..2000 (t = 2.0 inclusive) plus the final safe-off sample
+  ASSERT_EQ(r.samples.size(), 2002u);
+  for (std::size_t i = 0; i + 1 < r.samples.size(); ++i) {
+    ASSERT_EQ(r.samples[i].tick, i);
+    ASSERT_NEAR(r.samples[i].t_s, static_cast<double>(i) * 1e-3, 1e-12);
+  }
+  // Start accepted at t = 0.1 s opens trial 1
+  const auto& begin = r.samples[100];
+  EXPECT_TRUE(begin.flags & kSampleTrialBegin);
+  EXPECT_EQ(begin.trial, 1u);
+  EXPECT_NE(begin.state, core::State::kIdle);
+  EXPECT_FALSE(r.samples[99].in_trial());
+  EXPECT_EQ(r.samples[99].state, core::State::kIdle);
+  // Stop at 1.5 s closes it with an Idle row
+  std::size_t end_i = 0;
+  for (std::size_t i = 0; i < r.samples.size(); ++i)
+    if (r.samples[i].flags & kSampleTrialEnd) end_i = i;
+  ASSERT_EQ(end_i, 1500u);
+  EXPECT_EQ(r.samples[end_i].state, core::State::kIdle);
+  EXPECT_FALSE(r.samples[1501].in_trial());
+  for (std::size_t i = 100; i <= 1500; ++i) ASSERT_TRUE(r.samples[i].in_trial()) << i;
+  // the backend heard Start and Stop at their virtual times
+  ASSERT_GE(r.backend.n_events, 2);
+  EXPECT_EQ(r.backend.events[0].e, TrialEvent::kStarted);
+  EXPECT_NEAR(r.backend.events[0].t, 0.1, 1e-9);
+  EXPECT_EQ(r.backend.events[1].e, TrialEvent::kStopped);
+  EXPECT_NEAR(r.backend.events[1].t, 1.5, 1e-9);
+  // resistance happened during the trial, and the run ended safe off
+  bool braked = false;
+  for (const auto& s : r.samples) braked = braked || s.brake_cmd_A > 0.0;
+  EXPECT_TRUE(braked);
+  const auto& fin = r.samples.back();
+  EXPECT_TRUE(fin.flags & kSampleFinal);
+  EXPECT_EQ(fin.brake_cmd_A, 0.0);
+  EXPECT_EQ(fin.motor_cmd_A, 0.0);
+  EXPECT_EQ(r.backend.last.brake_current_A, 0.0);
+  EXPECT_EQ(r.backend.last.motor_current_A, 0.0);
+  EXPECT_TRUE(fin.flags & kSampleFastMode);
+  EXPECT_FALSE(fin.degraded());
+}
+
+TEST(ControlLoop, FastModeIsDeterministic) {
+  LoopRun a, b;
+  run_fast(a, 1.0, 16);
+  run_fast(b, 1.0, 4096);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    ASSERT_EQ(a.samples[i].state, b.samples[i].state) << i;
+    ASSERT_EQ(a.samples[i].brake_cmd_A, b.samples[i].brake_cmd_A) << i;
+    ASSERT_EQ(a.samples[i].motor_cmd_A, b.samples[i].motor_cmd_A) << i;
+    ASSERT_EQ(a.samples[i].force_des_N, b.samples[i].force_des_N) << i;
+  }
+}
+
+TEST(ControlLoop, RealTimeStopsOnRequestWithOutputsOff) {
+  core::Controller ctl(core::Params{});
+  ctl.reset();
+  FakeBackend be;
+  ASSERT_EQ(be.configure(), BackendStatus::kOk);
+  ASSERT_EQ(be.activate(), BackendStatus::kOk);
+  TelemetryRing ring(1u << 12);
+  LoopOptions o;
+  o.fast = false;
+  o.rt.enable = false;  // keep the test machine's scheduler untouched
+  ControlLoop loop(be, ctl, start_stop_script(), o, ring, nullptr, nullptr);
+  std::thread th([&] { loop.run(); });
+  while (loop.ticks() < 300) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  loop.request_stop();
+  th.join();
+  EXPECT_EQ(loop.end_reason(), LoopEnd::kStopRequested);
+  EXPECT_EQ(be.last.brake_current_A, 0.0);
+  EXPECT_EQ(be.last.motor_current_A, 0.0);
+  TelemetrySample s, last;
+  std::uint64_t n = 0, prev_tick = 0;
+  bool increasing = true;
+  while (ring.try_pop(s)) {
+    if (n > 0 && !(s.flags & kSampleFinal) && s.tick <= prev_tick) increasing = false;
+    prev_tick = s.tick;
+    last = s;
+    ++n;
+  }
+  EXPECT_TRUE(increasing);
+  EXPECT_TRUE(last.flags & kSampleFinal);
+  EXPECT_TRUE(last.flags & kSampleShutdown);
+  EXPECT_FALSE(loop.rt_result().requested);
+  // every executed cycle was published and measured; skipped deadlines are
+  // counted, never compressed: executed + missed == tick counter
+  const auto& st = loop.stats();
+  EXPECT_EQ(st.total_exec().count, n - 1);
+  EXPECT_EQ(st.total_latency().count, n - 1);
+  EXPECT_EQ(st.total_exec().count + st.missed_cycles(), loop.ticks());
+  EXPECT_GE(loop.ticks(), 300u);
+}
+
+TEST(ControlLoop, StallAfterFreezesTheTickCounter) {
+  core::Controller ctl(core::Params{});
+  ctl.reset();
+  FakeBackend be;
+  ASSERT_EQ(be.configure(), BackendStatus::kOk);
+  ASSERT_EQ(be.activate(), BackendStatus::kOk);
+  TelemetryRing ring(1u << 12);
+  LoopOptions o;
+  o.fast = true;
+  o.stall_after_s = 0.5;
+  ControlLoop loop(be, ctl, {}, o, ring, nullptr, nullptr);
+  std::thread th([&] { loop.run(); });
+  while (!loop.stalled()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const auto t1 = loop.ticks();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(loop.ticks(), t1);
+  EXPECT_EQ(t1, 500u);
+  loop.request_stop();
+  th.join();
+}
+
+TEST(ControlLoop, ExtraTelemetryRingGetsEverySampleOrCountsTheDrop) {
+  core::Controller ctl(core::Params{});
+  ctl.reset();
+  FakeBackend be;
+  ASSERT_EQ(be.configure(), BackendStatus::kOk);
+  ASSERT_EQ(be.activate(), BackendStatus::kOk);
+  TelemetryRing rec(1u << 12), extra(8);
+  LoopOptions o;
+  o.fast = true;
+  o.end_time_s = 0.999;  // ticks 0..999
+  ControlLoop loop(be, ctl, {}, o, rec, nullptr, nullptr);
+  loop.add_telemetry_ring(extra);
+  for (int i = 1; i < ControlLoop::kMaxExtraRings; ++i) loop.add_telemetry_ring(extra);
+  EXPECT_THROW(loop.add_telemetry_ring(extra), std::length_error);
+  loop.run();
+  EXPECT_EQ(rec.size(), 1001u);  // 1000 ticks + the final sample
+  // the extra ring (registered kMaxExtraRings times) never blocked the fast loop
+  EXPECT_EQ(extra.size(), 8u);
+  EXPECT_EQ(extra.dropped(), 1001u * ControlLoop::kMaxExtraRings - 8u);
+}

@@ -1,0 +1,3 @@
+# Operator tools (gptctl, gpt-record) arrive with the DDS issue.
+add_subdirectory(gptctl)
+add_subdirectory(gpt-record)

@@ -1,0 +1,361 @@
+// gptctl — operator console for gptd over DDS (issue 5; docs/dds.md).
+//
+//   gptctl [--domain N] [--json] [--timeout S] COMMAND ...
+//     status | start --subject N (--force-N F | --percent-bl P --baseline-N B)
+//     stop | reel | manual-reel start|stop | set KEY VALUE | monitor | events [--follow]
+//
+// Exit codes: 0 accepted (or the query succeeded), 1 rejected (reason
+// printed), 2 usage error, 3 no daemon / no acknowledgement in time.
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+#include "gpt/dds/client.hpp"
+#include "gpt/dds/names.hpp"
+
+namespace {
+
+enum Exit : int { kAccepted = 0, kRejected = 1, kUsage = 2, kNoDaemon = 3 };
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_signal(int) { g_interrupted.store(true); }
+
+std::string json_str(const char* s) {
+  std::string o = "\"";
+  for (const char* p = s; *p != '\0'; ++p) {
+    const auto c = static_cast<unsigned char>(*p);
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  return o + "\"";
+}
+
+/// JSON numbers cannot be NaN/inf.
+std::string json_num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+std::string event_json(const gpt_dds_Event& e) {
+  std::string o = "{\"daemon_id\":" + json_str(e.daemon_id) + ",\"id\":" + std::to_string(e.id) +
+                  ",\"t_s\":" + json_num(e.t_s) + ",\"kind\":" + json_str(gpt::dds::event_kind_name(e.kind)) +
+                  ",\"kind_id\":" + std::to_string(e.kind) + ",\"side\":" + std::to_string(e.side) +
+                  ",\"a\":" + std::to_string(e.a) + ",\"b\":" + std::to_string(e.b) +
+                  ",\"bits\":" + std::to_string(e.bits) + ",\"trial\":" + std::to_string(e.trial) +
+                  ",\"sender\":" + json_str(e.sender) + ",\"seq\":" + std::to_string(e.seq) +
+                  ",\"text\":" + json_str(e.text);
+  if (e.kind == static_cast<std::uint8_t>(gpt::dds::EventKind::kCommandRejected))
+    o += ",\"reason\":" + json_str(gpt::dds::reason_name(e.b));
+  return o + "}";
+}
+
+void print_event(const gpt_dds_Event& e, bool json) {
+  if (json) {
+    std::printf("%s\n", event_json(e).c_str());
+  } else {
+    std::printf("%6llu %10.3f %-15s %s", static_cast<unsigned long long>(e.id), e.t_s,
+                gpt::dds::event_kind_name(e.kind), e.text);
+    if (e.sender[0] != '\0') std::printf("  [%s #%u]", e.sender, e.seq);
+    std::printf("\n");
+  }
+  std::fflush(stdout);
+}
+
+void print_status(const gpt_dds_Status& s, bool json) {
+  if (json) {
+    std::printf(
+        "{\"daemon_id\":%s,\"software_version\":%s,\"dds_version\":%s,\"device_profile\":%s,\"backend\":%s,"
+        "\"config_digest\":%s,\"rt_status\":%s,\"degraded\":%s,\"state\":%s,\"state_id\":%u,\"faults\":%u,"
+        "\"trial\":%u,\"in_trial\":%s,\"running\":%s,\"control_rate_Hz\":%s,\"telemetry_rate_Hz\":%s,"
+        "\"max_force_N\":%s,\"last_trial_file\":%s,\"commands_accepted\":%llu,\"commands_rejected\":%llu}\n",
+        json_str(s.daemon_id).c_str(), json_str(s.software_version).c_str(), json_str(s.dds_version).c_str(),
+        json_str(s.device_profile).c_str(), json_str(s.backend).c_str(), json_str(s.config_digest).c_str(),
+        json_str(s.rt_status).c_str(), s.degraded ? "true" : "false", json_str(gpt::dds::state_name(s.state)).c_str(),
+        s.state, s.faults, s.trial, s.in_trial ? "true" : "false", s.running ? "true" : "false",
+        json_num(s.control_rate_Hz).c_str(), json_num(s.telemetry_rate_Hz).c_str(), json_num(s.max_force_N).c_str(),
+        json_str(s.last_trial_file).c_str(), static_cast<unsigned long long>(s.commands_accepted),
+        static_cast<unsigned long long>(s.commands_rejected));
+  } else {
+    std::printf("daemon          %s (%s)\n", s.daemon_id, s.running ? "running" : "stopping");
+    std::printf("state           %s\n", gpt::dds::state_name(s.state));
+    std::printf("faults          0x%x\n", s.faults);
+    std::printf("trial           %u%s\n", s.trial, s.in_trial ? " (recording)" : "");
+    std::printf("last trial file %s\n", s.last_trial_file[0] ? s.last_trial_file : "-");
+    std::printf("device profile  %s\n", s.device_profile);
+    std::printf("backend         %s\n", s.backend);
+    std::printf("config digest   %s\n", s.config_digest);
+    std::printf("real time       %s%s\n", s.rt_status, s.degraded ? " [DEGRADED]" : "");
+    std::printf("control rate    %g Hz, telemetry %g Hz, max force %g N\n", s.control_rate_Hz, s.telemetry_rate_Hz,
+                s.max_force_N);
+    std::printf("software        %s, %s\n", s.software_version, s.dds_version);
+    std::printf("commands        %llu accepted, %llu rejected\n", static_cast<unsigned long long>(s.commands_accepted),
+                static_cast<unsigned long long>(s.commands_rejected));
+  }
+  std::fflush(stdout);
+}
+
+void print_telemetry(const gpt_dds_Telemetry& t, bool json, bool tty) {
+  if (json) {
+    std::printf(
+        "{\"tick\":%llu,\"t_s\":%s,\"state\":%s,\"r_stance\":%d,\"ur_stance\":%d,\"switches\":%u,"
+        "\"link_age_s\":%s,\"theta_rad\":%s,\"omega_rad_s\":%s,\"force_des_N\":%s,\"brake_cmd_A\":%s,"
+        "\"motor_cmd_A\":%s,\"faults\":%u,\"trial\":%u,\"latency_p99_s\":%s,\"overruns\":%llu,\"degraded\":%d,"
+        "\"truth_valid\":%d,\"true_tension_N\":%s,\"true_pelvis_v_m_s\":%s}\n",
+        static_cast<unsigned long long>(t.tick), json_num(t.t_s).c_str(), json_str(gpt::dds::state_name(t.state)).c_str(),
+        t.r_stance ? 1 : 0, t.ur_stance ? 1 : 0, t.switches, json_num(t.link_age_s).c_str(),
+        json_num(t.theta_rad).c_str(), json_num(t.omega_rad_s).c_str(), json_num(t.force_des_N).c_str(),
+        json_num(t.brake_cmd_A).c_str(), json_num(t.motor_cmd_A).c_str(), t.faults, t.trial,
+        json_num(t.latency_p99_s).c_str(), static_cast<unsigned long long>(t.overruns), t.degraded ? 1 : 0,
+        t.truth_valid ? 1 : 0, json_num(t.true_tension_N).c_str(), json_num(t.true_pelvis_v_m_s).c_str());
+  } else {
+    std::printf("%st=%9.3f s %-14s R%d UR%d th=%8.2f rad w=%7.2f rad/s F=%6.1f N brake=%.3f A motor=%+.3f A "
+                "faults=0x%x p99=%.3f ms ovr=%llu",
+                tty ? "\r" : "", t.t_s, gpt::dds::state_name(t.state), t.r_stance ? 1 : 0, t.ur_stance ? 1 : 0,
+                t.theta_rad, t.omega_rad_s, t.force_des_N, t.brake_cmd_A, t.motor_cmd_A, t.faults,
+                t.latency_p99_s * 1e3, static_cast<unsigned long long>(t.overruns));
+    if (t.truth_valid) std::printf(" | T=%6.1f N v=%+.2f m/s", t.true_tension_N, t.true_pelvis_v_m_s);
+    if (t.degraded) std::printf(" DEGRADED");
+    std::printf(tty ? "   " : "\n");
+  }
+  std::fflush(stdout);
+}
+
+struct Options {
+  unsigned domain = 0;
+  bool json = false;
+  double timeout_s = 3.0;
+};
+
+unsigned default_domain() {
+  const char* e = std::getenv("GPT_DDS_DOMAIN");
+  if (e == nullptr) return 0;
+  return static_cast<unsigned>(std::strtoul(e, nullptr, 10));
+}
+
+int run_command(const Options& o, const gpt_dds_Command& cmd) {
+  gpt::dds::Client cl(o.domain, gpt::dds::kClientEvents | gpt::dds::kClientCommands | gpt::dds::kClientStatus,
+                      gpt::dds::make_sender_id("gptctl"));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto left = [&] {
+    return o.timeout_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  gpt_dds_Status st;
+  if (!cl.wait_status(o.timeout_s, st) || !cl.wait_command_reader(left())) {
+    std::fprintf(stderr, "gptctl: no daemon on DDS domain %u (waited %g s)\n", o.domain, o.timeout_s);
+    return kNoDaemon;
+  }
+  const std::uint32_t seq = cl.send(cmd);
+  if (seq == 0) {
+    std::fprintf(stderr, "gptctl: could not write the command\n");
+    return kNoDaemon;
+  }
+  gpt_dds_Event ack;
+  if (!cl.wait_ack(seq, std::max(left(), 0.5), ack)) {
+    std::fprintf(stderr, "gptctl: no acknowledgement from daemon %s within %g s\n", st.daemon_id, o.timeout_s);
+    return kNoDaemon;
+  }
+  const bool accepted = ack.kind == static_cast<std::uint8_t>(gpt::dds::EventKind::kCommandAccepted);
+  if (o.json) {
+    std::printf("{\"result\":\"%s\",\"event\":%s}\n", accepted ? "accepted" : "rejected", event_json(ack).c_str());
+  } else if (accepted) {
+    std::printf("%s\n", ack.text);
+  } else {
+    std::fprintf(stderr, "%s\n", ack.text);
+    std::printf("rejected: %s\n", gpt::dds::reason_name(ack.b));
+  }
+  return accepted ? kAccepted : kRejected;
+}
+
+int run_status(const Options& o) {
+  gpt::dds::Client cl(o.domain, gpt::dds::kClientStatus);
+  gpt_dds_Status st;
+  if (!cl.wait_status(o.timeout_s, st)) {
+    std::fprintf(stderr, "gptctl: no daemon on DDS domain %u (waited %g s)\n", o.domain, o.timeout_s);
+    return kNoDaemon;
+  }
+  print_status(st, o.json);
+  return 0;
+}
+
+int run_monitor(const Options& o, long count, double duration_s) {
+  gpt::dds::Client cl(o.domain, gpt::dds::kClientTelemetry | gpt::dds::kClientStatus);
+  gpt_dds_Status st;
+  if (!cl.wait_status(o.timeout_s, st)) {
+    std::fprintf(stderr, "gptctl: no daemon on DDS domain %u (waited %g s)\n", o.domain, o.timeout_s);
+    return kNoDaemon;
+  }
+  const bool tty = !o.json && isatty(STDOUT_FILENO) != 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_rx = t0;
+  long seen = 0;
+  while (!g_interrupted.load()) {
+    const auto v = cl.take_telemetry(4096, 0.1);
+    const auto now = std::chrono::steady_clock::now();
+    if (!v.empty()) {
+      last_rx = now;
+      if (o.json) {
+        for (const auto& t : v) {
+          if (count > 0 && seen >= count) break;
+          print_telemetry(t, true, false);
+          ++seen;
+        }
+      } else {
+        seen += static_cast<long>(v.size());
+        print_telemetry(v.back(), false, tty);  // refresh with the newest
+      }
+    } else if (std::chrono::duration<double>(now - last_rx).count() > o.timeout_s) {
+      if (tty) std::printf("\n");
+      std::fprintf(stderr, "gptctl: no telemetry for %g s\n", o.timeout_s);
+      return kNoDaemon;
+    }
+    if (count > 0 && seen >= count) break;
+    if (duration_s > 0 && std::chrono::duration<double>(now - t0).count() >= duration_s) break;
+  }
+  if (tty) std::printf("\n");
+  return 0;
+}
+
+int run_events(const Options& o, bool follow, double duration_s) {
+  gpt::dds::Client cl(o.domain, gpt::dds::kClientEvents | gpt::dds::kClientStatus);
+  gpt_dds_Status st;
+  if (!cl.wait_status(o.timeout_s, st)) {
+    std::fprintf(stderr, "gptctl: no daemon on DDS domain %u (waited %g s)\n", o.domain, o.timeout_s);
+    return kNoDaemon;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_rx = t0;
+  while (!g_interrupted.load()) {
+    const auto v = cl.take_events(0.1);
+    const auto now = std::chrono::steady_clock::now();
+    for (const auto& e : v) print_event(e, o.json);
+    if (!v.empty()) last_rx = now;
+    if (duration_s > 0 && std::chrono::duration<double>(now - t0).count() >= duration_s) break;
+    // Without --follow: the history (transient-local) arrives in a burst; stop once quiet.
+    if (!follow && std::chrono::duration<double>(now - last_rx).count() > 0.3) break;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gptctl — operator console for gptd (DDS). Exit: 0 accepted, 1 rejected, 2 usage, 3 no daemon/timeout"};
+  app.require_subcommand(1);
+  Options o;
+  o.domain = default_domain();
+  app.add_option("--domain", o.domain, "DDS domain id (default $GPT_DDS_DOMAIN or 0)")->check(CLI::Range(0u, 230u));
+  app.add_flag("--json", o.json, "machine-readable output (one JSON object per line)");
+  app.add_option("--timeout", o.timeout_s, "seconds to wait for the daemon and its acknowledgement")
+      ->check(CLI::PositiveNumber);
+
+  auto* status = app.add_subcommand("status", "print the daemon's status");
+
+  auto* start = app.add_subcommand("start", "start a trial (Idle -> Non-Resisting)");
+  int subject = 0;
+  double force_N = NAN, percent = NAN, baseline_N = NAN;
+  start->add_option("--subject", subject, "subject number")->required()->check(CLI::NonNegativeNumber);
+  auto* f_opt = start->add_option("--force-N", force_N, "resistance force, N");
+  auto* p_opt = start->add_option("--percent-bl", percent, "resistance in % of the baseline force");
+  auto* b_opt = start->add_option("--baseline-N", baseline_N, "baseline force for --percent-bl, N");
+  f_opt->excludes(p_opt)->excludes(b_opt);
+  p_opt->needs(b_opt);
+  b_opt->needs(p_opt);
+
+  auto* stop = app.add_subcommand("stop", "stop the trial / reel (-> Idle; the trial is saved)");
+  auto* reel = app.add_subcommand("reel", "reel the cable in (Idle -> Reeling)");
+  auto* manual = app.add_subcommand("manual-reel", "manual reel: start | stop");
+  std::string manual_what;
+  manual->add_option("what", manual_what, "start or stop")->required()->check(CLI::IsMember({"start", "stop"}));
+
+  auto* set = app.add_subcommand("set", "set a parameter");
+  std::string key;
+  double value = NAN;
+  set->add_option("key", key, "ramp_time_s | reel_speed_rad_s | reel_tau0_Nm | friction_comp_Nm | force_N | "
+                              "walking_angle_rad | telemetry_rate_Hz")
+      ->required();
+  set->add_option("value", value, "new value (SI units of the key)")->required();
+
+  auto* monitor = app.add_subcommand("monitor", "a refreshing line of live telemetry");
+  long count = 0;
+  double duration_s = 0;
+  monitor->add_option("--count", count, "stop after N samples");
+  monitor->add_option("--duration", duration_s, "stop after S seconds");
+
+  auto* events = app.add_subcommand("events", "print recent events (transient-local history)");
+  bool follow = false;
+  double ev_duration_s = 0;
+  events->add_flag("--follow,-f", follow, "keep printing new events");
+  events->add_option("--duration", ev_duration_s, "stop after S seconds");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return kUsage;
+  }
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  try {
+    if (*status) return run_status(o);
+    if (*monitor) return run_monitor(o, count, duration_s);
+    if (*events) return run_events(o, follow, ev_duration_s);
+
+    gpt_dds_Command c{};
+    if (*start) {
+      c.kind = 1;
+      c.subject = subject;
+      if (!std::isnan(percent)) {
+        c.force_N = percent / 100.0 * baseline_N;  // Table 3.1: force = % BL × baseline
+      } else if (!std::isnan(force_N)) {
+        c.force_N = force_N;
+      } else {
+        std::fprintf(stderr, "gptctl start: give --force-N or --percent-bl with --baseline-N\n");
+        return kUsage;
+      }
+    } else if (*stop) {
+      c.kind = 2;
+    } else if (*reel) {
+      c.kind = 3;
+    } else if (*manual) {
+      c.kind = manual_what == "start" ? 4 : 5;
+    } else if (*set) {
+      const auto id = gpt::dds::param_from_key(key);
+      if (!id) {
+        std::fprintf(stderr, "gptctl set: unknown key '%s'\n", key.c_str());
+        return kUsage;
+      }
+      c.kind = 6;
+      c.param = *id;
+      c.value = value;
+    }
+    return run_command(o, c);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gptctl: %s\n", e.what());
+    return kNoDaemon;
+  }
+}
