@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--record", record_dir, "write DIR/trial-NNNN.csv and .yaml for every trial");
   app.add_option("--rate", rate_Hz, "control rate in Hz (default: config control_rate_Hz, 1000)")
-      ->check(CLI::Range(1.0, 20000.0));
+      ->check(CLI::Range(10.0, 10000.0));  // same bounds as control_rate_Hz in the config
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|critical|off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   auto* check_opt = app.add_option("--check-config", check_file,

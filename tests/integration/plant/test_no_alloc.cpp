@@ -5,12 +5,23 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 #include <string>
 
 #include "gpt/plant/sim_backend.hpp"
 
+// AddressSanitizer replaces malloc itself: interposing it too crashes the
+// binary at start-up. The sanitizer build runs the same loop (so ASan checks
+// the path) but cannot count; the default build counts.
+#if defined(__SANITIZE_ADDRESS__)
+#define GPT_COUNT_ALLOCS 0
+#else
+#define GPT_COUNT_ALLOCS 1
+#endif
+
+#if GPT_COUNT_ALLOCS
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -45,6 +56,12 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { __libc_free(p); }
 void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+#else
+namespace {
+std::atomic<long> g_allocs{0};
+bool g_trap = false;
+}  // namespace
+#endif
 
 TEST(SimBackendNoAlloc, ReadWriteDoNotAllocate) {
   using namespace gpt::plant;
@@ -75,7 +92,13 @@ TEST(SimBackendNoAlloc, ReadWriteDoNotAllocate) {
   }
   g_trap = false;
   during = g_allocs.load() - before;
+#if GPT_COUNT_ALLOCS
   EXPECT_EQ(during, 0);
+#else
+  (void)during;
+  std::printf("note: allocation counting is off under AddressSanitizer (it owns malloc); "
+              "the default build asserts zero allocations\n");
+#endif
   EXPECT_GT(be.stats().reinits, 10u) << "the loop exercised re-initialisation";
   EXPECT_GT(be.state()[kPos], 5.0) << "the person walked";
 }
