@@ -323,4 +323,10 @@ const Params& Controller::params() const noexcept { return impl_->params; }
 double Controller::trial_force_N() const noexcept { return impl_->supervisor.runtime().force_N; }
 std::int32_t Controller::trial_subject() const noexcept { return impl_->supervisor.subject(); }
 
+OperatorSettings Controller::operator_settings() const noexcept {
+  const RuntimeParams& r = impl_->supervisor.runtime();
+  return OperatorSettings{r.ramp_time_s,       r.reel_speed_rad_s, r.reel_tau0_Nm,
+                          r.friction_comp_Nm, r.force_N,          r.walking_angle_rad};
+}
+
 }  // namespace gpt::core

@@ -376,6 +376,23 @@ TEST(StateMachine, ReelDirectionMotionAfterCoastWindowIsARunaway) {
   EXPECT_EQ(r.c.state(), State::kMotorError);
 }
 
+// Telemetry and recordings report the values in force, not the defaults.
+TEST(StateMachine, OperatorSettingsFollowSetParam) {
+  Rig r;
+  EXPECT_DOUBLE_EQ(r.c.operator_settings().ramp_time_s, 0.060);
+  r.tick(r.set_param(ParamId::kRampTime_s, 0.08));
+  r.tick(r.set_param(ParamId::kReelTau0_Nm, 0.12));
+  r.tick(r.set_param(ParamId::kReelSpeed_rad_s, 20.0));
+  r.tick(r.set_param(ParamId::kFrictionComp_Nm, 0.05));
+  r.tick();
+  const OperatorSettings o = r.c.operator_settings();
+  EXPECT_DOUBLE_EQ(o.ramp_time_s, 0.08);
+  EXPECT_DOUBLE_EQ(o.reel_tau0_Nm, 0.12);
+  EXPECT_DOUBLE_EQ(o.reel_speed_rad_s, 20.0);
+  EXPECT_DOUBLE_EQ(o.friction_comp_Nm, 0.05);
+  EXPECT_DOUBLE_EQ(r.c.params().brake.ramp_time_s, 0.060);  // the configuration is untouched
+}
+
 TEST(StateMachine, ReelTimeoutRaisesFault) {
   Params p;
   p.supervisor.reel_timeout_s = 0.5;

@@ -13,6 +13,17 @@
 
 namespace gpt::core {
 
+/// The operator-tunable values in force: the configured defaults as changed
+/// by accepted SetParam commands (the GUI fields of Fig. 3.5).
+struct OperatorSettings {
+  double ramp_time_s = 0.0;        ///< t_r (§3.3.3)
+  double reel_speed_rad_s = 0.0;   ///< v_des (eq. 3.3.1)
+  double reel_tau0_Nm = 0.0;       ///< τ_m0 (eq. 3.3.1)
+  double friction_comp_Nm = 0.0;   ///< forward friction compensation (§3.3.3)
+  double force_N = 0.0;            ///< resistance force target of the trial
+  double walking_angle_rad = 0.0;  ///< α (§3.7)
+};
+
 class Controller {
  public:
   explicit Controller(const Params& p);
@@ -36,6 +47,8 @@ class Controller {
   /// Parameters of the running trial (force, subject) for recording.
   double trial_force_N() const noexcept;
   std::int32_t trial_subject() const noexcept;
+  /// Operator-tunable values in force (config defaults + SetParam).
+  OperatorSettings operator_settings() const noexcept;
 
  private:
   struct Impl;
