@@ -604,11 +604,12 @@ void Bridge::stop() {
   m.write_status_locked();
 }
 
-void Bridge::trial_started(std::uint32_t trial, const std::string& file, double t_s) {
+// A trial event (started or saved) names the file; the status remembers it.
+void Bridge::trial_event(std::uint8_t kind, std::uint32_t trial, const std::string& file, double t_s) {
   Impl& m = *impl_;
   gpt_dds_Event ev{};
   ev.t_s = t_s;
-  ev.kind = static_cast<std::uint8_t>(EventKind::kTrialStarted);
+  ev.kind = kind;
   ev.trial = trial;
   set_string(ev.text, file);
   m.write_event(ev);
@@ -617,17 +618,12 @@ void Bridge::trial_started(std::uint32_t trial, const std::string& file, double 
   m.write_status_locked();
 }
 
+void Bridge::trial_started(std::uint32_t trial, const std::string& file, double t_s) {
+  trial_event(static_cast<std::uint8_t>(EventKind::kTrialStarted), trial, file, t_s);
+}
+
 void Bridge::trial_saved(std::uint32_t trial, const std::string& file, double t_s) {
-  Impl& m = *impl_;
-  gpt_dds_Event ev{};
-  ev.t_s = t_s;
-  ev.kind = static_cast<std::uint8_t>(EventKind::kTrialSaved);
-  ev.trial = trial;
-  set_string(ev.text, file);
-  m.write_event(ev);
-  std::lock_guard<std::mutex> lk(m.st_mu);
-  set_string(m.status.last_trial_file, file);
-  m.write_status_locked();
+  trial_event(static_cast<std::uint8_t>(EventKind::kTrialSaved), trial, file, t_s);
 }
 
 void Bridge::set_rt_status(const std::string& text, bool degraded) {

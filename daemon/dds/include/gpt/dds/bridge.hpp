@@ -134,6 +134,7 @@ class Bridge {
   Counters counters() const noexcept;
 
  private:
+  void trial_event(std::uint8_t kind, std::uint32_t trial, const std::string& file, double t_s);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
