@@ -5,8 +5,8 @@
 #   1.0 s  Start at 40 % of 140 N = 56 N (§3.4.1, Table 3.3); the daemon
 #          starts its first trial within 2 s.
 #   walk   nominal: reaction 0.5 s + 10 m / 1.2 m/s ≈ 8.8 s; the plant's walker
-#          was measured to end the walk at ≈ 15.1 s and detach at ≈ 17.1 s
-#          (plant + control core, 2026-12-12)
+#          was measured to end the walk at ≈ 13.4 s and detach at ≈ 15.4 s
+#          (plant + control core, 2026-12-12, after the walker's regulator change)
 #  19.0 s  Stop: ≥ 1.0 + 0.5 + 2 × 8.3 s (twice the nominal walk)
 #  22.0 s  Reel, after detaching (walk end + detach_delay_s = 2 s)
 #  55.0 s  end: 10 m of cable at ≈ 0.40 m/s (eq. 3.3.1: v_des = 25.13 s⁻¹

@@ -1,6 +1,6 @@
 # Fault injection on one 40 %-BL trial (56 N, §3.4.1 / Table 3.3) by the
-# default healthy walker (start 1.0 s; walking 1.5 s to ≈ 15.1 s and detached
-# at ≈ 17.1 s, measured with plant + control core; stride ≈ 1.09 s).
+# default healthy walker (start 1.0 s; walking 1.5 s to ≈ 13.5 s and detached
+# at ≈ 15.5 s, measured with plant + control core; stride ≈ 1.09 s).
 #   4.0 s  radio_burst 0.8 s: no foot-switch frames at all. Longer than the
 #          ≈ 0.65 s between resisted single-limb stances (stride 1.09 s, single
 #          stance ≈ 40 %, NOTES "Gait"), so it surely overlaps resistance, and

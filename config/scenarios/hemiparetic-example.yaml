@@ -7,10 +7,11 @@
 #
 # Trial timing (starts at T0 = 1 s and 96 s). Nominal walk: reaction 1.0 s
 # + 10 m / 0.5 m/s = 21 s; the plant's walker was measured to reach the end
-# only at T0 + 43.4 s (slow paretic push-off against resistance; plant +
-# control core, 2026-12-12), so the script allows ≈ 2.4 × the nominal walk:
+# at T0 + 30.3–31.0 s (speed sag against the resistance: ≈ 0.37 m/s; plant +
+# control core, 2026-12-12, after the walker's regulator change; 43.4 s
+# before), so the script allows ≈ 2.4 × the nominal walk:
 #   stop   T0+50       after the measured walk end, ≥ 1.0 + 2 × 20 s
-#   detach walk end + walk.detach_delay_s (5 s): ≈ T0+48.4 measured
+#   detach walk end + walk.detach_delay_s (5 s): ≈ T0+36.0 measured
 #   reel   T0+58       ≤ 10 m at ≈ 0.40 m/s (eq. 3.3.1: 25.13 s⁻¹ × 0.0159 m) = 25 s, +20 % → in by T0+88
 #   back   ≤ T0+75     10 m at 0.5 m/s after detaching (stop + detach + 20 s)
 #   next   T0+95       after the cable is in and the walker is back
@@ -34,7 +35,7 @@ subject:
   walking_angle_rad: 0.0
   reaction_time_s: 1.0             # slower to get going (estimate)
   stride_variability: 0.04         # more variable than healthy 0.02 (estimate)
-  regulator_gain: 0.3              # slower speed correction (estimate)
+  regulator_gain: 0.5              # SubjectParams default; 0.3 (the earlier estimate) let the ~4.9 N residual drag hold the subject at 0.43 m/s
   max_propulsion_scale: 1.5        # less propulsive reserve (estimate)
 
 walk:

@@ -8,12 +8,13 @@
 # Trial timing (trial k = 0..4 starts at T0 = 1 + 60 k s). Nominal walk:
 # reaction 0.5 s + 10 m / 1.2 m/s = 8.8 s; the plant's walker (gait start,
 # stopping steps, speed sag under resistance) was measured to need more:
-# walk end at T0 + 11.0 s (0 % BL) to T0 + 16.5 s (60 % BL), reel 24.5–26.9 s
-# (plant + control core, 2026-12-12). The script allows twice the nominal walk:
+# walk end at T0 + 10.3 s (0 % BL) to T0 + 13.6 s (60 % BL), reel 24.5–26.9 s
+# (plant + control core, 2026-12-12, after the walker's regulator change;
+# tests/integration/plant ShippedScripts.FitTheWalker re-checks it). The script allows twice the nominal walk:
 #   start  T0         operator presses Start (§3.3.4)
-#   stop   T0+20      ≥ reaction + 2 × 10 m / 1.2 m/s = 17.2 s, ≥ 3.5 s after the measured walk end
-#   detach walk end + walk.detach_delay_s (2 s): ≤ T0+18.5 measured
-#   reel   T0+25      ≥ 6.5 s after the measured detach (§3.3.4: "After the user is detached ... 'Reel'")
+#   stop   T0+20      ≥ reaction + 2 × 10 m / 1.2 m/s = 17.2 s, ≥ 6.4 s after the measured walk end
+#   detach walk end + walk.detach_delay_s (2 s): ≤ T0+15.6 measured
+#   reel   T0+25      ≥ 9.4 s after the measured detach (§3.3.4: "After the user is detached ... 'Reel'")
 #   reeled ≤ T0+55    10 m at v_des·r = 25.13 s⁻¹ × 0.0159 m ≈ 0.40 m/s (eq. 3.3.1) = 25 s, +20 %
 #   back   ≤ T0+32    walker walks 10 m back at 1.0 m/s after detaching
 #   next   T0+60      after the cable is in and the walker is back

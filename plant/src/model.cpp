@@ -74,9 +74,11 @@ constexpr double kTypicalResistedSpeedMs = 1.0;
 // factor. Found by fixed-point iteration on the closed loop (the shipped
 // verification scenarios + gpt::core::Controller with the seed settings):
 // f ← f · F_table / F_sim, four iterations, last change < 3 % (2026-12-12,
-// docs/plant.md §Calibration). Re-run the iteration whenever the lags, the
-// cable or the walker change.
-constexpr double kSegmentMeanCorrection[5] = {1.261, 1.312, 1.318, 1.339, 1.329};
+// docs/plant.md §Calibration); re-run after the walker's regulator change
+// (mean-speed regulation, 2026-12-12): two more iterations from 1.261, 1.312,
+// 1.318, 1.339, 1.329, last change < 0.3 %. Re-run the iteration whenever the
+// lags, the cable or the walker change.
+constexpr double kSegmentMeanCorrection[5] = {1.272, 1.310, 1.329, 1.356, 1.353};
 }  // namespace
 
 BrakeCurve calibrated_gpt_brake_curve(const RigParams& rig) {

@@ -454,8 +454,8 @@ Scenario default_scenario() {
   s.source = "<embedded default scenario>";
   s.seed = 1;
   // Walk: Start at 1.0 s + reaction 0.5 s; nominal 10 m at 1.2 m/s ≈ 8.3 s. The plant's walker
-  // (gait start, stopping steps, speed sag under 56 N) was measured to end the walk at ≈ 15.1 s and
-  // to detach at ≈ 17.1 s (walk end + detach_delay_s = 2 s; plant + control core, 2026-12-12).
+  // (gait start, stopping steps, speed sag under 56 N) was measured to end the walk at ≈ 13.4 s and
+  // to detach at ≈ 15.4 s (walk end + detach_delay_s = 2 s; plant + control core, 2026-12-12).
   // Stop at 19.0 s ≥ 1.5 s + 2 × 8.3 s (twice the nominal walk); Reel at 22.0 s, after detaching.
   // Reel: 10 m of cable at v_des·r = 25.13 s⁻¹ × 0.0159 m ≈ 0.40 m/s (eq. 3.3.1) = 25 s, +20 %
   // → in by ≈ 52 s; end at 55 s.

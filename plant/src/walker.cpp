@@ -78,10 +78,12 @@ void Walker::depart(double t0) noexcept {
   pending_start_ = false;
   stop_steps_ = 0;
   impulse_Ns_ = 0.0;
+  hs_count_ = 0;
 }
 
-// [control thread] Plan the step that begins at heel strike t_hs of leg next_leg_.
-void Walker::plan_step(double t_hs, double v) noexcept {
+// [control thread] Plan the step that begins at heel strike t_hs of leg next_leg_;
+// (t_s, x, v) is the pelvis state at the period boundary where the heel strike is seen.
+void Walker::plan_step(double t_hs, double t_s, double x, double v) noexcept {
   const int leg = next_leg_;
   const bool paretic = subj_.paretic_is_resisted ? (leg == 0) : (leg == 1);
   const bool hemi = std::fabs(subj_.paretic_propulsion_share - 0.5) > 1e-9 || subj_.paretic_stance_scale != 1.0;
@@ -90,22 +92,43 @@ void Walker::plan_step(double t_hs, double v) noexcept {
   const double stride = stride0_s_ * std::max(0.5, 1.0 + subj_.stride_variability * rng_.normal());
   const double stance = subj_.stance_fraction * stride * ((hemi && paretic) ? subj_.paretic_stance_scale : 1.0);
   const double vdes = subj_.speed_m_s;
+  // The speed the person regulates: the mean pelvis speed over the last step
+  // (heel strike to heel strike; over the last stride, two steps, for a
+  // hemiparetic gait, whose two steps differ by design, so that both legs see
+  // the same error and the propulsion share stays the subject's; the
+  // instantaneous speed for the first step of a walk). The speed at heel
+  // strike sits near the top of the within-step swing (the braking lobe
+  // follows); regulating it settled the stride-mean speed ~15 % low.
+  double v_reg = v;
+  if (hemi && hs_count_ >= 2 && t_s - hs_t_s_[1] > 1e-3) v_reg = (x - hs_x_m_[1]) / (t_s - hs_t_s_[1]);
+  else if (hs_count_ >= 1 && t_s - hs_t_s_[0] > 1e-3) v_reg = (x - hs_x_m_[0]) / (t_s - hs_t_s_[0]);
+  hs_t_s_[1] = hs_t_s_[0];
+  hs_x_m_[1] = hs_x_m_[0];
+  hs_t_s_[0] = t_s;
+  hs_x_m_[0] = x;
+  hs_count_ = std::min(hs_count_ + 1, 2);
   Step st;
   st.on_s = t_hs;
   st.off_s = t_hs + stance;
   st.g_on_s = t_hs;
   st.g_off_s = t_hs + stance;
-  st.brake_N = prop0_N_ * std::clamp(v / std::max(0.1, vdes), 0.0, 1.5);
   const double shape = stance / kPi;  // impulse of a half-sine lobe of peak 1 over stance/2
+  // Braking and propulsion impulses are planned on the unscaled stance (shape0):
+  // the propulsion is split by the hemiparetic shares, so the paretic share of
+  // propulsion is the subject's and both legs brake the same impulse (a shorter
+  // paretic stance only shortens the lobes); over a stride braking and
+  // propulsion balance, and the regulator's net impulse is not scaled by leg.
+  const double shape0 = subj_.stance_fraction * stride / kPi;
+  st.brake_N = prop0_N_ * std::clamp(v_reg / std::max(0.1, vdes), 0.0, 1.5) * shape0 / shape;
   const double v_target = stop_steps_ > 0 ? 0.0 : vdes;
-  const double net_Ns = kResistanceCompensation * impulse_Ns_ + subj_.regulator_gain * subj_.mass_kg * (v_target - v);
-  double prop = st.brake_N + net_Ns / shape;
+  const double net_Ns = kResistanceCompensation * impulse_Ns_ + subj_.regulator_gain * subj_.mass_kg * (v_target - v_reg);
+  double prop_Ns = leg_prop_scale * st.brake_N * shape + net_Ns;
   if (stop_steps_ > 0) {
     // Stopping: no push-off; braking takes out half the remaining momentum per step.
-    prop = 0.0;
+    prop_Ns = 0.0;
     st.brake_N = std::max(0.0, 0.5 * subj_.mass_kg * v / shape);
   }
-  st.prop_N = std::clamp(prop * leg_prop_scale, 0.0, subj_.max_propulsion_scale * prop0_N_ * leg_prop_scale);
+  st.prop_N = std::clamp(prop_Ns / shape, 0.0, subj_.max_propulsion_scale * prop0_N_ * leg_prop_scale * shape0 / shape);
   if (stop_steps_ == 2) st.off_s = kForever;  // the last stop step: this foot stays down
   if (stop_steps_ == 3) {                     // closing step: the other foot comes down and stays
     st.off_s = kForever;
@@ -170,7 +193,7 @@ bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
       while (next_hs_s_ < t1 && stop_steps_ < 3) {
         if (stop_steps_ == 0 && x + v * stride0_s_ >= plan_.start_x_m + plan_.distance_m) stop_steps_ = 1;
         else if (stop_steps_ > 0) ++stop_steps_;
-        plan_step(std::max(next_hs_s_, t0), v);
+        plan_step(std::max(next_hs_s_, t0), t0, x, v);
         if (stop_steps_ == 3) {
           mode_ = WalkerMode::kStopping;
           stop_end_s_ = std::max(steps_[0].g_off_s, steps_[1].g_off_s);

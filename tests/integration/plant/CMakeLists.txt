@@ -5,7 +5,7 @@ if(NOT TARGET gpt_plant OR NOT TARGET gpt_core)
   return()
 endif()
 gpt_add_gtest(NAME gpt_plant_integration_test
-  SOURCES test_verification.cpp test_physics.cpp test_backend.cpp
+  SOURCES test_verification.cpp test_physics.cpp test_backend.cpp test_walker.cpp
   LIBS gpt_plant gpt_core
   LABELS integration
   TIMEOUT 200)

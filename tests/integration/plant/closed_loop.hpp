@@ -19,6 +19,7 @@ struct Sample {
   bool r_contact, ur_contact;
   std::uint16_t wearable;
   double tension_N, path_force_N, v_m_s, x_m, brake_cmd_A, motor_cmd_A, omega_rad_s, theta_rad;
+  double grf_r_N, grf_ur_N;  ///< true AP-GRF per leg (+ propulsion)
   core::State state;
   WalkerMode mode;
   bool attached;
@@ -95,7 +96,7 @@ inline RunResult run_closed_loop(const Scenario& s, const core::Params& params, 
       rr.samples.push_back(Sample{t, g.r_contact, g.ur_contact, be.wearable_switches(), o.tension_N, o.path_force_N,
                                   g.pelvis_v_m_s, g.pelvis_x_m, be.applied_command().brake_current_A,
                                   be.applied_command().motor_current_A, g.shaft_speed_rad_s, g.shaft_angle_rad,
-                                  out.state, be.walker().mode(), g.attached});
+                                  g.grf_r_N, g.grf_ur_N, out.state, be.walker().mode(), g.attached});
     }
   }
   rr.stats = be.stats();

@@ -59,7 +59,9 @@ struct SubjectParams {
   double reaction_time_s = 0.5;            ///< Start pressed → first step
   double stride_variability = 0.02;        ///< relative stride-time noise (σ)
   /// Stride-to-stride regulator: fraction of the speed error corrected per
-  /// stride, and how much extra propulsion the person can find (× normal).
+  /// step (error of the mean speed over the last step, or stride for a
+  /// hemiparetic gait; docs/plant.md §Walker), and how much extra propulsion
+  /// the person can find (× normal).
   double regulator_gain = 0.5;
   double max_propulsion_scale = 2.0;
 };

@@ -87,7 +87,7 @@ class Walker {
   }
 
  private:
-  void plan_step(double t_hs, double v) noexcept;
+  void plan_step(double t_hs, double t_s, double x, double v) noexcept;
   void depart(double t0) noexcept;
 
   SubjectParams subj_;
@@ -108,6 +108,9 @@ class Walker {
   int stop_steps_ = 0;      ///< 0 = walking; 1, 2 = stop steps planned; 3 = closing step planned
   double stop_end_s_ = 0.0;
   double impulse_Ns_ = 0.0; ///< cable impulse since the last planned step
+  int hs_count_ = 0;           ///< steps planned in this walk (up to 2 remembered)
+  double hs_t_s_[2] = {0, 0};  ///< times and pelvis positions where the last two steps were planned ([0] newest)
+  double hs_x_m_[2] = {0, 0};
   int steps_taken_ = 0;
   int trials_ = 0;
   double hand_t0_s_ = 0.0;
