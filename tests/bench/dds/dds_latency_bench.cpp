@@ -27,24 +27,14 @@
 
 #include <dds/version.h>
 
+#include "bench_common.hpp"
 #include "gpt/dds/bridge.hpp"
 #include "gpt/dds/client.hpp"
 
 namespace {
 
-double mono_s() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double pct(std::vector<double>& v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
-                                                           std::ceil(q * static_cast<double>(v.size())) - 1));
-  return v[i];
-}
+using gpt::bench::mono_s;
+using gpt::bench::pct;
 
 constexpr std::uint64_t kWarmupTicks = 1000;  // 1 s for discovery, excluded from statistics
 
@@ -71,58 +61,8 @@ int subscriber(unsigned domain, double duration_s, std::uint64_t last_tick) {
   return 0;
 }
 
-struct PerfResult {
-  bool ok = false;
-  double p50_s = NAN, p99_s = NAN, max_s = NAN;
-  int lines = 0;
-  std::string note;
-};
-
-/// Parse "... 50% 23.940us 90% ... 99% 531.586us max 549.465us cnt 902" lines.
-double field_us(const std::string& line, const char* key) {
-  const auto p = line.find(key);
-  if (p == std::string::npos) return NAN;
-  return std::atof(line.c_str() + p + std::strlen(key)) * 1e-6;
-}
-
-PerfResult ddsperf(unsigned domain, double duration_s) {
-  PerfResult r;
-  if (std::system("command -v ddsperf > /dev/null 2>&1") != 0) {
-    r.note = "ddsperf not found (package cyclonedds-tools): column skipped";
-    return r;
-  }
-  const int d = static_cast<int>(std::ceil(duration_s));
-  char cmd[256];
-  std::snprintf(cmd, sizeof cmd, "ddsperf -i %u -D %d pong > /dev/null 2>&1 & ddsperf -i %u -D %d ping 1kHz 2>&1",
-                domain, d + 2, domain, d);
-  std::FILE* p = ::popen(cmd, "r");
-  if (p == nullptr) {
-    r.note = "could not run ddsperf";
-    return r;
-  }
-  std::vector<double> p50s, p99s, maxs;
-  char buf[1024];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) {
-    const std::string line = buf;
-    if (line.find(" mean ") == std::string::npos || line.find(" 99% ") == std::string::npos) continue;
-    p50s.push_back(field_us(line, " 50% "));
-    p99s.push_back(field_us(line, " 99% "));
-    maxs.push_back(field_us(line, " max "));
-  }
-  ::pclose(p);
-  r.lines = static_cast<int>(p50s.size());
-  if (p50s.empty()) {
-    r.note = "ddsperf printed no latency lines (pong not matched?)";
-    return r;
-  }
-  // ddsperf prints per-second percentiles: report the median of the
-  // per-second p50s, the worst per-second p99 and the overall max.
-  r.p50_s = pct(p50s, 0.5);
-  r.p99_s = *std::max_element(p99s.begin(), p99s.end());
-  r.max_s = *std::max_element(maxs.begin(), maxs.end());
-  r.ok = true;
-  return r;
-}
+using gpt::bench::ddsperf;
+using gpt::bench::PerfResult;
 
 struct ProducerResult {
   std::uint64_t overruns = 0;  ///< ticks whose push ended after the next deadline
