@@ -163,6 +163,22 @@ int main(int argc, char** argv) {
   }
   if (rate_Hz > 0.0) cfg.params.control_rate_Hz = rate_Hz;
 
+  // The virtual rig must be the device the configuration drives (a GPT
+  // configuration on the force-display rig, or the reverse, is a set-up error).
+  auto rig_matches_profile = [&cfg](const gpt::plant::Scenario& s) {
+    const bool fd_rig = s.rig.kind == gpt::plant::RigKind::kForceDisplay;
+    const bool fd_cfg = cfg.params.profile == gpt::core::DeviceProfile::kForceDisplay;
+    if (fd_rig == fd_cfg) return true;
+    std::fprintf(stderr,
+                 "gptd: scenario %s: rig.kind %s does not match configuration %s: profile %s (run a force_display "
+                 "rig with a force_display configuration such as config/force-display.yaml, a gpt rig with a gpt "
+                 "one such as config/gpt.yaml)\n",
+                 s.source.c_str(), fd_rig ? "force_display" : "gpt", cfg.source.c_str(),
+                 fd_cfg ? "force_display" : "gpt");
+    return false;
+  };
+  if (scenario && !rig_matches_profile(*scenario)) return kExitBadInput;
+
   if (checking) {
     try {
       gpt::core::Controller probe(cfg.params);  // the core's own consistency checks
@@ -183,6 +199,7 @@ int main(int argc, char** argv) {
     return kExitBackend;
   }
   if (!scenario) scenario = gpt::plant::default_scenario();
+  if (!rig_matches_profile(*scenario)) return kExitBadInput;  // the default scenario is the GPT rig
   if (record_dir.empty()) record_dir = cfg.daemon.record_dir;
 
   const double period_s = 1.0 / cfg.params.control_rate_Hz;

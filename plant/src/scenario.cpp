@@ -37,6 +37,8 @@
 //         subject (start only, >= 0),
 //         force_N | percent_bl + baseline_N (start only, exactly one form;
 //                                            force_N = percent_bl * baseline_N / 100),
+//         haptic (start only, force display): free_space|constant_force|spring|damper,
+//         stiffness_N_m (start only, 0..1e5), damping_Ns_m (start only, 0..1e4),
 //         param (set only, REQUIRED there): ramp_time_s|reel_speed_rad_s|
 //                                           reel_tau0_Nm|friction_comp_Nm|force_N,
 //         value (set only, REQUIRED there, >= 0) }
@@ -72,6 +74,8 @@ const std::vector<std::string> kFaultKinds = {"radio_loss",    "radio_burst",   
                                               "cable_snap",    "serial_unplug"};
 const std::vector<std::string> kScriptKinds = {"start",  "stop", "reel", "manual_reel_start",
                                                "manual_reel_stop", "set"};
+// Same numbering as core::HapticKind (the plant does not include core headers).
+const std::vector<std::string> kHapticKinds = {"free_space", "constant_force", "spring", "damper"};
 const std::vector<std::string> kSetParams = {"ramp_time_s", "reel_speed_rad_s", "reel_tau0_Nm",
                                              "friction_comp_Nm", "force_N"};
 
@@ -261,6 +265,9 @@ bool read_command(yc::Reader& r, ScriptCommand& c) {
     not_for("force_N");
     not_for("percent_bl");
     not_for("baseline_N");
+    not_for("haptic");
+    not_for("stiffness_N_m");
+    not_for("damping_Ns_m");
   }
   if (!is_set) {
     not_for("param");
@@ -276,6 +283,30 @@ bool read_command(yc::Reader& r, ScriptCommand& c) {
   if (!has_force) r.opt("force_N", force_N);
   if (!has_pct) r.opt("percent_bl", percent_bl);
   if (!has_base) r.opt("baseline_N", baseline_N);
+  // Force-display haptic element (start only; bounds of core::ParamBounds).
+  int haptic = 0;
+  double stiffness_N_m = 0.0, damping_Ns_m = 0.0;
+  if (r.has("haptic")) {
+    if (r.opt_enum("haptic", haptic, kHapticKinds)) {
+      if (is_start) c.haptic = static_cast<std::uint8_t>(haptic);
+    } else {
+      ok = false;
+    }
+  }
+  if (r.has("stiffness_N_m")) {
+    if (r.opt("stiffness_N_m", stiffness_N_m, yc::between(0.0, 1e5))) {
+      if (is_start) c.stiffness_N_m = stiffness_N_m;
+    } else {
+      ok = false;
+    }
+  }
+  if (r.has("damping_Ns_m")) {
+    if (r.opt("damping_Ns_m", damping_Ns_m, yc::between(0.0, 1e4))) {
+      if (is_start) c.damping_Ns_m = damping_Ns_m;
+    } else {
+      ok = false;
+    }
+  }
   if (is_start) {
     if (has_force && has_pct) {
       r.error("give the start force either as force_N or as percent_bl + baseline_N, not both", "percent_bl");
@@ -552,7 +583,12 @@ std::string to_yaml(const Scenario& s) {
   o << "script:" << (s.script.empty() ? " []" : "") << "\n";
   for (const ScriptCommand& c : s.script) {
     o << "  - {t_s: " << num(c.t_s) << ", command: " << to_string(c.kind);
-    if (c.kind == ScriptKind::kStart) o << ", subject: " << c.subject << ", force_N: " << num(c.force_N);
+    if (c.kind == ScriptKind::kStart) {
+      o << ", subject: " << c.subject << ", force_N: " << num(c.force_N);
+      if (c.haptic != 0 || c.stiffness_N_m != 0.0 || c.damping_Ns_m != 0.0)
+        o << ", haptic: " << kHapticKinds[c.haptic < kHapticKinds.size() ? c.haptic : 0]
+          << ", stiffness_N_m: " << num(c.stiffness_N_m) << ", damping_Ns_m: " << num(c.damping_Ns_m);
+    }
     if (c.kind == ScriptKind::kSet) o << ", param: " << quote(c.param) << ", value: " << num(c.value);
     o << "}\n";
   }

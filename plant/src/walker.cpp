@@ -147,7 +147,10 @@ bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
   just_attached_ = false;
   bool reinit = false;
   if (plan_.kind == SubjectKind::kHand) {
-    if (pending_start_ && mode_ != WalkerMode::kHandMoving) {
+    // A new Start begins another away/back move once the previous one is over
+    // (a Start during a move is remembered and honoured when the hand is back).
+    const double move_s = 2.0 * plan_.hand_travel_m / std::max(1e-3, plan_.hand_speed_m_s) + plan_.hand_pause_s;
+    if (pending_start_ && (mode_ != WalkerMode::kHandMoving || t0 - hand_t0_s_ >= move_s)) {
       pending_start_ = false;
       mode_ = WalkerMode::kHandMoving;
       hand_t0_s_ = t0;

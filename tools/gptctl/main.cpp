@@ -2,6 +2,8 @@
 //
 //   gptctl [--domain N] [--json] [--timeout S] COMMAND ...
 //     status | start --subject N (--force-N F | --percent-bl P --baseline-N B)
+//                    [--haptic free-space|constant-force|spring|damper
+//                     --stiffness-N-m K --damping-Ns-m C]   (force display, §2.5)
 //     stop | reel | manual-reel start|stop | set KEY VALUE | monitor | events [--follow]
 //
 // Exit codes: 0 accepted (or the query succeeded), 1 rejected (reason
@@ -279,6 +281,17 @@ int main(int argc, char** argv) {
   f_opt->excludes(p_opt)->excludes(b_opt);
   p_opt->needs(b_opt);
   b_opt->needs(p_opt);
+  // Force-display profile (§2.5): the haptic element of this Start; numbering of
+  // core::HapticKind / gpt.idl Command.haptic. The daemon's bridge checks the
+  // bounds (core::ParamBounds: k 0..1e5 N/m, c 0..1e4 N·s/m); a GPT daemon ignores them.
+  std::string haptic = "free-space";
+  double stiffness_N_m = 0.0, damping_Ns_m = 0.0;
+  start->add_option("--haptic", haptic, "force display: haptic element (default free-space)")
+      ->check(CLI::IsMember({"free-space", "constant-force", "spring", "damper"}));
+  start->add_option("--stiffness-N-m", stiffness_N_m, "force display: spring stiffness k, N/m (0..1e5)")
+      ->check(CLI::Range(0.0, 1e5));
+  start->add_option("--damping-Ns-m", damping_Ns_m, "force display: damper coefficient c, N*s/m (0..1e4)")
+      ->check(CLI::Range(0.0, 1e4));
 
   auto* stop = app.add_subcommand("stop", "stop the trial / reel (-> Idle; the trial is saved)");
   auto* reel = app.add_subcommand("reel", "reel the cable in (Idle -> Reeling)");
@@ -337,6 +350,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "gptctl start: give --force-N or --percent-bl with --baseline-N\n");
         return kUsage;
       }
+      c.haptic = haptic == "constant-force" ? 1 : haptic == "spring" ? 2 : haptic == "damper" ? 3 : 0;
+      c.stiffness_N_m = stiffness_N_m;
+      c.damping_Ns_m = damping_Ns_m;
     } else if (*stop) {
       c.kind = 2;
     } else if (*reel) {

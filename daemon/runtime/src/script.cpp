@@ -31,6 +31,13 @@ std::vector<ScriptEntry> translate_script(const std::vector<plant::ScriptCommand
         e.cmd.kind = core::CommandKind::kStart;
         e.cmd.subject = c.subject;
         e.cmd.force_N = c.force_N;
+        // Same numbering (plant/scenario.hpp); the loader bounds it to 0..3. Only the
+        // force-display profile uses these; the core ignores them for the GPT.
+        if (c.haptic > static_cast<std::uint8_t>(core::HapticKind::kDamper))
+          throw std::invalid_argument("script: unknown haptic element " + std::to_string(c.haptic));
+        e.cmd.haptic = static_cast<core::HapticKind>(c.haptic);
+        e.cmd.stiffness_N_m = c.stiffness_N_m;
+        e.cmd.damping_Ns_m = c.damping_Ns_m;
         break;
       case plant::ScriptKind::kStop: e.cmd.kind = core::CommandKind::kStop; break;
       case plant::ScriptKind::kReel: e.cmd.kind = core::CommandKind::kReel; break;

@@ -314,6 +314,22 @@ std::vector<fs::path> shipped_scenarios() {
   return v;
 }
 
+const fs::path kForceDisplayConfig = kSource / "config" / "force-display.yaml";
+
+/// A scenario of the chapter-2 rig (rig.kind: force_display) runs with the
+/// force-display configuration; gptd refuses a rig that does not match the profile.
+bool is_force_display(const fs::path& scenario) {
+  return std::regex_search(slurp(scenario), std::regex(R"(\n\s+kind:\s*force_display\b)"));
+}
+std::vector<std::string> config_args_for(const fs::path& scenario) {
+  if (is_force_display(scenario)) return {"--config", kForceDisplayConfig.string()};
+  return {};
+}
+std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 }  // namespace
 
 // ======================================================================= CLI
@@ -377,9 +393,44 @@ TEST(GptdCli, CheckConfigAcceptsTheShippedFiles) {
   Result r = run({"--check-config", (kSource / "config" / "gpt.yaml").string()});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("configuration ok"), std::string::npos) << r.out;
+  Result fd = run({"--check-config", kForceDisplayConfig.string()});
+  EXPECT_EQ(fd.code, 0) << fd.err;
+  EXPECT_NE(fd.out.find("configuration ok"), std::string::npos) << fd.out;
+  int force_display = 0;
   for (const auto& s : shipped_scenarios()) {
-    Result c = run({"--check-config", "--scenario", s.string()});
+    force_display += is_force_display(s);
+    Result c = run(cat(config_args_for(s), {"--check-config", "--scenario", s.string()}));
     EXPECT_EQ(c.code, 0) << s << "\n" << c.err;
+  }
+  EXPECT_GE(force_display, 1) << "config/scenarios/force-display-constant.yaml";
+}
+
+TEST(GptdCli, RigKindMustMatchTheConfigProfile) {
+  const fs::path fd_scn = kSource / "config" / "scenarios" / "force-display-constant.yaml";
+  const fs::path gpt_scn = kSource / "config" / "scenarios" / "default.yaml";
+  const fs::path gpt_cfg = kSource / "config" / "gpt.yaml";
+  // force-display rig, GPT configuration (given, or the embedded default) -> bad input, both files named
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--sim", "--fast", "--no-dds", "--scenario", fd_scn.string(), "--config", gpt_cfg.string()},
+           {"--check-config", gpt_cfg.string(), "--scenario", fd_scn.string()}}) {
+    Result r = run(args);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_NE(r.err.find(fd_scn.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(gpt_cfg.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("rig.kind force_display"), std::string::npos) << r.err;
+  }
+  Result emb = run({"--sim", "--fast", "--no-dds", "--scenario", fd_scn.string()});
+  EXPECT_EQ(emb.code, 3) << emb.err;
+  EXPECT_NE(emb.err.find("does not match"), std::string::npos) << emb.err;
+  // GPT rig (a file, or the embedded default scenario), force-display configuration
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--sim", "--fast", "--no-dds", "--config", kForceDisplayConfig.string(), "--scenario", gpt_scn.string()},
+           {"--sim", "--fast", "--no-dds", "--config", kForceDisplayConfig.string()}}) {
+    Result r = run(args);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_NE(r.err.find(kForceDisplayConfig.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("rig.kind gpt"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("profile force_display"), std::string::npos) << r.err;
   }
 }
 
@@ -479,7 +530,7 @@ TEST(GptdScenarios, ShippedScenariosRunAndKeepTheInvariants) {
   if (scen.empty()) GTEST_SKIP() << "no config/scenarios/*.yaml yet";
   for (const auto& s : scen) {
     const fs::path d = fresh_dir("scn-" + s.stem().string());
-    Result r = run({"--sim", "--fast", "--scenario", s.string(), "--record", d.string()});
+    Result r = run(cat(config_args_for(s), {"--sim", "--fast", "--scenario", s.string(), "--record", d.string()}));
     EXPECT_EQ(r.code, 0) << s << "\n" << r.err;
     std::size_t trials = 0;
     for (const auto& e : fs::directory_iterator(d)) {
@@ -506,6 +557,79 @@ TEST(GptdScenarios, ShippedScenariosRunAndKeepTheInvariants) {
       EXPECT_GE(trials, 1u) << s;
     }
   }
+}
+
+// ======================================================== force display
+// Chapter 2 end to end: gptd with the force-display configuration drives the
+// chapter-2 rig (plant rig.kind force_display) with a hand-held user; each
+// Start runs the constant-force element at 60 N (§2.5.1) for one away/back move.
+TEST(GptdForceDisplay, ConstantForce60NAwayReelOnlyBackAndBeyondThreshold) {
+  const fs::path scn = kSource / "config" / "scenarios" / "force-display-constant.yaml";
+  const fs::path d = fresh_dir("force-display");
+  Result r = run({"--sim", "--fast", "--no-dds", "--config", kForceDisplayConfig.string(), "--scenario", scn.string(),
+                  "--record", d.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(has_log(r.err, "-> MotorError")) << r.err;
+  EXPECT_FALSE(has_log(r.err, "rejected")) << r.err;
+  constexpr double kRadius_m = 0.0127;     // §2.2.1, config/force-display.yaml spool.radius_m
+  constexpr double kThreshold_rad = 3.0;   // eq. 2.4.1 δ_th
+  // The core sees the sonar (§2.2.2: 0.01 m resolution, 25 Hz); moving back, the stale reading
+  // only lowers its δ, the rounding can raise it by half a step: 0.005 m / r = 0.39 rad.
+  constexpr double kSonarTol_rad = 0.005 / kRadius_m;
+  double sum_away_N = 0.0;
+  std::size_t n_away = 0, trials = 0;
+  for (int k = 1; k <= 3; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "trial-%04d.csv", k);
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(fs::exists(d / name)) << r.err;
+    const Csv c = read_csv(d / name);
+    ASSERT_EQ(c.header, kColumns);
+    ASSERT_GT(c.rows.size(), 10000u);
+    EXPECT_FALSE(c.truncated_last);
+    EXPECT_EQ(c.bad_rows, 0u);
+    ++trials;
+    double trial_sum_N = 0.0, min_delta_reel_rad = 1e9;
+    std::size_t trial_n = 0, reel_rows = 0, reel_not_back = 0, reel_below_threshold = 0, brake_negative = 0,
+                motor_error_rows = 0, reel_away = 0;
+    for (std::size_t i = 0; i < c.rows.size(); ++i) {
+      const std::string st = c.get(i, "state");
+      const double v = c.num(i, "true_pelvis_v_m_s");
+      const double motor_A = c.num(i, "motor_cmd_A");
+      if (st == "MotorError") ++motor_error_rows;
+      if (c.num(i, "brake_cmd_A") < 0.0) ++brake_negative;
+      // Moving away at (nearly) the hand's 0.3 m/s with the element active.
+      if (st == "Resisting" && v > 0.25) {
+        trial_sum_N += c.num(i, "true_tension_N");
+        ++trial_n;
+        if (motor_A < 0.0) ++reel_away;
+      }
+      if (motor_A < 0.0) {
+        ++reel_rows;
+        const double delta_rad = c.num(i, "theta_rad") - c.num(i, "true_pelvis_x_m") / kRadius_m;  // eq. 2.4.1
+        min_delta_reel_rad = std::min(min_delta_reel_rad, delta_rad);
+        if (!(v < 0.0)) ++reel_not_back;
+        if (delta_rad <= kThreshold_rad - kSonarTol_rad) ++reel_below_threshold;
+      }
+    }
+    ASSERT_GT(trial_n, 1000u) << "the hand never moved away with the element active";
+    const double mean_N = trial_sum_N / static_cast<double>(trial_n);
+    std::printf("force display %s: mean tension away %.2f N over %zu rows; %zu reel rows, min delta at a reel row "
+                "%.2f rad\n", name, mean_N, trial_n, reel_rows, min_delta_reel_rad);
+    EXPECT_NEAR(mean_N, 60.0, 6.0) << "§2.5.1: the display holds the desired 60 N";
+    EXPECT_GT(reel_rows, 100u) << "the motor never reeled the slack in on the way back";
+    EXPECT_EQ(reel_away, 0u);
+    EXPECT_EQ(reel_not_back, 0u) << "reel only while the hand moves toward the base";
+    EXPECT_EQ(reel_below_threshold, 0u) << "reel only when delta > 3 rad (eq. 2.4.1), min " << min_delta_reel_rad;
+    EXPECT_EQ(brake_negative, 0u);
+    EXPECT_EQ(motor_error_rows, 0u);
+    sum_away_N += trial_sum_N;
+    n_away += trial_n;
+  }
+  EXPECT_EQ(trials, 3u);
+  EXPECT_FALSE(fs::exists(d / "trial-0004.csv"));
+  ASSERT_GT(n_away, 0u);
+  EXPECT_NEAR(sum_away_N / static_cast<double>(n_away), 60.0, 6.0);
 }
 
 // ============================================================ real time

@@ -377,6 +377,29 @@ TEST(Script, TranslatesPlantCommandsSortedWithSequenceNumbers) {
   EXPECT_THROW(translate_script(in), std::invalid_argument);
 }
 
+TEST(Script, TranslatesForceDisplayHapticElement) {
+  using gpt::plant::ScriptCommand;
+  using gpt::plant::ScriptKind;
+  std::vector<ScriptCommand> in(4);
+  in[0].t_s = 1.0; in[0].kind = ScriptKind::kStart; in[0].force_N = 60.0; in[0].haptic = 1;  // constant force
+  in[1].t_s = 2.0; in[1].kind = ScriptKind::kStart; in[1].haptic = 2; in[1].stiffness_N_m = 200.0;   // spring
+  in[2].t_s = 3.0; in[2].kind = ScriptKind::kStart; in[2].haptic = 3; in[2].damping_Ns_m = 40.0;     // damper
+  in[3].t_s = 4.0; in[3].kind = ScriptKind::kStart; in[3].force_N = 56.0;                              // GPT start
+  const auto out = translate_script(in);
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out[0].cmd.haptic, gpt::core::HapticKind::kConstantForce);
+  EXPECT_DOUBLE_EQ(out[0].cmd.force_N, 60.0);
+  EXPECT_EQ(out[1].cmd.haptic, gpt::core::HapticKind::kSpring);
+  EXPECT_DOUBLE_EQ(out[1].cmd.stiffness_N_m, 200.0);
+  EXPECT_DOUBLE_EQ(out[1].cmd.damping_Ns_m, 0.0);
+  EXPECT_EQ(out[2].cmd.haptic, gpt::core::HapticKind::kDamper);
+  EXPECT_DOUBLE_EQ(out[2].cmd.damping_Ns_m, 40.0);
+  EXPECT_EQ(out[3].cmd.haptic, gpt::core::HapticKind::kFreeSpace);
+  EXPECT_DOUBLE_EQ(out[3].cmd.stiffness_N_m, 0.0);
+  in[0].haptic = 4;  // beyond kDamper: the loader never produces it
+  EXPECT_THROW(translate_script(in), std::invalid_argument);
+}
+
 // ---------------------------------------------------------------- watchdog
 TEST(WatchdogSupervisor, PingsOnlyWhileProgressAdvances) {
   std::atomic<std::uint64_t> ticks{0};

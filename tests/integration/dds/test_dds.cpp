@@ -63,9 +63,11 @@ class DdsTest : public ::testing::Test {
   void SetUp() override { ::setenv("CYCLONEDDS_URI", "file://" GPT_DDS_LOOPBACK_XML, 1); }
 
   /// A bridge on `domain` over a running fake core.
-  void start_bridge(unsigned domain, double rate_Hz = 100.0) {
+  void start_bridge(unsigned domain, double rate_Hz = 100.0,
+                    gpt::core::DeviceProfile profile = gpt::core::DeviceProfile::kGpt) {
     gpt::dds::BridgeOptions o;
     o.domain_id = domain;
+    o.profile = profile;
     o.telemetry_rate_Hz = rate_Hz;
     o.software_version = "test";
     o.config_digest = "0123456789abcdef";
@@ -380,6 +382,50 @@ TEST_F(DdsTest, RandomGarbageCommandsNeverPostNonFiniteOrOutOfBoundsCommands) {
 }
 
 // ------------------------------------------------------------------- gptctl
+
+TEST_F(DdsTest, GptctlStartCarriesTheHapticElementToAForceDisplay) {
+  start_bridge(194, 100.0, gpt::core::DeviceProfile::kForceDisplay);
+  // Out of the core's bounds (ParamBounds: k <= 1e5 N/m, c <= 1e4 N*s/m) or an unknown element: usage errors.
+  for (const char* bad : {"start --subject 1 --force-N 0 --haptic spring --stiffness-N-m 100001",
+                          "start --subject 1 --force-N 0 --haptic damper --damping-Ns-m 10001",
+                          "start --subject 1 --force-N 0 --haptic wall"}) {
+    Proc b = run(gptctl(194, bad));
+    EXPECT_EQ(b.rc, 2) << bad << "\n" << b.out;
+  }
+  Proc r = run(gptctl(194, "start --subject 1 --force-N 0 --haptic spring --stiffness-N-m 200 --damping-Ns-m 5"));
+  EXPECT_EQ(r.rc, 0) << r.out;
+  ASSERT_TRUE(wait_core_state(State::kNonResisting));
+  auto rx = core_->received();
+  ASSERT_EQ(rx.size(), 1u);
+  EXPECT_EQ(rx[0].kind, CommandKind::kStart);
+  EXPECT_EQ(rx[0].haptic, gpt::core::HapticKind::kSpring);
+  EXPECT_DOUBLE_EQ(rx[0].stiffness_N_m, 200.0);
+  EXPECT_DOUBLE_EQ(rx[0].damping_Ns_m, 5.0);
+  ASSERT_TRUE(wait_bridge_sees(State::kNonResisting));
+  r = run(gptctl(194, "stop"));
+  EXPECT_EQ(r.rc, 0) << r.out;
+  ASSERT_TRUE(wait_bridge_sees(State::kIdle));
+  r = run(gptctl(194, "start --subject 1 --force-N 60 --haptic constant-force"));
+  EXPECT_EQ(r.rc, 0) << r.out;
+  ASSERT_TRUE(wait_bridge_sees(State::kNonResisting));
+  rx = core_->received();
+  ASSERT_EQ(rx.size(), 3u);
+  EXPECT_EQ(rx[2].haptic, gpt::core::HapticKind::kConstantForce);
+  EXPECT_DOUBLE_EQ(rx[2].force_N, 60.0);
+  EXPECT_DOUBLE_EQ(rx[2].stiffness_N_m, 0.0);
+}
+
+TEST_F(DdsTest, GptctlHapticFieldsDoNotReachAGptCore) {
+  start_bridge(193);
+  Proc r = run(gptctl(193, "start --subject 2 --force-N 56 --haptic damper --damping-Ns-m 40"));
+  EXPECT_EQ(r.rc, 0) << r.out;
+  ASSERT_TRUE(wait_core_state(State::kNonResisting));
+  const auto rx = core_->received();
+  ASSERT_EQ(rx.size(), 1u);
+  EXPECT_DOUBLE_EQ(rx[0].force_N, 56.0);
+  EXPECT_EQ(rx[0].haptic, gpt::core::HapticKind::kFreeSpace) << "the GPT profile ignores the haptic fields";
+  EXPECT_DOUBLE_EQ(rx[0].damping_Ns_m, 0.0);
+}
 
 TEST_F(DdsTest, GptctlAcceptedCommandReachesTheRingExactlyOnce) {
   start_bridge(187);

@@ -27,6 +27,20 @@ TEST(Config, ShippedFileEqualsEmbeddedDefaults) {
   EXPECT_EQ(gpt::config::digest(file), gpt::config::digest(gpt::config::defaults()));
 }
 
+TEST(Config, ShippedForceDisplayFileIsTheDefaultsPlusTheReelOverspeed) {
+  const Config file = gpt::config::load_file(std::string(GPT_SOURCE_DIR) + "/config/force-display.yaml");
+  // The shipped file differs from force_display_defaults() only in the reel overspeed limit.
+  const Config minimal = gpt::config::load_string(
+      "profile: force_display\nsupervisor: {reel_overspeed_rad_s: 100.0}\n", "minimal.yaml");
+  EXPECT_EQ(file.params.profile, gpt::core::DeviceProfile::kForceDisplay);
+  EXPECT_EQ(file.params.supervisor.reel_overspeed_rad_s, 100.0);
+  EXPECT_EQ(file.params.supervisor.max_force_N, 130.0);  // §2.4.1
+  EXPECT_EQ(file.params.spool.radius_m, 0.0127);         // §2.2.1
+  EXPECT_EQ(gpt::config::to_yaml(file), gpt::config::to_yaml(minimal));
+  EXPECT_EQ(gpt::config::digest(file), gpt::config::digest(minimal));
+  EXPECT_NE(gpt::config::digest(file), gpt::config::digest(gpt::config::defaults()));
+}
+
 TEST(Config, EmptyDocumentGivesDefaults) {
   const Config c = gpt::config::load_string("", "empty.yaml");
   EXPECT_EQ(gpt::config::to_yaml(c), gpt::config::to_yaml(gpt::config::defaults()));

@@ -139,6 +139,67 @@ TEST(ScenarioLoader, StartForceForms) {
   EXPECT_EQ(s.script[1].force_N, 28.0);
 }
 
+TEST(ScenarioLoader, StartHapticElement) {
+  // Good: every element name, numbered like core::HapticKind; absent = free space, 0, 0.
+  const auto s = gp::load_scenario_string(
+      "end_time_s: 10\nscript:\n"
+      "  - {t_s: 1, command: start, force_N: 60, haptic: constant_force}\n"
+      "  - {t_s: 2, command: start, force_N: 0, haptic: spring, stiffness_N_m: 200}\n"
+      "  - {t_s: 3, command: start, force_N: 0, haptic: damper, damping_Ns_m: 40.5}\n"
+      "  - {t_s: 4, command: start, force_N: 0, haptic: free_space}\n"
+      "  - {t_s: 5, command: start, force_N: 56}\n"
+      "  - {t_s: 6, command: start, force_N: 0, haptic: spring, stiffness_N_m: 100000, damping_Ns_m: 10000}\n",
+      "ok.yaml");
+  ASSERT_EQ(s.script.size(), 6u);
+  EXPECT_EQ(s.script[0].haptic, 1);
+  EXPECT_EQ(s.script[0].force_N, 60.0);
+  EXPECT_EQ(s.script[1].haptic, 2);
+  EXPECT_EQ(s.script[1].stiffness_N_m, 200.0);
+  EXPECT_EQ(s.script[1].damping_Ns_m, 0.0);
+  EXPECT_EQ(s.script[2].haptic, 3);
+  EXPECT_EQ(s.script[2].damping_Ns_m, 40.5);
+  EXPECT_EQ(s.script[3].haptic, 0);
+  EXPECT_EQ(s.script[4].haptic, 0);
+  EXPECT_EQ(s.script[4].stiffness_N_m, 0.0);
+  EXPECT_EQ(s.script[5].stiffness_N_m, 1e5);  // bounds inclusive (core::ParamBounds)
+  EXPECT_EQ(s.script[5].damping_Ns_m, 1e4);
+  // Canonical YAML keeps them.
+  const std::string y = gp::to_yaml(s);
+  const gp::Scenario back = gp::load_scenario_string(y, "rt.yaml");
+  EXPECT_EQ(gp::to_yaml(back), y);
+  EXPECT_EQ(back.script[1].haptic, 2);
+  EXPECT_EQ(back.script[1].stiffness_N_m, 200.0);
+  EXPECT_EQ(back.script[2].damping_Ns_m, 40.5);
+  const std::size_t gpt_line = y.find("{t_s: 5, command: start");
+  ASSERT_NE(gpt_line, std::string::npos);
+  EXPECT_EQ(y.substr(gpt_line, y.find('\n', gpt_line) - gpt_line).find("haptic"), std::string::npos)
+      << "a GPT start writes no haptic keys:\n" << y;
+
+  // Bad: unknown element, out of range, wrong type, on a non-start command.
+  EXPECT_TRUE(has_issue(
+      issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: start, force_N: 1, haptic: wall}\n"),
+      "script[0].haptic", 3, 50, "'wall' is not one of"));
+  EXPECT_TRUE(has_issue(
+      issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: start, force_N: 1, stiffness_N_m: 100001}\n"),
+      "script[0].stiffness_N_m", 3, 57, "out of range"));
+  EXPECT_TRUE(has_issue(
+      issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: start, force_N: 1, stiffness_N_m: -1}\n"),
+      "script[0].stiffness_N_m", 3, 57, "out of range"));
+  EXPECT_TRUE(has_issue(
+      issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: start, force_N: 1, damping_Ns_m: 10001}\n"),
+      "script[0].damping_Ns_m", 3, 56, "out of range"));
+  EXPECT_TRUE(has_issue(
+      issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: start, force_N: 1, damping_Ns_m: soft}\n"),
+      "script[0].damping_Ns_m", 3, 56, ""));
+  EXPECT_TRUE(has_issue(issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: stop, haptic: spring}\n"),
+                        "script[0].haptic", 3, 37, "does not apply"));
+  EXPECT_TRUE(has_issue(issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: reel, stiffness_N_m: 5}\n"),
+                        "script[0].stiffness_N_m", 3, 44, "does not apply"));
+  EXPECT_TRUE(has_issue(
+      issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: set, param: force_N, value: 1, damping_Ns_m: 5}\n"),
+      "script[0].damping_Ns_m", 3, 68, "does not apply"));
+}
+
 TEST(ScenarioLoader, FaultKindSpecificChecks) {
   EXPECT_TRUE(has_issue(issues_of("end_time_s: 10\nfaults:\n  - {t_s: 1, kind: radio_burst, mask: 3}\n"),
                         "faults[0].mask", 3, 39, "applies only to switch"));
@@ -258,7 +319,8 @@ TEST(ShippedScenarios, AllLoadAndRoundTrip) {
   }
   for (const char* want : {"default.yaml", "verification-0bl.yaml", "verification-20bl.yaml", "verification-30bl.yaml",
                            "verification-40bl.yaml", "verification-50bl.yaml", "verification-60bl.yaml",
-                           "hemiparetic-example.yaml", "fault-example.yaml"})
+                           "hemiparetic-example.yaml", "fault-example.yaml",
+                           "force-display-constant.yaml", "force-display-spring.yaml"})
     EXPECT_TRUE(found.count(want)) << want << " not shipped";
 }
 

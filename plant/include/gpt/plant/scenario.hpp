@@ -123,11 +123,18 @@ enum class ScriptKind : std::uint8_t {
 
 /// One operator action at a time. `start` takes subject and a force given
 /// either as force_N or as percent_bl of baseline_N (resolved at load time).
+/// Force-display starts (§2.5) may also name a haptic element.
 struct ScriptCommand {
   double t_s = 0.0;
   ScriptKind kind = ScriptKind::kStart;
   int subject = 0;
   double force_N = 0.0;
+  /// kStart, force display: haptic element in the core's numbering
+  /// (core::HapticKind, not included here): 0 free_space, 1 constant_force,
+  /// 2 spring, 3 damper. Ignored by the GPT profile.
+  std::uint8_t haptic = 0;
+  double stiffness_N_m = 0.0;  ///< kStart: spring k, 0..1e5 N/m (core::ParamBounds)
+  double damping_Ns_m = 0.0;   ///< kStart: damper c, 0..1e4 N·s/m (core::ParamBounds)
   std::string param;   ///< kSet: ramp_time_s | reel_speed_rad_s | reel_tau0_Nm | friction_comp_Nm | force_N
   double value = 0.0;  ///< kSet
 };

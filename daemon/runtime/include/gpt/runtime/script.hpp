@@ -12,7 +12,8 @@ namespace gpt::runtime {
 
 /// Sorted by t_s (stable). Sequence numbers are 1, 2, 3, ... in script order.
 /// Throws std::invalid_argument for a `set` command whose param is unknown
-/// (the scenario loader should already have rejected it).
+/// or for a haptic element beyond 3 (the scenario loader should already have
+/// rejected both). Start: haptic, stiffness_N_m, damping_Ns_m are copied.
 std::vector<ScriptEntry> translate_script(const std::vector<plant::ScriptCommand>& script);
 
 }  // namespace gpt::runtime
