@@ -27,9 +27,9 @@ rig:
 
 walk:
   kind: hand
-  start_x_m: 0.0                # hand at the base at rest: the core's eq. 2.4.1 takes δ = θ − x/r with
-                                # θ = 0 at Start, i.e. it assumes the sonar reads 0 there (a hand that
-                                # starts 0.3 m out biases δ by −0.3/r = −24 rad and leaves that slack)
+  start_x_m: 0.0                # hand at the base at rest (any start works: the core takes eq. 2.4.1's
+                                # x from where the sonar read at Start, as θ is zeroed there; with
+                                # 0.3 m the three moves give the same 59.1/58.6/57.3 N)
   hand_speed_m_s: 0.3           # §2.5.1: slow move ≈ 0.3 m/s
   hand_travel_m: 1.5
   hand_pause_s: 1.0

@@ -21,7 +21,7 @@ rig:
 
 walk:
   kind: hand
-  start_x_m: 0.0                # at the base (see force-display-constant.yaml)
+  start_x_m: 0.0                # at the base
   hand_speed_m_s: 0.3           # §2.5.1: slow move ≈ 0.3 m/s
   hand_travel_m: 1.5
   hand_pause_s: 1.0

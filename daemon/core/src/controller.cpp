@@ -113,6 +113,7 @@ struct Controller::Impl {
     sonar_last_stamp_s = -1.0;
     sonar_last_m = 0.0;
     sonar_speed_m_s = 0.0;
+    sonar_x0_m = 0.0;
   }
 
   // [control thread] Sonar (force display): freshness and a low-passed speed.
@@ -144,6 +145,9 @@ struct Controller::Impl {
   double sonar_last_stamp_s = -1.0;
   double sonar_last_m = 0.0;
   double sonar_speed_m_s = 0.0;
+  /// Sonar reading when Start was accepted: θ is zeroed at Start (§3.3.4),
+  /// so eq. 2.4.1 compares θ with the distance moved since then.
+  double sonar_x0_m = 0.0;
 };
 
 Controller::Controller(const Params& p) {
@@ -206,7 +210,11 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   in.encoder_stale = m.velocity.stale();
   in.sonar_stale = !sonar_fresh;
   in.display_reel_recent = (t - m.last_display_reel_s) <= kDisplayReelGrace_s;
+  const State state_before = m.supervisor.state();
   const Decision d = m.supervisor.step(in, cmd, ev);
+  if (display && cmd.kind == CommandKind::kStart && state_before == State::kIdle && d.state != State::kIdle) {
+    m.sonar_x0_m = m.sonar_have ? m.sonar_last_m : 0.0;
+  }
   const RuntimeParams& rt = m.supervisor.runtime();
   const double theta = theta_raw - m.supervisor.theta_zero_rad();
   const double omega = m.velocity.omega_rad_s();
@@ -218,7 +226,7 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
     DisplayReelInput ri;
     ri.theta_rad = theta;
     ri.omega_rad_s = omega;
-    ri.x_m = m.sonar_last_m;
+    ri.x_m = m.sonar_last_m - m.sonar_x0_m;  // eq. 2.4.1 x, from where the hand was at Start
     ri.v_m_s = m.sonar_speed_m_s;
     ri.sonar_fresh = sonar_fresh && !in.encoder_stale;
     display_reel_out = display_reel(p.force_display, p.spool.radius_m, ri);

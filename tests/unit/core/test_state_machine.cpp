@@ -615,6 +615,29 @@ TEST(ForceDisplay, ConstantForceAndReel) {
   EXPECT_EQ(r.c.state(), State::kIdle);
 }
 
+// The hand need not start at the base: θ is zeroed at Start, so the reel
+// threshold (eq. 2.4.1) must compare θ with the distance moved since Start.
+TEST(ForceDisplay, ReelThresholdCountsFromTheStartPosition) {
+  Rig r(force_display_defaults());
+  r.sonar_m = 0.30;  // hand 30 cm out when Start is pressed
+  r.run(0.1);
+  OperatorCommand c = r.cmd(CommandKind::kStart, 60.0);
+  c.haptic = HapticKind::kConstantForce;
+  r.tick(c);
+  r.omega_true = 20.0;  // away at 0.254 m/s for 0.5 s: θ = 10 rad
+  for (int k = 0; k < 500; ++k) {
+    r.sonar_m = 0.30 + r.theta_true * 0.0127;
+    r.tick();
+  }
+  r.omega_true = 0.0;  // the hand comes back 5 cm (3.9 rad of slack): δ > δ_th = 3 rad → reel
+  bool reeled = false;
+  for (int k = 0; k < 100; ++k) {
+    r.sonar_m -= 0.0005;
+    if (r.tick().motor_current_A < 0.0) reeled = true;
+  }
+  EXPECT_TRUE(reeled) << "with x measured from the base, δ = θ − x/r would be 23.6 rad lower and no reel would start";
+}
+
 TEST(ForceDisplay, SpringForceFromTheta) {
   Rig r(force_display_defaults());
   r.run(0.02);
