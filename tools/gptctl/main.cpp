@@ -153,6 +153,12 @@ unsigned default_domain() {
   return static_cast<unsigned>(std::strtoul(e, nullptr, 10));
 }
 
+/// The one "no daemon" report of every subcommand (exit code kNoDaemon).
+int no_daemon(const Options& o) {
+  std::fprintf(stderr, "gptctl: no daemon on DDS domain %u (waited %g s)\n", o.domain, o.timeout_s);
+  return kNoDaemon;
+}
+
 int run_command(const Options& o, const gpt_dds_Command& cmd) {
   gpt::dds::Client cl(o.domain, gpt::dds::kClientEvents | gpt::dds::kClientCommands | gpt::dds::kClientStatus,
                       gpt::dds::make_sender_id("gptctl"));
@@ -162,8 +168,7 @@ int run_command(const Options& o, const gpt_dds_Command& cmd) {
   };
   gpt_dds_Status st;
   if (!cl.wait_status(o.timeout_s, st) || !cl.wait_command_reader(left())) {
-    std::fprintf(stderr, "gptctl: no daemon on DDS domain %u (waited %g s)\n", o.domain, o.timeout_s);
-    return kNoDaemon;
+    return no_daemon(o);
   }
   const std::uint32_t seq = cl.send(cmd);
   if (seq == 0) {
@@ -191,8 +196,7 @@ int run_status(const Options& o) {
   gpt::dds::Client cl(o.domain, gpt::dds::kClientStatus);
   gpt_dds_Status st;
   if (!cl.wait_status(o.timeout_s, st)) {
-    std::fprintf(stderr, "gptctl: no daemon on DDS domain %u (waited %g s)\n", o.domain, o.timeout_s);
-    return kNoDaemon;
+    return no_daemon(o);
   }
   print_status(st, o.json);
   return 0;
@@ -202,8 +206,7 @@ int run_monitor(const Options& o, long count, double duration_s) {
   gpt::dds::Client cl(o.domain, gpt::dds::kClientTelemetry | gpt::dds::kClientStatus);
   gpt_dds_Status st;
   if (!cl.wait_status(o.timeout_s, st)) {
-    std::fprintf(stderr, "gptctl: no daemon on DDS domain %u (waited %g s)\n", o.domain, o.timeout_s);
-    return kNoDaemon;
+    return no_daemon(o);
   }
   const bool tty = !o.json && isatty(STDOUT_FILENO) != 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -240,8 +243,7 @@ int run_events(const Options& o, bool follow, double duration_s) {
   gpt::dds::Client cl(o.domain, gpt::dds::kClientEvents | gpt::dds::kClientStatus);
   gpt_dds_Status st;
   if (!cl.wait_status(o.timeout_s, st)) {
-    std::fprintf(stderr, "gptctl: no daemon on DDS domain %u (waited %g s)\n", o.domain, o.timeout_s);
-    return kNoDaemon;
+    return no_daemon(o);
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto last_rx = t0;
