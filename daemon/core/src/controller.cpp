@@ -328,7 +328,6 @@ ActuatorCommand Controller::actuator_command() const noexcept {
 
 State Controller::state() const noexcept { return impl_->supervisor.state(); }
 const Params& Controller::params() const noexcept { return impl_->params; }
-double Controller::trial_force_N() const noexcept { return impl_->supervisor.runtime().force_N; }
 std::int32_t Controller::trial_subject() const noexcept { return impl_->supervisor.subject(); }
 
 OperatorSettings Controller::operator_settings() const noexcept {

@@ -149,13 +149,8 @@ void ControlLoop::tick_once(double t_s, double latency_s) noexcept {
   s.flags = flags;
   s.trial = trial_;
   // The values in force (SetParam changes them), not the configured defaults.
-  const core::OperatorSettings op = ctl_.operator_settings();
+  static_cast<core::OperatorSettings&>(s.op) = ctl_.operator_settings();
   s.op.subject = ctl_.trial_subject();
-  s.op.force_N = op.force_N;
-  s.op.ramp_time_s = op.ramp_time_s;
-  s.op.reel_speed_rad_s = op.reel_speed_rad_s;
-  s.op.reel_tau0_Nm = op.reel_tau0_Nm;
-  s.op.friction_comp_Nm = op.friction_comp_Nm;
   s.loop = stats_.snapshot();
   s.recorder_drops = rec_ring_.dropped();
   (void)backend_.ground_truth(s.truth);

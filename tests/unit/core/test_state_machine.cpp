@@ -441,7 +441,7 @@ TEST(StateMachine, StartZeroesEncoderAndValidatesForce) {
   EXPECT_EQ(test::command_events(o, c.seq, &acc), 1);
   EXPECT_TRUE(acc);
   EXPECT_NEAR(o.theta_rad, 0.0, 1e-3);
-  EXPECT_EQ(r.c.trial_force_N(), 42.0);
+  EXPECT_EQ(r.c.operator_settings().force_N, 42.0);
   EXPECT_EQ(r.c.trial_subject(), 12);
   r.theta_true += 1.0;
   EXPECT_NEAR(r.tick().theta_rad, 1.0, 2e-3);

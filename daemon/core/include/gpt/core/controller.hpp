@@ -44,8 +44,7 @@ class Controller {
 
   State state() const noexcept;
   const Params& params() const noexcept;
-  /// Parameters of the running trial (force, subject) for recording.
-  double trial_force_N() const noexcept;
+  /// Subject number of the running trial, for recording.
   std::int32_t trial_subject() const noexcept;
   /// Operator-tunable values in force (config defaults + SetParam).
   OperatorSettings operator_settings() const noexcept;

@@ -10,20 +10,18 @@
 
 #include "gpt/backend/backend.hpp"
 #include "gpt/backend/frame.hpp"
+#include "gpt/core/controller.hpp"
 #include "gpt/core/types.hpp"
 #include "gpt/runtime/loop_stats.hpp"
 #include "gpt/runtime/spsc_ring.hpp"
 
 namespace gpt::runtime {
 
-/// Operator parameters in force this tick (the GUI fields of Fig. 3.5).
-struct OperatorParams {
+/// Operator parameters in force this tick (the GUI fields of Fig. 3.5):
+/// the core's settings (force_N, ramp_time_s, reel_speed_rad_s,
+/// reel_tau0_Nm, friction_comp_Nm, walking_angle_rad) plus the subject.
+struct OperatorParams : core::OperatorSettings {
   std::int32_t subject = 0;        ///< subject number of the running trial
-  double force_N = 0.0;            ///< trial resistance force
-  double ramp_time_s = 0.0;        ///< t_r (§3.3.3)
-  double reel_speed_rad_s = 0.0;   ///< v_des (eq. 3.3.1)
-  double reel_tau0_Nm = 0.0;       ///< τ_m0 (eq. 3.3.1)
-  double friction_comp_Nm = 0.0;   ///< forward friction compensation (§3.3.3)
 };
 
 /// Sample flags (TelemetrySample::flags).
