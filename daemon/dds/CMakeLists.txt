@@ -8,7 +8,7 @@ target_include_directories(gpt_dds PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   # header-only parts of the runtime (SpscRing, TelemetrySample, mailbox)
   ${PROJECT_SOURCE_DIR}/daemon/runtime/include)
-target_link_libraries(gpt_dds PUBLIC gpt_dds_types CycloneDDS::ddsc gpt_core gpt_backend Threads::Threads
+target_link_libraries(gpt_dds PUBLIC gpt_dds_types CycloneDDS::ddsc gpt_core gpt_backend gpt_rt Threads::Threads
   PRIVATE gpt_warnings)
 
 install(FILES idl/gpt.idl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt/dds)

@@ -1,37 +1,16 @@
-# The gptd runtime (issue 4): loop, RT setup, rings, recorder, systemd
-# notify/watchdog, status line; and the gptd executable.
+# The gptd runtime: the one tick (session), the fixed-rate loop, rings,
+# recorder, systemd notify/watchdog, status line. It links no plant and no
+# driver: devices arrive through the DeviceSet, simulation through SimLink.
 add_library(gpt_runtime STATIC
   src/control_loop.cpp
   src/loop_stats.cpp
   src/notify.cpp
   src/recorder.cpp
-  src/rt.cpp
-  src/script.cpp
+  src/session.cpp
   src/status_line.cpp)
 target_include_directories(gpt_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gpt_runtime
-  PUBLIC gpt_core gpt_backend gpt_plant Threads::Threads
+  PUBLIC gpt_core gpt_backend gpt_rt gpt_recording Threads::Threads
   PRIVATE spdlog::spdlog yaml-cpp PkgConfig::SYSTEMD gpt_warnings)
 add_library(gpt::runtime ALIAS gpt_runtime)
 
-add_executable(gptd main.cpp)
-target_link_libraries(gptd PRIVATE gpt_dds gpt_runtime gpt_config gpt_plant gpt_core gpt_yamlcheck
-  spdlog::spdlog CLI11::CLI11 gpt_warnings)
-target_compile_definitions(gptd PRIVATE GPT_VERSION_STRING="${GPT_VERSION_STRING}")
-
-# Installation: binary, systemd unit, sysusers.d entry (config/gpt.yaml is
-# installed by the top level to ${CMAKE_INSTALL_SYSCONFDIR}/gptd).
-set(GPT_SYSTEMD_UNITDIR "lib/systemd/system" CACHE STRING "where gptd.service is installed (relative to prefix)")
-set(GPT_SYSUSERSDIR "lib/sysusers.d" CACHE STRING "where the sysusers.d entry is installed (relative to prefix)")
-install(TARGETS gptd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The shipped unit names /usr/local paths; the install step rewrites them
-# for the prefix actually used (also `cmake --install --prefix P`, DESTDIR).
-install(CODE "
-  file(READ \"${gptd_SOURCE_DIR}/systemd/gptd.service\" _gpt_unit)
-  string(REPLACE \"/usr/local/bin/gptd\" \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/gptd\" _gpt_unit \"\${_gpt_unit}\")
-  string(REPLACE \"/usr/local/etc/gptd/\" \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_SYSCONFDIR}/gptd/\" _gpt_unit \"\${_gpt_unit}\")
-  set(_gpt_dst \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${GPT_SYSTEMD_UNITDIR}/gptd.service\")
-  message(STATUS \"Installing: \${_gpt_dst}\")
-  file(WRITE \"\${_gpt_dst}\" \"\${_gpt_unit}\")
-")
-install(FILES ${gptd_SOURCE_DIR}/systemd/gptd.sysusers DESTINATION ${GPT_SYSUSERSDIR} RENAME gptd.conf)

@@ -39,9 +39,11 @@
 //                                            force_N = percent_bl * baseline_N / 100),
 //         haptic (start only, force display): free_space|constant_force|spring|damper,
 //         stiffness_N_m (start only, 0..1e5), damping_Ns_m (start only, 0..1e4),
-//         param (set only, REQUIRED there): ramp_time_s|reel_speed_rad_s|
-//                                           reel_tau0_Nm|friction_comp_Nm|force_N,
-//         value (set only, REQUIRED there, >= 0) }
+//         param (set only, REQUIRED there): a name of the daemon's operator
+//               table (ramp_time_s, ..., walking_angle_rad; docs/parameters.md),
+//         value (set only, REQUIRED there, within that parameter's bound) }
+//       names, values and the Start fields are judged by the daemon's
+//       command check (ScriptCheck) when the loader is given one
 //
 // Consistency checks: script sorted by t_s; no script command or fault start
 // beyond end_time_s; a key that does not apply to a command/fault kind is an
@@ -76,8 +78,6 @@ const std::vector<std::string> kScriptKinds = {"start",  "stop", "reel", "manual
                                                "manual_reel_stop", "set"};
 // Same numbering as core::HapticKind (the plant does not include core headers).
 const std::vector<std::string> kHapticKinds = {"free_space", "constant_force", "spring", "damper"};
-const std::vector<std::string> kSetParams = {"ramp_time_s", "reel_speed_rad_s", "reel_tau0_Nm",
-                                             "friction_comp_Nm", "force_N"};
 
 std::string stem_of(const std::string& path) {
   std::string s = path;
@@ -245,7 +245,7 @@ bool read_fault(yc::Reader& r, FaultEvent& f) {
   return ok_t && ok_kind && ok_value && ok_mask;
 }
 
-bool read_command(yc::Reader& r, ScriptCommand& c) {
+bool read_command(yc::Reader& r, ScriptCommand& c, const ScriptCheck& check) {
   const bool ok_t = r.get("t_s", c.t_s, yc::at_least(0.0));
   int kind = 0;
   const bool ok_kind = r.get_enum("command", kind, kScriptKinds);
@@ -329,23 +329,27 @@ bool read_command(yc::Reader& r, ScriptCommand& c) {
   }
   int param = 0;
   if (is_set) {
-    if (r.get_enum("param", param, kSetParams)) c.param = kSetParams[param]; else ok = false;
-    if (!r.get("value", c.value, yc::at_least(0.0))) ok = false;
-    if (c.param == "reel_speed_rad_s" && c.value <= 0.0) {
-      r.error("reel_speed_rad_s must be > 0", "value");
-      ok = false;
-    }
+    (void)param;
+    if (!r.get("param", c.param)) ok = false;
+    if (!r.get("value", c.value)) ok = false;
   } else {
     std::string dummy;
     r.opt("param", dummy);
     double v = 0.0;
     r.opt("value", v);
   }
+  if (ok && check) {
+    const std::string why = check(c);
+    if (!why.empty()) {
+      r.error(why, is_set ? "param" : "command");
+      ok = false;
+    }
+  }
   r.finish();
   return ok;
 }
 
-Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorList& errs) {
+Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorList& errs, const ScriptCheck& check) {
   Scenario s;
   s.source = file;
   s.name = stem_of(file);
@@ -387,7 +391,7 @@ Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorLis
   double last_t = -1.0;
   for (auto& cr : cmds) {
     ScriptCommand c;
-    const bool ok = read_command(cr, c);
+    const bool ok = read_command(cr, c, check);
     if (cr.has("t_s") && ok) {
       if (c.t_s < last_t) cr.error("script is not sorted by time (previous command at t_s = " +
                                        std::to_string(last_t) + ")", "t_s");
@@ -458,20 +462,21 @@ const char* to_string(FaultKind k) noexcept {
   return "?";
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path, const ScriptCheck& check) {
   yc::ErrorList errs;
   YAML::Node root = yc::parse_file(path, errs);
   if (!errs.empty()) throw yc::LoadError(std::move(errs));
-  Scenario s = from_node(root, path, errs);
+  Scenario s = from_node(root, path, errs, check);
   if (!errs.empty()) throw yc::LoadError(std::move(errs));
   return s;
 }
 
-Scenario load_scenario_string(const std::string& text, const std::string& display_name) {
+Scenario load_scenario_string(const std::string& text, const std::string& display_name,
+                              const ScriptCheck& check) {
   yc::ErrorList errs;
   YAML::Node root = yc::parse_string(text, display_name, errs);
   if (!errs.empty()) throw yc::LoadError(std::move(errs));
-  Scenario s = from_node(root, display_name, errs);
+  Scenario s = from_node(root, display_name, errs, check);
   if (!errs.empty()) throw yc::LoadError(std::move(errs));
   return s;
 }

@@ -4,6 +4,7 @@
 #include "gpt/core/controller.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "gpt/core/gait_detector.hpp"
 #include "gpt/core/haptics.hpp"
 #include "gpt/core/motor_controller.hpp"
+#include "gpt/core/params_fields.hpp"
 #include "gpt/core/safety_stage.hpp"
 #include "gpt/core/supervisor.hpp"
 #include "gpt/core/velocity_estimator.hpp"
@@ -27,67 +29,50 @@ constexpr double kDisplayReelGrace_s = 0.1;
 /// Force display: sonar speed low-pass cut-off (25 Hz samples, 0.01 m steps).
 constexpr double kSonarSpeedCutoff_Hz = 5.0;
 
-void require(bool ok, const char* field, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string("gpt::core::Params: ") + field + " " + what);
-}
 bool fin(double x) { return std::isfinite(x); }
 
-void validate(const Params& p) {
-  require(p.profile == DeviceProfile::kGpt || p.profile == DeviceProfile::kForceDisplay, "profile",
-          "must be gpt or force_display");
-  require(fin(p.control_rate_Hz) && p.control_rate_Hz > 0, "control_rate_Hz", "must be finite and > 0");
-  require(fin(p.spool.radius_m) && p.spool.radius_m > 0, "spool.radius_m", "must be finite and > 0");
-  require(p.spool.encoder_counts_per_rev > 0, "spool.encoder_counts_per_rev", "must be > 0");
-  require(p.brake.model == BrakeModel::kGptPower || p.brake.model == BrakeModel::kForceDisplayHysteresis,
-          "brake.model", "unknown");
-  const PowerModel* models[] = {&p.brake.gpt, &p.brake.rising, &p.brake.falling};
-  for (const PowerModel* m : models) {
-    require(fin(m->c0_A) && fin(m->c1_A) && fin(m->c2_A) && fin(m->c3_A), "brake.{gpt,rising,falling}",
-            "coefficients must be finite");
+/// Walks the field list (gpt/core/params_fields.hpp) and throws at the
+/// first field outside its bound, naming its key path.
+struct ParamCheck {
+  std::string prefix;
+  void section(const char* key, const auto& body) {
+    const std::string saved = prefix;
+    prefix += std::string(key) + ".";
+    body();
+    prefix = saved;
   }
-  require(fin(p.brake.max_torque_Nm) && p.brake.max_torque_Nm > 0, "brake.max_torque_Nm", "must be > 0");
-  require(fin(p.brake.max_current_A) && p.brake.max_current_A > 0, "brake.max_current_A", "must be > 0");
-  require(fin(p.brake.ramp_time_s) && p.brake.ramp_time_s >= 0 && p.brake.ramp_time_s <= ParamBounds::kRampMax_s,
-          "brake.ramp_time_s", "must be in [0, 0.5] s");
-  require(fin(p.brake.lock_torque_Nm) && p.brake.lock_torque_Nm > 0 &&
-              p.brake.lock_torque_Nm <= p.brake.max_torque_Nm,
-          "brake.lock_torque_Nm", "must be in (0, brake.max_torque_Nm]");
-  require(fin(p.brake.rate_limit_A_s) && p.brake.rate_limit_A_s > 0, "brake.rate_limit_A_s", "must be > 0");
-  require(fin(p.motor.kt_Nm_A) && p.motor.kt_Nm_A > 0, "motor.kt_Nm_A", "must be > 0");
-  require(fin(p.motor.max_current_A) && p.motor.max_current_A > 0, "motor.max_current_A", "must be > 0");
-  require(fin(p.motor.friction_comp_Nm) && p.motor.friction_comp_Nm >= 0 &&
-              p.motor.friction_comp_Nm <= ParamBounds::kFrictionCompMax_Nm,
-          "motor.friction_comp_Nm", "must be in [0, 0.15] N·m");
-  require(fin(p.motor.reel_tau0_Nm) && p.motor.reel_tau0_Nm >= 0 && p.motor.reel_tau0_Nm <= ParamBounds::kTau0Max_Nm,
-          "motor.reel_tau0_Nm", "must be in [0, 0.3] N·m");
-  require(fin(p.motor.reel_gain_Nms) && p.motor.reel_gain_Nms >= 0, "motor.reel_gain_Nms", "must be >= 0");
-  require(fin(p.motor.reel_speed_rad_s) && p.motor.reel_speed_rad_s >= ParamBounds::kReelSpeedMin_rad_s &&
-              p.motor.reel_speed_rad_s <= ParamBounds::kReelSpeedMax_rad_s,
-          "motor.reel_speed_rad_s", "must be in [1, 60] rad/s");
-  require(fin(p.motor.rate_limit_A_s) && p.motor.rate_limit_A_s > 0, "motor.rate_limit_A_s", "must be > 0");
-  require(fin(p.gait.link_timeout_s) && p.gait.link_timeout_s > 0, "gait.link_timeout_s", "must be > 0");
-  const auto& s = p.supervisor;
-  require(fin(s.resisting_timer_s) && s.resisting_timer_s >= 0, "supervisor.resisting_timer_s", "must be >= 0");
-  require(fin(s.motor_error_speed_rad_s) && s.motor_error_speed_rad_s > 0, "supervisor.motor_error_speed_rad_s",
-          "must be > 0");
-  require(fin(s.motor_error_window_s) && s.motor_error_window_s >= 0, "supervisor.motor_error_window_s",
-          "must be >= 0");
-  require(fin(s.reel_overspeed_rad_s) && s.reel_overspeed_rad_s > p.motor.reel_speed_rad_s,
-          "supervisor.reel_overspeed_rad_s", "must be > motor.reel_speed_rad_s");
-  require(fin(s.reel_done_angle_rad) && s.reel_done_angle_rad >= 0, "supervisor.reel_done_angle_rad",
-          "must be >= 0");
-  require(fin(s.reel_timeout_s) && s.reel_timeout_s > 0, "supervisor.reel_timeout_s", "must be > 0");
-  require(fin(s.max_force_N) && s.max_force_N > 0, "supervisor.max_force_N", "must be > 0");
-  const auto& f = p.force_display;
-  require(fin(f.reel_threshold_rad) && f.reel_threshold_rad >= 0, "force_display.reel_threshold_rad", "must be >= 0");
-  require(fin(f.free_space_comp_Nm) && f.free_space_comp_Nm >= 0, "force_display.free_space_comp_Nm",
-          "must be >= 0");
-  require(fin(f.sonar_timeout_s) && f.sonar_timeout_s > 0, "force_display.sonar_timeout_s", "must be > 0");
-  require(fin(f.reel_kp_1_s2) && f.reel_kp_1_s2 >= 0, "force_display.reel_kp_1_s2", "must be >= 0");
-  require(fin(f.reel_kd_1_s) && f.reel_kd_1_s >= 0, "force_display.reel_kd_1_s", "must be >= 0");
-  require(fin(f.inertia_kgm2) && f.inertia_kgm2 > 0, "force_display.inertia_kgm2", "must be > 0");
-  require(fin(f.damping_Nms) && f.damping_Nms >= 0, "force_display.damping_Nms", "must be >= 0");
-  require(fin(f.friction_Nm) && f.friction_Nm >= 0, "force_display.friction_Nm", "must be >= 0");
+  [[noreturn]] void fail(const char* key, const std::string& what) const {
+    throw std::invalid_argument("gpt::core::Params: " + prefix + key + " " + what);
+  }
+  static std::string interval(const Bound& b) {
+    return std::string(b.lo_open ? "(" : "[") + fmt_num(b.lo) + ", " + fmt_num(b.hi) + (b.hi_open ? ")" : "]");
+  }
+  static std::string fmt_num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+  }
+  void real(const char* key, double v, const Bound& b, const char* unit, const char*) const {
+    if (!b.contains(v)) fail(key, "must be finite and in " + interval(b) + " " + unit);
+  }
+  void integer(const char* key, int v, const Bound& b, const char* unit, const char*) const {
+    if (!b.contains(static_cast<double>(v))) fail(key, "must be in " + interval(b) + " " + unit);
+  }
+  void flag(const char*, bool, const char*) const {}
+  template <class E, std::size_t N>
+  void choice(const char* key, E v, const std::array<const char*, N>&, const char*) const {
+    if (static_cast<std::size_t>(v) >= N) fail(key, "unknown");
+  }
+};
+
+void validate(const Params& p) {
+  if (p.profile != DeviceProfile::kGpt && p.profile != DeviceProfile::kForceDisplay)
+    throw std::invalid_argument("gpt::core::Params: profile must be gpt or force_display");
+  ParamCheck check;
+  visit_params(p, check);
+  check_params_consistency(p, [](const char* section, const char* key, const char* msg) {
+    throw std::invalid_argument(std::string("gpt::core::Params: ") + section + "." + key + " " + msg);
+  });
 }
 
 }  // namespace
@@ -210,12 +195,14 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   in.encoder_stale = m.velocity.stale();
   in.sonar_stale = !sonar_fresh;
   in.display_reel_recent = (t - m.last_display_reel_s) <= kDisplayReelGrace_s;
+  in.device_fault = (frame.backend_flags & kBackendDeviceFault) != 0;
+  in.tick_gap = dt_s > p.supervisor.max_tick_gap_s;
   const State state_before = m.supervisor.state();
   const Decision d = m.supervisor.step(in, cmd, ev);
   if (display && cmd.kind == CommandKind::kStart && state_before == State::kIdle && d.state != State::kIdle) {
     m.sonar_x0_m = m.sonar_have ? m.sonar_last_m : 0.0;
   }
-  const RuntimeParams& rt = m.supervisor.runtime();
+  const OperatorSettings& rt = m.supervisor.runtime();
   const double theta = theta_raw - m.supervisor.theta_zero_rad();
   const double omega = m.velocity.omega_rad_s();
 
@@ -330,10 +317,8 @@ State Controller::state() const noexcept { return impl_->supervisor.state(); }
 const Params& Controller::params() const noexcept { return impl_->params; }
 std::int32_t Controller::trial_subject() const noexcept { return impl_->supervisor.subject(); }
 
-OperatorSettings Controller::operator_settings() const noexcept {
-  const RuntimeParams& r = impl_->supervisor.runtime();
-  return OperatorSettings{r.ramp_time_s,       r.reel_speed_rad_s, r.reel_tau0_Nm,
-                          r.friction_comp_Nm, r.force_N,          r.walking_angle_rad};
-}
+HapticKind Controller::haptic() const noexcept { return impl_->supervisor.haptic(); }
+
+OperatorSettings Controller::operator_settings() const noexcept { return impl_->supervisor.runtime(); }
 
 }  // namespace gpt::core

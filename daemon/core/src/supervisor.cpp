@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "gpt/core/command_check.hpp"
+
 namespace gpt::core {
 
 namespace {
@@ -13,12 +15,7 @@ constexpr double kTimeEps_s = 1e-9;
 Supervisor::Supervisor(const Params& p) noexcept : p_(p) { reset(); }
 
 void Supervisor::reset() noexcept {
-  rt_.ramp_time_s = p_.brake.ramp_time_s;
-  rt_.reel_speed_rad_s = p_.motor.reel_speed_rad_s;
-  rt_.reel_tau0_Nm = p_.motor.reel_tau0_Nm;
-  rt_.friction_comp_Nm = p_.motor.friction_comp_Nm;
-  rt_.force_N = 0.0;
-  rt_.walking_angle_rad = 0.0;
+  rt_ = initial_settings(p_);
   state_ = State::kIdle;
   faults_ = 0;
   published_faults_ = 0;
@@ -30,7 +27,7 @@ void Supervisor::reset() noexcept {
   pending_ = false;
   pending_id_ = ParamId::kNone;
   pending_value_ = 0.0;
-  runaway_s_ = 0.0;
+  runaway_since_s_ = -1.0;
   last_omega_rad_s_ = 0.0;
   coast_until_s_ = -1.0;
   coast_limit_rad_s_ = 0.0;
@@ -81,101 +78,58 @@ void Supervisor::reject(const OperatorCommand& cmd, RejectReason why, double t_s
                 static_cast<std::uint8_t>(why), cmd.seq, 0});
 }
 
-RejectReason Supervisor::validate_param(const OperatorCommand& cmd) const noexcept {
-  const double v = cmd.value;
-  if (!finite(v)) return RejectReason::kNotFinite;
-  switch (cmd.param) {
-    case ParamId::kRampTime_s:
-      return (v >= 0.0 && v <= ParamBounds::kRampMax_s) ? RejectReason::kNone : RejectReason::kOutOfRange;
-    case ParamId::kReelSpeed_rad_s:
-      return (v >= ParamBounds::kReelSpeedMin_rad_s && v <= ParamBounds::kReelSpeedMax_rad_s)
-                 ? RejectReason::kNone
-                 : RejectReason::kOutOfRange;
-    case ParamId::kReelTau0_Nm:
-      return (v >= 0.0 && v <= ParamBounds::kTau0Max_Nm) ? RejectReason::kNone : RejectReason::kOutOfRange;
-    case ParamId::kFrictionComp_Nm:
-      return (v >= 0.0 && v <= ParamBounds::kFrictionCompMax_Nm) ? RejectReason::kNone
-                                                                  : RejectReason::kOutOfRange;
-    case ParamId::kForce_N:
-      return (v >= 0.0 && v <= p_.supervisor.max_force_N) ? RejectReason::kNone : RejectReason::kOutOfRange;
-    case ParamId::kWalkingAngle_rad:
-      return std::fabs(v) < ParamBounds::kWalkingAngleMax_rad ? RejectReason::kNone
-                                                              : RejectReason::kOutOfRange;
-    case ParamId::kNone:
-      break;
-  }
-  return RejectReason::kUnknownCommand;
-}
-
 // Returns true iff the command changed the state.
 bool Supervisor::handle_command(const SupervisorInput& in, const OperatorCommand& cmd, EventSink& ev) noexcept {
   const double t = in.t_s;
   const State before = state_;
+  if (cmd.kind == CommandKind::kNone) return false;
+  RejectReason why = check_command(cmd, state_, p_);
+  const bool enables_outputs = cmd.kind == CommandKind::kStart || cmd.kind == CommandKind::kReel ||
+                               cmd.kind == CommandKind::kManualReelStart;
+  // A device that is down must come back before anything drives the outputs again.
+  if (why == RejectReason::kNone && enables_outputs && (faults_ & kFaultBackend) != 0) why = RejectReason::kDeviceFault;
+  if (why != RejectReason::kNone) {
+    reject(cmd, why, t, ev);
+    return false;
+  }
+  accept(cmd, t, ev);
   switch (cmd.kind) {
-    case CommandKind::kNone:
-      return false;
     case CommandKind::kStart: {
-      if (state_ != State::kIdle) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
-      if (!finite(cmd.force_N)) return reject(cmd, RejectReason::kNotFinite, t, ev), false;
-      if (cmd.force_N < 0.0 || cmd.force_N > p_.supervisor.max_force_N)
-        return reject(cmd, RejectReason::kOutOfRange, t, ev), false;
       const bool display = p_.profile == DeviceProfile::kForceDisplay;
       if (display) {
-        if (!finite(cmd.stiffness_N_m) || !finite(cmd.damping_Ns_m))
-          return reject(cmd, RejectReason::kNotFinite, t, ev), false;
-        if (static_cast<std::uint8_t>(cmd.haptic) > static_cast<std::uint8_t>(HapticKind::kDamper) ||
-            cmd.stiffness_N_m < 0.0 || cmd.stiffness_N_m > ParamBounds::kStiffnessMax_N_m ||
-            cmd.damping_Ns_m < 0.0 || cmd.damping_Ns_m > ParamBounds::kDampingMax_Ns_m)
-          return reject(cmd, RejectReason::kOutOfRange, t, ev), false;
         haptic_ = cmd.haptic;
         stiffness_N_m_ = cmd.stiffness_N_m;
         damping_Ns_m_ = cmd.damping_Ns_m;
       }
-      accept(cmd, t, ev);
       theta_zero_rad_ = in.theta_raw_rad;  // §3.3.4: "the GPT zeros the motor encoder reading"
       subject_ = cmd.subject;
       rt_.force_N = cmd.force_N;
       force_set_N_ = cmd.force_N;
       force_slew_N_s_ = 0.0;
-      faults_ &= ~kFaultReelTimeout;
+      faults_ &= ~(kFaultReelTimeout | kFaultLoopStall);
       set_state(display ? State::kResisting : State::kNonResisting, t, ev);
       if (display) restart_ramp_ = true;
       break;
     }
     case CommandKind::kStop:
-      if (state_ == State::kIdle) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
-      accept(cmd, t, ev);
+    case CommandKind::kManualReelStop:
       set_state(State::kIdle, t, ev);
       break;
     case CommandKind::kReel:
-      if (state_ != State::kIdle) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
-      accept(cmd, t, ev);
       reel_start_s_ = t;
       faults_ &= ~kFaultReelTimeout;
       set_state(State::kReeling, t, ev);
       break;
     case CommandKind::kManualReelStart:
-      if (state_ != State::kIdle) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
-      accept(cmd, t, ev);
       set_state(State::kManualReel, t, ev);
       break;
-    case CommandKind::kManualReelStop:
-      if (state_ != State::kManualReel) return reject(cmd, RejectReason::kNotAllowedInState, t, ev), false;
-      accept(cmd, t, ev);
-      set_state(State::kIdle, t, ev);
-      break;
-    case CommandKind::kSetParam: {
-      const RejectReason why = validate_param(cmd);
-      if (why != RejectReason::kNone) return reject(cmd, why, t, ev), false;
-      accept(cmd, t, ev);
+    case CommandKind::kSetParam:
       pending_ = true;  // takes effect from the next tick
       pending_id_ = cmd.param;
       pending_value_ = cmd.value;
       break;
-    }
-    default:
-      reject(cmd, RejectReason::kUnknownCommand, t, ev);
-      return false;
+    case CommandKind::kNone:
+      break;
   }
   return state_ != before;
 }
@@ -187,20 +141,13 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   // 0. A SetParam accepted on the previous tick takes effect now.
   if (pending_) {
     pending_ = false;
-    switch (pending_id_) {
-      case ParamId::kRampTime_s: rt_.ramp_time_s = pending_value_; break;
-      case ParamId::kReelSpeed_rad_s: rt_.reel_speed_rad_s = pending_value_; break;
-      case ParamId::kReelTau0_Nm: rt_.reel_tau0_Nm = pending_value_; break;
-      case ParamId::kFrictionComp_Nm: rt_.friction_comp_Nm = pending_value_; break;
-      case ParamId::kWalkingAngle_rad: rt_.walking_angle_rad = pending_value_; break;
-      case ParamId::kForce_N: {
-        rt_.force_N = pending_value_;
-        // Slew to the new force over one ramp time, never as a step.
-        const double tr = rt_.ramp_time_s > dt ? rt_.ramp_time_s : dt;
-        force_slew_N_s_ = std::fabs(rt_.force_N - force_set_N_) / tr;
-        break;
-      }
-      case ParamId::kNone: break;
+    if (pending_id_ == ParamId::kForce_N) {
+      rt_.force_N = pending_value_;
+      // Slew to the new force over one ramp time, never as a step.
+      const double tr = rt_.ramp_time_s > dt ? rt_.ramp_time_s : dt;
+      force_slew_N_s_ = std::fabs(rt_.force_N - force_set_N_) / tr;
+    } else if (const OperatorParamInfo* info = find_operator_param(pending_id_)) {
+      rt_.*(info->field) = pending_value_;
     }
   }
 
@@ -220,8 +167,15 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
         runaway = reel_speed > p_.supervisor.motor_error_speed_rad_s;
       }
     }
-    runaway_s_ = runaway ? runaway_s_ + dt : 0.0;
-    if (runaway && runaway_s_ + kTimeEps_s >= p_.supervisor.motor_error_window_s) {
+    // The window is measured on the frame clock: the period that led to the
+    // first runaway tick counts, so with a constant period this is the same
+    // as summing periods, and skipped cycles do not stretch it.
+    if (!runaway) {
+      runaway_since_s_ = -1.0;
+    } else if (runaway_since_s_ < 0.0) {
+      runaway_since_s_ = t - dt;
+    }
+    if (runaway && t - runaway_since_s_ + kTimeEps_s >= p_.supervisor.motor_error_window_s) {
       faults_ |= kFaultMotorRunaway;
       set_state(State::kMotorError, t, ev);
     }
@@ -231,6 +185,17 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
     reject(cmd, RejectReason::kMotorErrorLatched, t, ev);
     return decide(in);
   }
+
+  // 1b. A device that stopped delivering, or a control period far longer
+  // than nominal (the loop stalled): nothing measured can be trusted, so the
+  // outputs go off on this very tick and the trial ends (DESIGN §9.6).
+  if (in.tick_gap) faults_ |= kFaultLoopStall;
+  if (in.device_fault) {
+    faults_ |= kFaultBackend;
+  } else {
+    faults_ &= ~kFaultBackend;
+  }
+  if ((in.tick_gap || in.device_fault) && state_ != State::kIdle) set_state(State::kIdle, t, ev);
 
   // 2. The operator command.
   const bool changed = handle_command(in, cmd, ev);

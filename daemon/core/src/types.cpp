@@ -1,6 +1,8 @@
 // Stable names for the core's enums (recordings, telemetry, logs).
 #include "gpt/core/types.hpp"
 
+#include "gpt/core/operator_params.hpp"
+
 namespace gpt::core {
 
 const char* to_string(State s) noexcept {
@@ -30,16 +32,9 @@ const char* to_string(CommandKind k) noexcept {
 }
 
 const char* to_string(ParamId p) noexcept {
-  switch (p) {
-    case ParamId::kNone: return "None";
-    case ParamId::kRampTime_s: return "RampTime_s";
-    case ParamId::kReelSpeed_rad_s: return "ReelSpeed_rad_s";
-    case ParamId::kReelTau0_Nm: return "ReelTau0_Nm";
-    case ParamId::kFrictionComp_Nm: return "FrictionComp_Nm";
-    case ParamId::kForce_N: return "Force_N";
-    case ParamId::kWalkingAngle_rad: return "WalkingAngle_rad";
-  }
-  return "Unknown";
+  if (p == ParamId::kNone) return "none";
+  const OperatorParamInfo* info = find_operator_param(p);
+  return info != nullptr ? info->name : "unknown";
 }
 
 const char* to_string(RejectReason r) noexcept {
@@ -50,6 +45,7 @@ const char* to_string(RejectReason r) noexcept {
     case RejectReason::kNotFinite: return "NotFinite";
     case RejectReason::kUnknownCommand: return "UnknownCommand";
     case RejectReason::kMotorErrorLatched: return "MotorErrorLatched";
+    case RejectReason::kDeviceFault: return "DeviceFault";
   }
   return "Unknown";
 }

@@ -15,7 +15,7 @@
 #include <mutex>
 #include <random>
 
-#include "gpt/core/supervisor.hpp"  // core::ParamBounds: the core's own SetParam bounds
+#include "gpt/core/command_check.hpp"
 #include "gpt/dds/qos.hpp"
 
 namespace gpt::dds {
@@ -62,82 +62,44 @@ bool in_range(double v, double lo, double hi) noexcept { return v >= lo && v <= 
 
 // ---------------------------------------------------------------- validation
 
-bool command_allowed(core::CommandKind k, core::State s) noexcept {
-  using core::State;
-  const bool walking = s == State::kNonResisting || s == State::kResisting || s == State::kResistingTimer;
-  const bool reeling = s == State::kReeling || s == State::kManualReel;
-  if (s == State::kMotorError) return false;
-  switch (k) {
-    case core::CommandKind::kStart:            // Fig. 3.6: System Idle → Start
-    case core::CommandKind::kReel:             // Idle → Reeling
-    case core::CommandKind::kManualReelStart:  // Idle → Manual Reel
-      return s == State::kIdle;
-    case core::CommandKind::kStop: return walking || reeling;
-    case core::CommandKind::kManualReelStop: return s == State::kManualReel;
-    case core::CommandKind::kSetParam: return true;
-    case core::CommandKind::kNone: break;
+bool command_allowed(core::CommandKind k, core::State s) noexcept { return core::command_allowed_in(k, s); }
+
+core::OperatorCommand to_core(const gpt_dds_Command& c, core::DeviceProfile profile) noexcept {
+  core::OperatorCommand oc{};
+  oc.kind = static_cast<core::CommandKind>(c.kind);
+  // Only the fields of this kind are copied; the rest stay zero.
+  if (oc.kind == core::CommandKind::kStart) {
+    oc.subject = c.subject;
+    oc.force_N = c.force_N;
+    if (profile == core::DeviceProfile::kForceDisplay) {
+      oc.haptic = static_cast<core::HapticKind>(c.haptic);
+      oc.stiffness_N_m = c.stiffness_N_m;
+      oc.damping_Ns_m = c.damping_Ns_m;
+    }
+  } else if (oc.kind == core::CommandKind::kSetParam) {
+    oc.param = static_cast<core::ParamId>(c.param);
+    oc.value = c.value;
   }
-  return false;
+  return oc;
 }
 
-CommandValidator::CommandValidator(double max_force_N, double control_rate_Hz, core::DeviceProfile profile) noexcept
-    : max_force_N_(max_force_N), control_rate_Hz_(control_rate_Hz), profile_(profile) {}
+CommandValidator::CommandValidator(const core::Params& params) noexcept : params_(params) {}
 
 Reason CommandValidator::check_fields(const gpt_dds_Command& c, core::State state) const noexcept {
   using core::CommandKind;
-  using core::ParamId;
   if (!sender_ok(c.sender) || c.seq == 0) return Reason::kMalformed;
   if (c.kind < static_cast<std::uint8_t>(CommandKind::kStart) || c.kind > static_cast<std::uint8_t>(CommandKind::kSetParam))
     return Reason::kUnknownCommand;
   const auto kind = static_cast<CommandKind>(c.kind);
-  if (kind == CommandKind::kSetParam) {
-    const bool core_param = c.param >= static_cast<std::uint8_t>(ParamId::kRampTime_s) &&
-                            c.param <= static_cast<std::uint8_t>(ParamId::kWalkingAngle_rad);
-    if (!core_param && c.param != kParamTelemetryRate_Hz) return Reason::kUnknownCommand;
+  if (kind == CommandKind::kSetParam && c.param == kParamTelemetryRate_Hz) {
+    // Bridge-local: the decimated telemetry rate, 1 Hz .. the control rate.
+    if (!std::isfinite(c.value)) return Reason::kNotFinite;
+    return (c.value >= 1.0 && c.value <= params_.control_rate_Hz) ? Reason::kNone : Reason::kOutOfRange;
   }
   if (!finite_all(c)) return Reason::kNotFinite;
-  const bool bridge_local = kind == CommandKind::kSetParam && c.param == kParamTelemetryRate_Hz;
-  if (!bridge_local) {
-    if (state == core::State::kMotorError) return Reason::kMotorErrorLatched;
-    if (!command_allowed(kind, state)) return Reason::kNotAllowedInState;
-  }
-  switch (kind) {
-    case CommandKind::kStart:
-      if (c.subject < 0) return Reason::kOutOfRange;
-      if (!in_range(c.force_N, 0.0, max_force_N_)) return Reason::kOutOfRange;
-      if (profile_ == core::DeviceProfile::kForceDisplay) {
-        // Haptic element of a force-display Start (§2.5.2), bounds of core::ParamBounds.
-        if (c.haptic > static_cast<std::uint8_t>(core::HapticKind::kDamper)) return Reason::kOutOfRange;
-        if (!in_range(c.stiffness_N_m, 0.0, core::ParamBounds::kStiffnessMax_N_m) ||
-            !in_range(c.damping_Ns_m, 0.0, core::ParamBounds::kDampingMax_Ns_m))
-          return Reason::kOutOfRange;
-      }
-      break;
-    case CommandKind::kSetParam: {
-      // Bounds of the core's SetParam (core::ParamBounds, supervisor.hpp; GUI fields of Fig. 3.5).
-      using B = core::ParamBounds;
-      const double v = c.value;
-      bool ok = false;
-      switch (c.param) {
-        case static_cast<std::uint8_t>(ParamId::kRampTime_s): ok = in_range(v, 0.0, B::kRampMax_s); break;  // t_r, §3.3.3
-        case static_cast<std::uint8_t>(ParamId::kReelSpeed_rad_s):  // v_des, eq. 3.3.1
-          ok = in_range(v, B::kReelSpeedMin_rad_s, B::kReelSpeedMax_rad_s);
-          break;
-        case static_cast<std::uint8_t>(ParamId::kReelTau0_Nm): ok = in_range(v, 0.0, B::kTau0Max_Nm); break;  // τ_m0, eq. 3.3.1
-        case static_cast<std::uint8_t>(ParamId::kFrictionComp_Nm):  // §3.3.3
-          ok = in_range(v, 0.0, B::kFrictionCompMax_Nm);
-          break;
-        case static_cast<std::uint8_t>(ParamId::kForce_N): ok = in_range(v, 0.0, max_force_N_); break;
-        case static_cast<std::uint8_t>(ParamId::kWalkingAngle_rad): ok = std::fabs(v) < B::kWalkingAngleMax_rad; break;  // §3.7
-        case kParamTelemetryRate_Hz: ok = in_range(v, 1.0, control_rate_Hz_); break;
-        default: ok = false; break;
-      }
-      if (!ok) return Reason::kOutOfRange;
-      break;
-    }
-    default: break;
-  }
-  return Reason::kNone;
+  // The core's own rules (gpt/core/command_check.hpp) against the latest known state.
+  const core::RejectReason why = core::check_command(to_core(c, params_.profile), state, params_);
+  return static_cast<Reason>(why);
 }
 
 Reason CommandValidator::check_seq(const gpt_dds_Command& c) noexcept {
@@ -225,7 +187,7 @@ struct Bridge::Impl {
       c_acks{0}, c_write_err{0}, c_accepted{0}, c_rejected{0};
 
   Impl(const BridgeOptions& o, runtime::TelemetryRing& t, runtime::CommandRing& c)
-      : opt(o), tel_in(t), cmd_out(c), validator(o.max_force_N, o.control_rate_Hz, o.profile) {}
+      : opt(o), tel_in(t), cmd_out(c), validator(o.params) {}
 
   // ---- writing helpers (non-real-time threads) ----
   void write_event(gpt_dds_Event& ev) {
@@ -422,7 +384,7 @@ struct Bridge::Impl {
     // telemetry rate); state changes and the final sample always go out.
     const double rate = rate_Hz.load(std::memory_order_relaxed);
     const auto every = static_cast<std::uint64_t>(
-        std::max(1.0, std::round(opt.control_rate_Hz / (rate > 0.0 ? rate : 1.0))));
+        std::max(1.0, std::round(opt.params.control_rate_Hz / (rate > 0.0 ? rate : 1.0))));
     const auto st = static_cast<std::uint8_t>(s.state);
     if (!have_published || s.tick >= next_tick || st != last_pub_state || (s.flags & runtime::kSampleFinal) != 0) {
       fill_telemetry(s);
@@ -489,24 +451,10 @@ struct Bridge::Impl {
       return;
     }
     if (r == Reason::kNone) {
-      core::OperatorCommand oc{};
-      oc.kind = static_cast<core::CommandKind>(c.kind);
+      core::OperatorCommand oc = to_core(c, opt.params.profile);
       internal_counter = (internal_counter + 1) & kInternalSeqMask;
       if (internal_counter == 0) internal_counter = 1;
       oc.seq = kInternalSeqTag | internal_counter;
-      // Only the fields of this kind are copied; the rest stay zero.
-      if (oc.kind == core::CommandKind::kStart) {
-        oc.subject = c.subject;
-        oc.force_N = c.force_N;
-        if (opt.profile == core::DeviceProfile::kForceDisplay) {
-          oc.haptic = static_cast<core::HapticKind>(c.haptic);
-          oc.stiffness_N_m = c.stiffness_N_m;
-          oc.damping_Ns_m = c.damping_Ns_m;
-        }
-      } else if (oc.kind == core::CommandKind::kSetParam) {
-        oc.param = static_cast<core::ParamId>(c.param);
-        oc.value = c.value;
-      }
       add_pending(oc.seq, c);  // before the push: the core may answer at once
       if (cmd_out.try_push(oc)) {
         c_cmd_posted.fetch_add(1, std::memory_order_relaxed);
@@ -540,7 +488,7 @@ struct Bridge::Impl {
 Bridge::Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, runtime::CommandRing& commands_out)
     : impl_(std::make_unique<Impl>(opt, telemetry_in, commands_out)) {
   Impl& m = *impl_;
-  if (!(opt.control_rate_Hz > 0.0) || !(opt.telemetry_rate_Hz >= 1.0) || opt.telemetry_rate_Hz > opt.control_rate_Hz)
+  if (!(opt.params.control_rate_Hz > 0.0) || !(opt.telemetry_rate_Hz >= 1.0) || opt.telemetry_rate_Hz > opt.params.control_rate_Hz)
     throw std::runtime_error("dds bridge: telemetry_rate_Hz must be within [1, control_rate_Hz]");
   if (opt.domain_id > 230) throw std::runtime_error("dds bridge: domain id must be 0..230");
   if (m.opt.daemon_id.empty()) m.opt.daemon_id = random_id();
@@ -566,15 +514,15 @@ Bridge::Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, r
   set_string(st.daemon_id, m.opt.daemon_id);
   set_string(st.software_version, opt.software_version);
   set_string(st.dds_version, std::string("Cyclone DDS ") + DDS_VERSION);
-  set_string(st.device_profile, opt.profile == core::DeviceProfile::kGpt ? "gpt" : "force_display");
+  set_string(st.device_profile, opt.params.profile == core::DeviceProfile::kGpt ? "gpt" : "force_display");
   set_string(st.backend, opt.backend);
   set_string(st.config_digest, opt.config_digest);
   set_string(st.rt_status, opt.rt_status);
   st.degraded = opt.degraded;
   st.state = static_cast<std::uint8_t>(core::State::kIdle);
   st.running = true;
-  st.control_rate_Hz = opt.control_rate_Hz;
-  st.max_force_N = opt.max_force_N;
+  st.control_rate_Hz = opt.params.control_rate_Hz;
+  st.max_force_N = opt.params.supervisor.max_force_N;
   m.publish_status();
 }
 

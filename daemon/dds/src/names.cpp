@@ -1,6 +1,8 @@
 // names.cpp — names of the stable numbers of idl/gpt.idl.
 #include "gpt/dds/names.hpp"
 
+#include "gpt/core/operator_params.hpp"
+
 #include "gpt/core/types.hpp"
 
 namespace gpt::dds {
@@ -13,6 +15,7 @@ const char* reason_name(std::uint8_t r) noexcept {
     case Reason::kNotFinite: return "not finite";
     case Reason::kUnknownCommand: return "unknown command or parameter";
     case Reason::kMotorErrorLatched: return "Motor Error latched (restart the daemon)";
+    case Reason::kDeviceFault: return "a device is down (wait until it is back)";
     case Reason::kDuplicateSeq: return "duplicate sequence number";
     case Reason::kStaleSeq: return "stale sequence number";
     case Reason::kMalformed: return "malformed command (sender or seq)";
@@ -55,32 +58,17 @@ const char* command_name(std::uint8_t k) noexcept {
   return "?";
 }
 
-namespace {
-struct KeyName {
-  std::uint8_t id;
-  const char* key;
-};
-constexpr KeyName kKeys[] = {
-    {static_cast<std::uint8_t>(core::ParamId::kRampTime_s), "ramp_time_s"},
-    {static_cast<std::uint8_t>(core::ParamId::kReelSpeed_rad_s), "reel_speed_rad_s"},
-    {static_cast<std::uint8_t>(core::ParamId::kReelTau0_Nm), "reel_tau0_Nm"},
-    {static_cast<std::uint8_t>(core::ParamId::kFrictionComp_Nm), "friction_comp_Nm"},
-    {static_cast<std::uint8_t>(core::ParamId::kForce_N), "force_N"},
-    {static_cast<std::uint8_t>(core::ParamId::kWalkingAngle_rad), "walking_angle_rad"},
-    {kParamTelemetryRate_Hz, "telemetry_rate_Hz"},
-};
-}  // namespace
-
 const char* param_name(std::uint8_t p) noexcept {
-  for (const auto& k : kKeys)
-    if (k.id == p) return k.key;
-  return "?";
+  if (p == kParamTelemetryRate_Hz) return "telemetry_rate_Hz";
+  const core::OperatorParamInfo* i = core::find_operator_param(static_cast<core::ParamId>(p));
+  return i != nullptr ? i->name : "?";
 }
 
 std::optional<std::uint8_t> param_from_key(std::string_view key) noexcept {
-  for (const auto& k : kKeys)
-    if (key == k.key) return k.id;
-  return std::nullopt;
+  if (key == "telemetry_rate_Hz") return kParamTelemetryRate_Hz;
+  const core::OperatorParamInfo* i = core::find_operator_param(key);
+  if (i == nullptr) return std::nullopt;
+  return static_cast<std::uint8_t>(i->id);
 }
 
 }  // namespace gpt::dds

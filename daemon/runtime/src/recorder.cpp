@@ -1,5 +1,7 @@
 #include "gpt/runtime/recorder.hpp"
 
+#include "gpt/recording/schema.hpp"
+
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
@@ -19,12 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kBaseColumns =
-    "t_s,state,r_stance,ur_stance,switches,link_age_s,theta_rad,omega_rad_s,force_des_N,brake_cmd_A,motor_cmd_A,"
-    "faults";
-constexpr const char* kTruthColumns =
-    ",true_r_contact,true_ur_contact,true_tension_N,true_pelvis_x_m,true_pelvis_v_m_s,true_grf_r_N,true_grf_ur_N,"
-    "true_brake_torque_Nm,true_motor_torque_Nm";
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -83,52 +79,46 @@ void emit_embedded(YAML::Emitter& y, const char* key, const std::string& text) {
   }
 }
 
-void append(char*& p, char* end, const char* fmt, double v) {
-  const int n = std::snprintf(p, static_cast<std::size_t>(end - p), fmt, v);
-  if (n > 0) p += std::min<long>(n, end - p - 1);
-}
-
 }  // namespace
 
-std::string csv_header(bool sim) {
-  std::string h = kBaseColumns;
-  if (sim) h += kTruthColumns;
-  return h;
+std::string csv_header(bool sim) { return recording::header(sim); }
+
+// [any thread]
+recording::Row to_row(const TelemetrySample& s) noexcept {
+  recording::Row r;
+  r.t_s = s.t_s;
+  r.state = static_cast<std::int64_t>(s.state);
+  r.r_stance = s.r_on ? 1 : 0;
+  r.ur_stance = s.ur_on ? 1 : 0;
+  r.switches = s.switches;
+  r.link_age_s = s.link_age_s;
+  r.theta_rad = s.theta_rad;
+  r.omega_rad_s = s.omega_rad_s;
+  r.force_des_N = s.force_des_N;
+  r.brake_cmd_A = s.brake_cmd_A;
+  r.motor_cmd_A = s.motor_cmd_A;
+  r.faults = s.faults;
+  // A sensor that never delivered (stamp < 0) is absent, not zero.
+  r.load_cell_N = s.frame.load_cell_stamp_s >= 0.0 ? s.frame.load_cell_N : recording::kNoValue;
+  r.sonar_m = s.frame.sonar_stamp_s >= 0.0 ? s.frame.sonar_m : recording::kNoValue;
+  r.encoder_counts = s.frame.encoder_stamp_s >= 0.0 ? s.frame.encoder_counts : recording::kAbsent;
+  r.walking_angle_rad = s.op.walking_angle_rad;
+  r.haptic = (s.flags & kSampleHaptic) != 0 ? static_cast<std::int64_t>(s.haptic) : recording::kAbsent;
+  r.true_r_contact = s.truth.r_contact ? 1 : 0;
+  r.true_ur_contact = s.truth.ur_contact ? 1 : 0;
+  r.true_tension_N = s.truth.tension_N;
+  r.true_pelvis_x_m = s.truth.pelvis_x_m;
+  r.true_pelvis_v_m_s = s.truth.pelvis_v_m_s;
+  r.true_grf_r_N = s.truth.grf_r_N;
+  r.true_grf_ur_N = s.truth.grf_ur_N;
+  r.true_brake_torque_Nm = s.truth.brake_torque_Nm;
+  r.true_motor_torque_Nm = s.truth.motor_torque_Nm;
+  return r;
 }
 
 // [any thread] fixed formats: byte-identical output for identical samples.
 int format_csv_row(const TelemetrySample& s, bool sim, char* buf, int len) noexcept {
-  char* p = buf;
-  char* end = buf + len;
-  const int n0 = std::snprintf(p, static_cast<std::size_t>(end - p), "%.6f,%s,%d,%d,%u,", s.t_s,
-                               core::to_string(s.state), s.r_on ? 1 : 0, s.ur_on ? 1 : 0,
-                               static_cast<unsigned>(s.switches));
-  if (n0 > 0) p += std::min<long>(n0, end - p - 1);
-  append(p, end, "%.6f,", s.link_age_s);
-  append(p, end, "%.6f,", s.theta_rad);
-  append(p, end, "%.6f,", s.omega_rad_s);
-  append(p, end, "%.6f,", s.force_des_N);
-  append(p, end, "%.6f,", s.brake_cmd_A);
-  append(p, end, "%.6f,", s.motor_cmd_A);
-  int n = std::snprintf(p, static_cast<std::size_t>(end - p), "%u", static_cast<unsigned>(s.faults));
-  if (n > 0) p += std::min<long>(n, end - p - 1);
-  if (sim) {
-    n = std::snprintf(p, static_cast<std::size_t>(end - p), ",%d,%d,", s.truth.r_contact ? 1 : 0,
-                      s.truth.ur_contact ? 1 : 0);
-    if (n > 0) p += std::min<long>(n, end - p - 1);
-    append(p, end, "%.6f,", s.truth.tension_N);
-    append(p, end, "%.6f,", s.truth.pelvis_x_m);
-    append(p, end, "%.6f,", s.truth.pelvis_v_m_s);
-    append(p, end, "%.6f,", s.truth.grf_r_N);
-    append(p, end, "%.6f,", s.truth.grf_ur_N);
-    append(p, end, "%.6f,", s.truth.brake_torque_Nm);
-    append(p, end, "%.6f", s.truth.motor_torque_Nm);
-  }
-  if (end - p >= 2) {
-    *p++ = '\n';
-    *p = '\0';
-  }
-  return static_cast<int>(p - buf);
+  return static_cast<int>(recording::format_row(to_row(s), sim, buf, static_cast<std::size_t>(len)));
 }
 
 unsigned highest_trial_number(const std::string& dir) {
@@ -222,7 +212,7 @@ void Recorder::consume(const TelemetrySample& s) {
   if (trial_ != nullptr && s.in_trial()) {
     Trial& t = *trial_;
     if (t.csv != nullptr) {
-      char row[1024];
+      char row[recording::kMaxRowBytes];
       const int n = format_csv_row(s, meta_.sim, row, sizeof row);
       if (std::fwrite(row, 1, static_cast<std::size_t>(n), t.csv) != static_cast<std::size_t>(n) && error_.empty()) {
         error_ = "write failed: " + t.csv_path;
@@ -357,11 +347,9 @@ void Recorder::write_yaml(bool complete, const char* end_reason) {
 
   y << YAML::Key << "operator" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "subject" << YAML::Value << t.first.op.subject;
-  y << YAML::Key << "force_N" << YAML::Value << num(t.first.op.force_N);
-  y << YAML::Key << "ramp_time_s" << YAML::Value << num(t.first.op.ramp_time_s);
-  y << YAML::Key << "reel_speed_rad_s" << YAML::Value << num(t.first.op.reel_speed_rad_s);
-  y << YAML::Key << "reel_tau0_Nm" << YAML::Value << num(t.first.op.reel_tau0_Nm);
-  y << YAML::Key << "friction_comp_Nm" << YAML::Value << num(t.first.op.friction_comp_Nm);
+  for (const core::OperatorParamInfo& p : core::kOperatorParams) {
+    y << YAML::Key << p.name << YAML::Value << num(t.first.op.*(p.field));
+  }
   y << YAML::EndMap;
 
   y << YAML::Key << "start" << YAML::Value << YAML::BeginMap;

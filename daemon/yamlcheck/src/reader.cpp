@@ -275,6 +275,38 @@ bool Reader::opt_numbers(const char* key, std::vector<double>& out, Range r) {
   return good;
 }
 
+bool Reader::opt_names(const char* key, std::vector<std::string>& out, const std::vector<std::string>& allowed) {
+  YAML::Node n = lookup(key, false);
+  if (!n.IsDefined()) return false;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : "|") + a;
+  if (!n.IsSequence()) {
+    issue_at(n, sub(key), "must be a list of " + list);
+    return false;
+  }
+  std::vector<std::string> v;
+  bool good = true;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string p = sub(key) + "[" + std::to_string(i) + "]";
+    const std::string s = n[i].IsScalar() ? n[i].Scalar() : "";
+    bool known = false;
+    for (const auto& a : allowed) known = known || a == s;
+    if (!known) {
+      issue_at(n[i], p, "must be one of " + list);
+      good = false;
+    } else {
+      for (const auto& seen : v)
+        if (seen == s) {
+          issue_at(n[i], p, "'" + s + "' listed twice");
+          good = false;
+        }
+      v.push_back(s);
+    }
+  }
+  if (good) out = std::move(v);
+  return good;
+}
+
 void Reader::finish() {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string k = it->first.Scalar();

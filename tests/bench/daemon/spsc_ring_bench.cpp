@@ -7,10 +7,11 @@
 #include <cstdint>
 #include <thread>
 
-#include "gpt/runtime/spsc_ring.hpp"
+#include "gpt/rt/spsc_ring.hpp"
 #include "gpt/runtime/telemetry.hpp"
 
 using namespace gpt::runtime;
+using namespace gpt::rt;
 
 static void BM_TelemetryPushPop(benchmark::State& st) {
   TelemetryRing ring(1024);

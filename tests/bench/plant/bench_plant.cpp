@@ -1,6 +1,6 @@
 // Benchmark (label bench): a 60 s walking trial in virtual time, one core.
-//   plant+core : SimBackend + gpt::core::Controller (seed settings, 40 % BL = 56 N)
-//   plant only : SimBackend with the same walker, open-loop commands
+//   plant+core : the shipped loop (Session) around the virtual plant and the core (seed settings, 40 % BL = 56 N)
+//   plant only : VirtualPlant with the same walker, open-loop commands
 // Prints the real-time factor (simulated / wall time), RHS evaluations and
 // CVODE re-initialisations. Best of N repetitions (N = argv[1], default 5).
 // Not a pass/fail timing test: it exits 0 unless the simulation fails.
@@ -11,7 +11,10 @@
 #include <cstdlib>
 
 #include "gpt/core/controller.hpp"
-#include "gpt/plant/sim_backend.hpp"
+#include "gpt/gptd/devices.hpp"
+#include "gpt/gptd/script.hpp"
+#include "gpt/plant/virtual_plant.hpp"
+#include "gpt/runtime/session.hpp"
 
 using namespace gpt::plant;
 
@@ -48,10 +51,13 @@ Row run(const Scenario& s, bool with_core) {
   const double dt = 1e-3;
   gpt::core::Params params;
   params.supervisor.motor_error_window_s = 0.06;
-  SimBackend be(s, dt);
-  be.configure();
-  be.activate();
+  gpt::gptd::Rig rig = gpt::gptd::make_sim_rig(s, dt);
+  rig.devices->start();
+  VirtualPlant& be = *rig.plant;
   gpt::core::Controller ctrl(params);
+  // The closed loop is the one gptd ships (the runtime's Session tick).
+  gpt::runtime::Session session(*rig.devices, ctrl, gpt::gptd::translate_script(s.script, params), rig.sim,
+                                nullptr);
   gpt::SensorFrame f;
   const long n = static_cast<long>(s.end_time_s / dt + 0.5);
   bool started = false;
@@ -60,26 +66,16 @@ Row run(const Scenario& s, bool with_core) {
   const double c0 = thread_cpu_s();
   for (long k = 1; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
-    be.read(t, f);
     if (with_core) {
-      gpt::core::OperatorCommand cmd;
-      if (!started && t >= s.script[0].t_s) {
-        cmd.kind = gpt::core::CommandKind::kStart;
-        cmd.force_N = s.script[0].force_N;
-        cmd.seq = 1;
-        started = true;
-        be.on_trial_event(gpt::TrialEvent::kStarted, t);
-      }
-      ctrl.step(f, cmd, dt);
-      be.write(ctrl.actuator_command());
+      (void)session.tick(static_cast<std::uint64_t>(k), t, dt);
     } else {
+      be.read(t, f);
       if (!started && t >= s.script[0].t_s) {
         started = true;
-        be.on_trial_event(gpt::TrialEvent::kStarted, t);
+        be.cue(gpt::OperatorCue::kStart, t);
       }
       // Open loop: brake on in resisted single stance (truth), 60 ms ramp (§3.3.3).
-
-      const auto& tr = be.truth();
+      const auto& tr = be.truth_sample();
       const bool resist = tr.r_contact && !tr.ur_contact;
       if (resist && t_on < 0) t_on = t;
       if (!resist) t_on = -1;

@@ -18,24 +18,12 @@ namespace {
 /// Walks in place: the resisted foot alternates stance with the other foot
 /// every 0.3 s; radio frames every 10 ms (100 Hz, §3.3.1); the encoder
 /// unwinds slowly while a trial runs so nothing looks like a runaway.
-class FakeBackend final : public Backend {
+class FakeDevice final : public Device {
  public:
   const char* name() const noexcept override { return "fake"; }
-  void on_trial_event(TrialEvent e, double t) noexcept override {
-    if (n_events < 16) events[n_events++] = {e, t};
+  std::uint32_t provides() const noexcept override {
+    return kProvidesSwitches | kProvidesEncoder | kProvidesBrake | kProvidesMotor;
   }
-  bool ground_truth(GroundTruth& g) const noexcept override {
-    g = GroundTruth{};
-    g.valid = true;
-    g.tension_N = last.brake_current_A * 100.0;
-    return true;
-  }
-  struct Ev {
-    TrialEvent e;
-    double t;
-  };
-  Ev events[16]{};
-  int n_events = 0;
   ActuatorCommand last{};
   int writes = 0;
 
@@ -61,6 +49,44 @@ class FakeBackend final : public Backend {
   }
 };
 
+/// The simulation side channel: records the cues it is given.
+class FakeSim final : public SimLink {
+ public:
+  struct Ev {
+    OperatorCue e;
+    double t;
+  };
+  Ev events[16]{};
+  int n_events = 0;
+  const FakeDevice* dev = nullptr;
+  void cue(OperatorCue e, double t) noexcept override {
+    if (n_events < 16) events[n_events++] = {e, t};
+  }
+  void truth(GroundTruth& g) const noexcept override {
+    g = GroundTruth{};
+    g.valid = true;
+    g.tension_N = dev != nullptr ? dev->last.brake_current_A * 100.0 : 0.0;
+  }
+};
+
+/// Walks in place: the resisted foot alternates stance with the other foot
+/// every 0.3 s; radio frames every 10 ms (100 Hz, §3.3.1); the encoder
+/// unwinds slowly while a trial runs so nothing looks like a runaway.
+struct FakeRig {
+  FakeDevice* dev;
+  std::unique_ptr<DeviceSet> set;
+  FakeSim sim;
+  FakeRig() {
+    auto d = std::make_unique<FakeDevice>();
+    dev = d.get();
+    std::vector<std::unique_ptr<Device>> v;
+    v.push_back(std::move(d));
+    set = std::make_unique<DeviceSet>(std::move(v));
+    sim.dev = dev;
+  }
+  BackendStatus start() { return set->start(); }
+};
+
 std::vector<ScriptEntry> start_stop_script() {
   std::vector<ScriptEntry> s(2);
   s[0].t_s = 0.1;
@@ -76,19 +102,19 @@ std::vector<ScriptEntry> start_stop_script() {
 
 struct LoopRun {
   std::vector<TelemetrySample> samples;
-  FakeBackend backend;
+  FakeRig rig;
 };
 
 void run_fast(LoopRun& r, double end_s, std::size_t ring_capacity) {
   core::Controller ctl(core::Params{});
   ctl.reset();
-  ASSERT_EQ(r.backend.configure(), BackendStatus::kOk);
-  ASSERT_EQ(r.backend.activate(), BackendStatus::kOk);
+  ASSERT_EQ(r.rig.start(), BackendStatus::kOk);
   TelemetryRing ring(ring_capacity);
   LoopOptions o;
   o.fast = true;
   o.end_time_s = end_s;
-  ControlLoop loop(r.backend, ctl, start_stop_script(), o, ring, nullptr, nullptr);
+  Session session(*r.rig.set, ctl, start_stop_script(), &r.rig.sim, nullptr);
+  ControlLoop loop(session, o, ring, nullptr);
   std::atomic<bool> done{false};
   std::thread consumer([&] {
     TelemetrySample s;
@@ -136,11 +162,11 @@ TEST(ControlLoop, FastModeInjectsTheScriptAndMarksTheTrial) {
   EXPECT_FALSE(r.samples[1501].in_trial());
   for (std::size_t i = 100; i <= 1500; ++i) ASSERT_TRUE(r.samples[i].in_trial()) << i;
   // the backend heard Start and Stop at their virtual times
-  ASSERT_GE(r.backend.n_events, 2);
-  EXPECT_EQ(r.backend.events[0].e, TrialEvent::kStarted);
-  EXPECT_NEAR(r.backend.events[0].t, 0.1, 1e-9);
-  EXPECT_EQ(r.backend.events[1].e, TrialEvent::kStopped);
-  EXPECT_NEAR(r.backend.events[1].t, 1.5, 1e-9);
+  ASSERT_GE(r.rig.sim.n_events, 2);
+  EXPECT_EQ(r.rig.sim.events[0].e, OperatorCue::kStart);
+  EXPECT_NEAR(r.rig.sim.events[0].t, 0.1, 1e-9);
+  EXPECT_EQ(r.rig.sim.events[1].e, OperatorCue::kStop);
+  EXPECT_NEAR(r.rig.sim.events[1].t, 1.5, 1e-9);
   // resistance happened during the trial, and the run ended safe off
   bool braked = false;
   for (const auto& s : r.samples) braked = braked || s.brake_cmd_A > 0.0;
@@ -149,8 +175,8 @@ TEST(ControlLoop, FastModeInjectsTheScriptAndMarksTheTrial) {
   EXPECT_TRUE(fin.flags & kSampleFinal);
   EXPECT_EQ(fin.brake_cmd_A, 0.0);
   EXPECT_EQ(fin.motor_cmd_A, 0.0);
-  EXPECT_EQ(r.backend.last.brake_current_A, 0.0);
-  EXPECT_EQ(r.backend.last.motor_current_A, 0.0);
+  EXPECT_EQ(r.rig.dev->last.brake_current_A, 0.0);
+  EXPECT_EQ(r.rig.dev->last.motor_current_A, 0.0);
   EXPECT_TRUE(fin.flags & kSampleFastMode);
   EXPECT_FALSE(fin.degraded());
 }
@@ -171,21 +197,21 @@ TEST(ControlLoop, FastModeIsDeterministic) {
 TEST(ControlLoop, RealTimeStopsOnRequestWithOutputsOff) {
   core::Controller ctl(core::Params{});
   ctl.reset();
-  FakeBackend be;
-  ASSERT_EQ(be.configure(), BackendStatus::kOk);
-  ASSERT_EQ(be.activate(), BackendStatus::kOk);
+  FakeRig be;
+  ASSERT_EQ(be.start(), BackendStatus::kOk);
   TelemetryRing ring(1u << 12);
   LoopOptions o;
   o.fast = false;
   o.rt.enable = false;  // keep the test machine's scheduler untouched
-  ControlLoop loop(be, ctl, start_stop_script(), o, ring, nullptr, nullptr);
+  Session session(*be.set, ctl, start_stop_script(), &be.sim, nullptr);
+  ControlLoop loop(session, o, ring, nullptr);
   std::thread th([&] { loop.run(); });
   while (loop.ticks() < 300) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   loop.request_stop();
   th.join();
   EXPECT_EQ(loop.end_reason(), LoopEnd::kStopRequested);
-  EXPECT_EQ(be.last.brake_current_A, 0.0);
-  EXPECT_EQ(be.last.motor_current_A, 0.0);
+  EXPECT_EQ(be.dev->last.brake_current_A, 0.0);
+  EXPECT_EQ(be.dev->last.motor_current_A, 0.0);
   TelemetrySample s, last;
   std::uint64_t n = 0, prev_tick = 0;
   bool increasing = true;
@@ -211,14 +237,14 @@ TEST(ControlLoop, RealTimeStopsOnRequestWithOutputsOff) {
 TEST(ControlLoop, StallAfterFreezesTheTickCounter) {
   core::Controller ctl(core::Params{});
   ctl.reset();
-  FakeBackend be;
-  ASSERT_EQ(be.configure(), BackendStatus::kOk);
-  ASSERT_EQ(be.activate(), BackendStatus::kOk);
+  FakeRig be;
+  ASSERT_EQ(be.start(), BackendStatus::kOk);
   TelemetryRing ring(1u << 12);
   LoopOptions o;
   o.fast = true;
   o.stall_after_s = 0.5;
-  ControlLoop loop(be, ctl, {}, o, ring, nullptr, nullptr);
+  Session session(*be.set, ctl, {}, &be.sim, nullptr);
+  ControlLoop loop(session, o, ring, nullptr);
   std::thread th([&] { loop.run(); });
   while (!loop.stalled()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   const auto t1 = loop.ticks();
@@ -232,14 +258,14 @@ TEST(ControlLoop, StallAfterFreezesTheTickCounter) {
 TEST(ControlLoop, ExtraTelemetryRingGetsEverySampleOrCountsTheDrop) {
   core::Controller ctl(core::Params{});
   ctl.reset();
-  FakeBackend be;
-  ASSERT_EQ(be.configure(), BackendStatus::kOk);
-  ASSERT_EQ(be.activate(), BackendStatus::kOk);
+  FakeRig be;
+  ASSERT_EQ(be.start(), BackendStatus::kOk);
   TelemetryRing rec(1u << 12), extra(8);
   LoopOptions o;
   o.fast = true;
   o.end_time_s = 0.999;  // ticks 0..999
-  ControlLoop loop(be, ctl, {}, o, rec, nullptr, nullptr);
+  Session session(*be.set, ctl, {}, &be.sim, nullptr);
+  ControlLoop loop(session, o, rec, nullptr);
   loop.add_telemetry_ring(extra);
   for (int i = 1; i < ControlLoop::kMaxExtraRings; ++i) loop.add_telemetry_ring(extra);
   EXPECT_THROW(loop.add_telemetry_ring(extra), std::length_error);

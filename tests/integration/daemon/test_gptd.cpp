@@ -211,6 +211,10 @@ Csv read_csv(const fs::path& p) {
     bool ok = complete && f.size() == c.header.size();
     for (std::size_t i = 0; ok && i < f.size(); ++i) {
       if (i == 1) continue;  // state name
+      // A sensor or element the device lacks is an empty field (docs/recording.md).
+      const std::string& name = c.header[i];
+      const bool optional = name == "load_cell_N" || name == "sonar_m" || name == "encoder_counts" || name == "haptic";
+      if (optional && f[i].empty()) continue;
       ok = parses_as_number(f[i]);
     }
     if (ok) {
@@ -227,7 +231,8 @@ Csv read_csv(const fs::path& p) {
 const std::vector<std::string> kColumns = {
     "t_s",           "state",          "r_stance",          "ur_stance",          "switches",
     "link_age_s",    "theta_rad",      "omega_rad_s",       "force_des_N",        "brake_cmd_A",
-    "motor_cmd_A",   "faults",         "true_r_contact",    "true_ur_contact",    "true_tension_N",
+    "motor_cmd_A",   "faults",         "load_cell_N", "sonar_m", "encoder_counts", "walking_angle_rad", "haptic",
+    "true_r_contact",    "true_ur_contact",    "true_tension_N",
     "true_pelvis_x_m", "true_pelvis_v_m_s", "true_grf_r_N", "true_grf_ur_N",      "true_brake_torque_Nm",
     "true_motor_torque_Nm"};
 const std::set<std::string> kStates = {"Idle",     "NonResisting", "Resisting", "ResistingTimer",

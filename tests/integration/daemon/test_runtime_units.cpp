@@ -17,15 +17,15 @@
 #include "gpt/runtime/loop_stats.hpp"
 #include "gpt/runtime/mailbox.hpp"
 #include "gpt/runtime/notify.hpp"
-#include "gpt/runtime/rt.hpp"
+#include "gpt/rt/rt.hpp"
 #include "gpt/runtime/status_line.hpp"
 #include "gpt/runtime/recorder.hpp"
-#include "gpt/runtime/script.hpp"
-#include "gpt/runtime/spsc_ring.hpp"
+#include "gpt/rt/spsc_ring.hpp"
 #include "gpt/runtime/telemetry.hpp"
 
 namespace fs = std::filesystem;
 using namespace gpt::runtime;
+using namespace gpt::rt;
 
 namespace {
 
@@ -175,10 +175,10 @@ TEST(LoopStats, WindowClosesEveryNTicksAndCountsOverruns) {
 TEST(RecorderCsv, HeaderHasTheIssueColumnsInOrder) {
   EXPECT_EQ(csv_header(false),
             "t_s,state,r_stance,ur_stance,switches,link_age_s,theta_rad,omega_rad_s,force_des_N,brake_cmd_A,"
-            "motor_cmd_A,faults");
+            "motor_cmd_A,faults,load_cell_N,sonar_m,encoder_counts,walking_angle_rad,haptic");
   EXPECT_EQ(csv_header(true),
             "t_s,state,r_stance,ur_stance,switches,link_age_s,theta_rad,omega_rad_s,force_des_N,brake_cmd_A,"
-            "motor_cmd_A,faults,true_r_contact,true_ur_contact,true_tension_N,true_pelvis_x_m,true_pelvis_v_m_s,"
+            "motor_cmd_A,faults,load_cell_N,sonar_m,encoder_counts,walking_angle_rad,haptic,true_r_contact,true_ur_contact,true_tension_N,true_pelvis_x_m,true_pelvis_v_m_s,"
             "true_grf_r_N,true_grf_ur_N,true_brake_torque_Nm,true_motor_torque_Nm");
 }
 
@@ -203,19 +203,24 @@ TEST(RecorderCsv, RowUsesFixedFormatsAndStateNames) {
   s.truth.grf_ur_N = -20.0;
   s.truth.brake_torque_Nm = 0.9;
   s.truth.motor_torque_Nm = 0.057;
+  s.frame.load_cell_N = 54.25;
+  s.frame.load_cell_stamp_s = 1.2;  // delivered: written
+  s.frame.encoder_counts = -123;
+  s.frame.encoder_stamp_s = 1.23;
+  s.op.walking_angle_rad = 0.35;    // no sonar (stamp < 0) and no haptic flag: empty fields
   char buf[1024];
   int n = format_csv_row(s, false, buf, sizeof buf);
   EXPECT_EQ(std::string(buf, static_cast<std::size_t>(n)),
-            "1.234000,ResistingTimer,1,0,2097,0.012500,-3.500000,12.000000,56.000000,0.114600,0.750000,5\n");
+            "1.234000,ResistingTimer,1,0,2097,0.012500,-3.500000,12.000000,56.000000,0.114600,0.750000,5,54.250000,,-123,"
+            "0.350000,\n");
   n = format_csv_row(s, true, buf, sizeof buf);
   EXPECT_EQ(std::string(buf, static_cast<std::size_t>(n)),
-            "1.234000,ResistingTimer,1,0,2097,0.012500,-3.500000,12.000000,56.000000,0.114600,0.750000,5,"
-            "1,0,55.500000,2.250000,1.100000,100.000000,-20.000000,0.900000,0.057000\n");
+            "1.234000,ResistingTimer,1,0,2097,0.012500,-3.500000,12.000000,56.000000,0.114600,0.750000,5,54.250000,,"
+            "-123,0.350000,,1,0,55.500000,2.250000,1.100000,100.000000,-20.000000,0.900000,0.057000\n");
   // a too-small buffer never overflows and stays terminated
   char small[16];
   n = format_csv_row(s, true, small, sizeof small);
-  EXPECT_LT(n, 16);
-  EXPECT_EQ(small[n], '\0');
+  EXPECT_EQ(n, 0) << "a row that does not fit is not written in part";
 }
 
 TEST(RecorderFiles, HighestTrialNumberIgnoresOtherFiles) {
@@ -353,52 +358,6 @@ TEST(Recorder, YamlSaysRecordingWhileTheTrialRuns) {
   fs::remove_all(d);
 }
 
-// ---------------------------------------------------------------- script
-TEST(Script, TranslatesPlantCommandsSortedWithSequenceNumbers) {
-  using gpt::plant::ScriptCommand;
-  using gpt::plant::ScriptKind;
-  std::vector<ScriptCommand> in(4);
-  in[0].t_s = 5.0; in[0].kind = ScriptKind::kStop;
-  in[1].t_s = 1.0; in[1].kind = ScriptKind::kStart; in[1].subject = 3; in[1].force_N = 56.0;
-  in[2].t_s = 9.0; in[2].kind = ScriptKind::kSet; in[2].param = "ramp_time_s"; in[2].value = 0.08;
-  in[3].t_s = 7.0; in[3].kind = ScriptKind::kReel;
-  const auto out = translate_script(in);
-  ASSERT_EQ(out.size(), 4u);
-  EXPECT_EQ(out[0].cmd.kind, gpt::core::CommandKind::kStart);
-  EXPECT_EQ(out[0].cmd.subject, 3);
-  EXPECT_DOUBLE_EQ(out[0].cmd.force_N, 56.0);
-  EXPECT_EQ(out[0].cmd.seq, 2u);
-  EXPECT_EQ(out[1].cmd.kind, gpt::core::CommandKind::kStop);
-  EXPECT_EQ(out[2].cmd.kind, gpt::core::CommandKind::kReel);
-  EXPECT_EQ(out[3].cmd.kind, gpt::core::CommandKind::kSetParam);
-  EXPECT_EQ(out[3].cmd.param, gpt::core::ParamId::kRampTime_s);
-  EXPECT_DOUBLE_EQ(out[3].cmd.value, 0.08);
-  in[2].param = "bogus";
-  EXPECT_THROW(translate_script(in), std::invalid_argument);
-}
-
-TEST(Script, TranslatesForceDisplayHapticElement) {
-  using gpt::plant::ScriptCommand;
-  using gpt::plant::ScriptKind;
-  std::vector<ScriptCommand> in(4);
-  in[0].t_s = 1.0; in[0].kind = ScriptKind::kStart; in[0].force_N = 60.0; in[0].haptic = 1;  // constant force
-  in[1].t_s = 2.0; in[1].kind = ScriptKind::kStart; in[1].haptic = 2; in[1].stiffness_N_m = 200.0;   // spring
-  in[2].t_s = 3.0; in[2].kind = ScriptKind::kStart; in[2].haptic = 3; in[2].damping_Ns_m = 40.0;     // damper
-  in[3].t_s = 4.0; in[3].kind = ScriptKind::kStart; in[3].force_N = 56.0;                              // GPT start
-  const auto out = translate_script(in);
-  ASSERT_EQ(out.size(), 4u);
-  EXPECT_EQ(out[0].cmd.haptic, gpt::core::HapticKind::kConstantForce);
-  EXPECT_DOUBLE_EQ(out[0].cmd.force_N, 60.0);
-  EXPECT_EQ(out[1].cmd.haptic, gpt::core::HapticKind::kSpring);
-  EXPECT_DOUBLE_EQ(out[1].cmd.stiffness_N_m, 200.0);
-  EXPECT_DOUBLE_EQ(out[1].cmd.damping_Ns_m, 0.0);
-  EXPECT_EQ(out[2].cmd.haptic, gpt::core::HapticKind::kDamper);
-  EXPECT_DOUBLE_EQ(out[2].cmd.damping_Ns_m, 40.0);
-  EXPECT_EQ(out[3].cmd.haptic, gpt::core::HapticKind::kFreeSpace);
-  EXPECT_DOUBLE_EQ(out[3].cmd.stiffness_N_m, 0.0);
-  in[0].haptic = 4;  // beyond kDamper: the loader never produces it
-  EXPECT_THROW(translate_script(in), std::invalid_argument);
-}
 
 // ---------------------------------------------------------------- watchdog
 TEST(WatchdogSupervisor, PingsOnlyWhileProgressAdvances) {

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <string>
 
+#include "gpt/core/command_check.hpp"
 #include "gpt/core/controller.hpp"
 #include "gpt/core/supervisor.hpp"
 #include "gpt/dds/bridge.hpp"
@@ -146,7 +147,7 @@ TEST(BridgeCoreAgreement, StateTableMatchesTheRealCoreInEveryState) {
       const bool bridge_allows = gpt::dds::command_allowed(k, s);
       EXPECT_EQ(v == 1, bridge_allows) << gpt::core::to_string(k) << " in " << gpt::core::to_string(s);
       // And the validator gives the core's reason when it rejects.
-      gpt::dds::CommandValidator val(rig.params.supervisor.max_force_N, rig.params.control_rate_Hz, rig.params.profile);
+      gpt::dds::CommandValidator val(rig.params);
       const auto r = val.check_fields(wire(Rig::command(k)), s);
       if (v == 1) {
         EXPECT_EQ(r, gpt::dds::Reason::kNone) << gpt::core::to_string(k) << " in " << gpt::core::to_string(s);
@@ -166,7 +167,6 @@ TEST(BridgeCoreAgreement, FieldBoundsMatchTheRealCoreAtEveryEdge) {
   };
   const double max_N = gpt::core::Params{}.supervisor.max_force_N;
   const double eps = 1e-9;
-  using B = gpt::core::ParamBounds;
   const Probe probes[] = {
       {CommandKind::kStart, ParamId::kNone, 0.0},
       {CommandKind::kStart, ParamId::kNone, -eps},
@@ -175,28 +175,28 @@ TEST(BridgeCoreAgreement, FieldBoundsMatchTheRealCoreAtEveryEdge) {
       {CommandKind::kStart, ParamId::kNone, std::nan("")},
       {CommandKind::kStart, ParamId::kNone, HUGE_VAL},
       {CommandKind::kSetParam, ParamId::kRampTime_s, 0.0},
-      {CommandKind::kSetParam, ParamId::kRampTime_s, B::kRampMax_s},
-      {CommandKind::kSetParam, ParamId::kRampTime_s, B::kRampMax_s + 1e-6},
+      {CommandKind::kSetParam, ParamId::kRampTime_s, gpt::core::kRampTimeBound.hi},
+      {CommandKind::kSetParam, ParamId::kRampTime_s, gpt::core::kRampTimeBound.hi + 1e-6},
       {CommandKind::kSetParam, ParamId::kRampTime_s, -eps},
-      {CommandKind::kSetParam, ParamId::kReelSpeed_rad_s, B::kReelSpeedMin_rad_s},
-      {CommandKind::kSetParam, ParamId::kReelSpeed_rad_s, B::kReelSpeedMin_rad_s - 1e-6},
-      {CommandKind::kSetParam, ParamId::kReelSpeed_rad_s, B::kReelSpeedMax_rad_s},
-      {CommandKind::kSetParam, ParamId::kReelSpeed_rad_s, B::kReelSpeedMax_rad_s + 1e-6},
+      {CommandKind::kSetParam, ParamId::kReelSpeed_rad_s, gpt::core::kReelSpeedBound.lo},
+      {CommandKind::kSetParam, ParamId::kReelSpeed_rad_s, gpt::core::kReelSpeedBound.lo - 1e-6},
+      {CommandKind::kSetParam, ParamId::kReelSpeed_rad_s, gpt::core::kReelSpeedBound.hi},
+      {CommandKind::kSetParam, ParamId::kReelSpeed_rad_s, gpt::core::kReelSpeedBound.hi + 1e-6},
       {CommandKind::kSetParam, ParamId::kReelTau0_Nm, 0.12},  // eq. 3.3.1 seed value
-      {CommandKind::kSetParam, ParamId::kReelTau0_Nm, B::kTau0Max_Nm},
-      {CommandKind::kSetParam, ParamId::kReelTau0_Nm, B::kTau0Max_Nm + 1e-6},
+      {CommandKind::kSetParam, ParamId::kReelTau0_Nm, gpt::core::kReelTau0Bound.hi},
+      {CommandKind::kSetParam, ParamId::kReelTau0_Nm, gpt::core::kReelTau0Bound.hi + 1e-6},
       {CommandKind::kSetParam, ParamId::kReelTau0_Nm, -eps},
       {CommandKind::kSetParam, ParamId::kFrictionComp_Nm, 0.06},  // §3.3.3
-      {CommandKind::kSetParam, ParamId::kFrictionComp_Nm, B::kFrictionCompMax_Nm},
-      {CommandKind::kSetParam, ParamId::kFrictionComp_Nm, B::kFrictionCompMax_Nm + 1e-6},
+      {CommandKind::kSetParam, ParamId::kFrictionComp_Nm, gpt::core::kFrictionCompBound.hi},
+      {CommandKind::kSetParam, ParamId::kFrictionComp_Nm, gpt::core::kFrictionCompBound.hi + 1e-6},
       {CommandKind::kSetParam, ParamId::kFrictionComp_Nm, -eps},
       {CommandKind::kSetParam, ParamId::kForce_N, 0.0},
       {CommandKind::kSetParam, ParamId::kForce_N, -eps},
       {CommandKind::kSetParam, ParamId::kForce_N, max_N},
       {CommandKind::kSetParam, ParamId::kForce_N, max_N + 1e-6},
-      {CommandKind::kSetParam, ParamId::kWalkingAngle_rad, B::kWalkingAngleMax_rad - 1e-6},
-      {CommandKind::kSetParam, ParamId::kWalkingAngle_rad, B::kWalkingAngleMax_rad},
-      {CommandKind::kSetParam, ParamId::kWalkingAngle_rad, -B::kWalkingAngleMax_rad},
+      {CommandKind::kSetParam, ParamId::kWalkingAngle_rad, gpt::core::kWalkingAngleBound.hi - 1e-6},
+      {CommandKind::kSetParam, ParamId::kWalkingAngle_rad, gpt::core::kWalkingAngleBound.hi},
+      {CommandKind::kSetParam, ParamId::kWalkingAngle_rad, -gpt::core::kWalkingAngleBound.hi},
       {CommandKind::kSetParam, ParamId::kWalkingAngle_rad, std::nan("")},
       {CommandKind::kSetParam, static_cast<ParamId>(7), 1.0},
   };
@@ -212,7 +212,7 @@ TEST(BridgeCoreAgreement, FieldBoundsMatchTheRealCoreAtEveryEdge) {
     std::uint8_t why = 0;
     const int v = rig.verdict(c, &why);
     ASSERT_NE(v, -1);
-    gpt::dds::CommandValidator val(rig.params.supervisor.max_force_N, rig.params.control_rate_Hz, rig.params.profile);
+    gpt::dds::CommandValidator val(rig.params);
     const auto r = val.check_fields(wire(c), State::kIdle);
     const std::string what = std::string(gpt::core::to_string(p.kind)) + " param " +
                              std::to_string(static_cast<int>(p.param)) + " value " + std::to_string(p.v);

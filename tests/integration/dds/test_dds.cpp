@@ -67,7 +67,7 @@ class DdsTest : public ::testing::Test {
                     gpt::core::DeviceProfile profile = gpt::core::DeviceProfile::kGpt) {
     gpt::dds::BridgeOptions o;
     o.domain_id = domain;
-    o.profile = profile;
+    o.params = profile == gpt::core::DeviceProfile::kGpt ? gpt::core::Params{} : gpt::core::force_display_defaults();
     o.telemetry_rate_Hz = rate_Hz;
     o.software_version = "test";
     o.config_digest = "0123456789abcdef";
@@ -385,7 +385,7 @@ TEST_F(DdsTest, RandomGarbageCommandsNeverPostNonFiniteOrOutOfBoundsCommands) {
 
 TEST_F(DdsTest, GptctlStartCarriesTheHapticElementToAForceDisplay) {
   start_bridge(194, 100.0, gpt::core::DeviceProfile::kForceDisplay);
-  // Out of the core's bounds (ParamBounds: k <= 1e5 N/m, c <= 1e4 N*s/m) or an unknown element: usage errors.
+  // Out of the core's bounds (core::kStiffnessMax_N_m, core::kDampingMax_Ns_m) or an unknown element: usage errors.
   for (const char* bad : {"start --subject 1 --force-N 0 --haptic spring --stiffness-N-m 100001",
                           "start --subject 1 --force-N 0 --haptic damper --damping-Ns-m 10001",
                           "start --subject 1 --force-N 0 --haptic wall"}) {

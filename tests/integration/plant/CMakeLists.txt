@@ -1,12 +1,12 @@
-# Validation of the virtual plant (issue 3): closed loop with the control
-# core (linked here only; the plant itself never includes gpt/core headers).
+# Validation of the virtual plant through the loop gptd ships (the runtime's
+# Session); the plant itself never includes gpt/core headers.
 if(NOT TARGET gpt_plant OR NOT TARGET gpt_core)
   message(STATUS "tests/integration/plant: gpt_plant or gpt_core not defined, skipping")
   return()
 endif()
 gpt_add_gtest(NAME gpt_plant_integration_test
   SOURCES test_verification.cpp test_physics.cpp test_backend.cpp test_walker.cpp
-  LIBS gpt_plant gpt_core
+  LIBS gpt_assembly gpt_plant gpt_core
   LABELS integration
   TIMEOUT 200)
 target_compile_definitions(gpt_plant_integration_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

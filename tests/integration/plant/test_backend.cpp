@@ -1,4 +1,4 @@
-// SimBackend behaviour: determinism, wall-clock stepping, repeated trials and
+// VirtualPlant behaviour: determinism, wall-clock stepping, repeated trials and
 // Start at any time, faults acting on the dynamics, the §3.3.3 overshoot, the
 // hand-held user of §2.5. Open-loop drivers (no controller) unless noted.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <string>
 
 #include "analysis.hpp"
-#include "gpt/plant/sim_backend.hpp"
+#include "gpt/plant/virtual_plant.hpp"
 
 using namespace gpt::plant;
 using namespace gpt::plant::test;
@@ -20,11 +20,11 @@ Scenario load(const char* file) { return load_scenario(std::string(GPT_SOURCE_DI
 // One walking trial without the controller: motor at the seed's 0.75 A
 // friction compensation (§3.3.3), brake from `brake(t)`.
 template <class BrakeFn>
-std::vector<double> open_loop_tension(const Scenario& s, double t_end, BrakeFn brake, SimBackend** keep = nullptr) {
-  auto* be = new SimBackend(s, 1e-3);
+std::vector<double> open_loop_tension(const Scenario& s, double t_end, BrakeFn brake, VirtualPlant** keep = nullptr) {
+  auto* be = new VirtualPlant(s, 1e-3);
   be->configure();
   be->activate();
-  be->on_trial_event(gpt::TrialEvent::kStarted, 0.0);
+  be->cue(gpt::OperatorCue::kStart, 0.0);
   std::vector<double> T;
   gpt::SensorFrame f;
   const long n = std::lround(t_end / 1e-3);
@@ -38,7 +38,7 @@ std::vector<double> open_loop_tension(const Scenario& s, double t_end, BrakeFn b
   return T;
 }
 
-TEST(SimBackend, DeterministicSameSeedSameBytes) {
+TEST(VirtualPlant, DeterministicSameSeedSameBytes) {
   Scenario s = load("verification-40bl.yaml");
   const RunResult a = run_closed_loop(s, seed_params(), 30.0);
   const RunResult b = run_closed_loop(s, seed_params(), 30.0);
@@ -52,7 +52,7 @@ TEST(SimBackend, DeterministicSameSeedSameBytes) {
   EXPECT_TRUE(differ);
 }
 
-TEST(SimBackend, DefaultToleranceAgreesWithTightTolerance) {
+TEST(VirtualPlant, DefaultToleranceAgreesWithTightTolerance) {
   // rtol 1e-4 (the default, for speed) vs 1e-6 on one 40 % BL trial.
   const Scenario s = load("verification-40bl.yaml");
   const Verification a = analyse(run_closed_loop(s, seed_params(), 25.0, true, 1e-4).samples);
@@ -65,14 +65,14 @@ TEST(SimBackend, DefaultToleranceAgreesWithTightTolerance) {
   EXPECT_NEAR(a.termination_s.mean(), b.termination_s.mean(), 0.002);
 }
 
-TEST(SimBackend, WallClockIrregularReadsMatchVirtualTime) {
+TEST(VirtualPlant, WallClockIrregularReadsMatchVirtualTime) {
   // now_s arbitrary and increasing (a real-time `gptd --sim`): reads every
   // 0.3–2.9 ms; the plant integrates in ≤ 1 ms chunks with the command held.
   Scenario s = load("verification-0bl.yaml");
-  SimBackend be(s, 1e-3);
+  VirtualPlant be(s, 1e-3);
   be.configure();
   be.activate();
-  be.on_trial_event(gpt::TrialEvent::kStarted, 0.0);
+  be.cue(gpt::OperatorCue::kStart, 0.0);
   gpt::SensorFrame f;
   double t = 0.0, sum = 0.0;
   long n = 0;
@@ -91,13 +91,14 @@ TEST(SimBackend, WallClockIrregularReadsMatchVirtualTime) {
   EXPECT_GT(be.stats().periods, 8000u) << "chunks of at most one control period";
 }
 
-TEST(SimBackend, RepeatedTrialsAndStartWhileReturning) {
-  // Closed loop: trial 1 as shipped; Start again while the walker is still
-  // walking back: the person finishes returning, is re-attached and walks again.
+TEST(VirtualPlant, RepeatedTrialsAndStartWhileReturning) {
+  // Closed loop: trial 1 as shipped; Start again (right after the Stop)
+  // while the walker is still walking back: the person finishes returning,
+  // is re-attached and walks again.
   Scenario s = load("verification-20bl.yaml");
-  s.script.resize(2);  // start at 1 s, stop at 13 s
+  s.script.resize(2);  // start at 1 s, stop at 21 s
   ScriptCommand again;
-  again.t_s = 17.0;  // detached at ≈ 11 s, back at ≈ 22 s
+  again.t_s = 21.5;  // the walker is on its way back
   again.kind = ScriptKind::kStart;
   again.force_N = 28.0;
   s.script.push_back(again);
@@ -105,16 +106,16 @@ TEST(SimBackend, RepeatedTrialsAndStartWhileReturning) {
   EXPECT_EQ(rr.trials_started, 2);
   double t_back = -1, t_walk2 = -1, x_max2 = 0;
   for (const auto& a : rr.samples) {
-    if (a.t_s > 17.0 && t_back < 0 && a.mode == WalkerMode::kWaiting) t_back = a.t_s;
+    if (a.t_s > 21.5 && t_back < 0 && a.mode == WalkerMode::kWaiting) t_back = a.t_s;
     if (t_back > 0 && t_walk2 < 0 && a.mode == WalkerMode::kWalking) t_walk2 = a.t_s;
     if (t_walk2 > 0) x_max2 = std::max(x_max2, a.x_m);
   }
-  ASSERT_GT(t_back, 17.0) << "second Start honoured after the walker came back";
+  ASSERT_GT(t_back, 21.5) << "second Start honoured after the walker came back";
   EXPECT_GT(t_walk2, t_back);
   EXPECT_GT(x_max2, 8.0) << "second walk reached the far end";
 }
 
-TEST(SimBackend, CableSnapDropsTensionForGood) {
+TEST(VirtualPlant, CableSnapDropsTensionForGood) {
   Scenario s = load("verification-0bl.yaml");
   FaultEvent snap;
   snap.t_s = 4.0;
@@ -128,7 +129,7 @@ TEST(SimBackend, CableSnapDropsTensionForGood) {
   EXPECT_EQ(after, 0.0);
 }
 
-TEST(SimBackend, MotorRunawayAddsReelCurrent) {
+TEST(VirtualPlant, MotorRunawayAddsReelCurrent) {
   Scenario s = load("verification-0bl.yaml");
   FaultEvent f;
   f.t_s = 0.5;
@@ -136,7 +137,7 @@ TEST(SimBackend, MotorRunawayAddsReelCurrent) {
   f.kind = FaultKind::kMotorRunaway;
   f.value = -2.0;
   s.faults = {f};
-  SimBackend be(s, 1e-3);
+  VirtualPlant be(s, 1e-3);
   be.configure();
   be.activate();
   gpt::SensorFrame fr;
@@ -160,7 +161,7 @@ TEST(SimBackend, MotorRunawayAddsReelCurrent) {
   EXPECT_GT(t_during, 1.0);
 }
 
-TEST(SimBackend, StepFromZeroOvershootsRampDoesNot) {
+TEST(VirtualPlant, StepFromZeroOvershootsRampDoesNot) {
   // §3.3.3: a brake current jump from 0 A behaves like static friction: "an
   // initial load torque higher than the steady-state torque is needed to
   // start the shaft rotation"; the 60 ms ramp avoids it. The brake is applied
@@ -178,7 +179,7 @@ TEST(SimBackend, StepFromZeroOvershootsRampDoesNot) {
   EXPECT_GT(ps, 1.08 * pr) << "without the overshoot model the two peaks agree within ~1 %";
 }
 
-TEST(SimBackend, HandHeldUserForceDisplay) {
+TEST(VirtualPlant, HandHeldUserForceDisplay) {
   // §2.5: the chapter-2 rig, a hand moving away and back at 0.3 m/s. With a
   // constant brake current the tension away from the base is the curve's
   // torque over r; moving back the cable goes slack (no motor).
@@ -190,10 +191,10 @@ TEST(SimBackend, HandHeldUserForceDisplay) {
   s.rig.inertia_kgm2 = 8.03e-5;         // Table 2.1 hybrid device
   s.walk.kind = SubjectKind::kHand;
   s.walk.start_x_m = 0.3;
-  SimBackend be(s, 1e-3);
+  VirtualPlant be(s, 1e-3);
   be.configure();
   be.activate();
-  be.on_trial_event(gpt::TrialEvent::kStarted, 0.0);
+  be.cue(gpt::OperatorCue::kStart, 0.0);
   gpt::SensorFrame f;
   double sum = 0, x_max = 0, t_back_max = 0;
   int n = 0;

@@ -1,4 +1,4 @@
-// SimBackend::read()/write() (the control-thread path: walker, CVODE steps
+// VirtualPlant::read()/write() (the control-thread path: walker, CVODE steps
 // and re-inits, sensor models) never allocate. Counts C allocations (CVODE is
 // C: malloc/calloc/realloc, interposed via glibc's __libc_* entry points) and
 // C++ operator new in this test binary only.
@@ -10,7 +10,7 @@
 #include <new>
 #include <string>
 
-#include "gpt/plant/sim_backend.hpp"
+#include "gpt/plant/virtual_plant.hpp"
 
 // AddressSanitizer replaces malloc itself: interposing it too crashes the
 // binary at start-up. The sanitizer build runs the same loop (so ASan checks
@@ -63,19 +63,19 @@ bool g_trap = false;
 }  // namespace
 #endif
 
-TEST(SimBackendNoAlloc, ReadWriteDoNotAllocate) {
+TEST(VirtualPlantNoAlloc, ReadWriteDoNotAllocate) {
   using namespace gpt::plant;
   Scenario s = load_scenario(std::string(GPT_SOURCE_DIR) + "/config/scenarios/verification-60bl.yaml");
   FaultEvent snap;
   snap.t_s = 9.0;
   snap.kind = FaultKind::kCableSnap;
   s.faults = {snap};
-  SimBackend be(s, 1e-3);
+  VirtualPlant be(s, 1e-3);
   be.configure();
   be.activate();
   gpt::SensorFrame f;
   gpt::GroundTruth g;
-  be.on_trial_event(gpt::TrialEvent::kStarted, 0.0);
+  be.cue(gpt::OperatorCue::kStart, 0.0);
   long during = -1;
   long before = g_allocs.load();
   for (long k = 1; k <= 10000; ++k) {
@@ -85,7 +85,7 @@ TEST(SimBackendNoAlloc, ReadWriteDoNotAllocate) {
     }
     const double t = static_cast<double>(k) * 1e-3;
     be.read(t, f);
-    be.ground_truth(g);
+    be.truth(g);
     // Brake steps on resisted single stance (re-inits, overshoot), motor at 0.75 A.
     const bool resist = g.r_contact && !g.ur_contact;
     be.write(gpt::ActuatorCommand{resist ? 0.1445 : 0.0, 0.75});

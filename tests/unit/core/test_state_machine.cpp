@@ -577,7 +577,7 @@ TEST(Names, ToStringIsStable) {
   EXPECT_STREQ(to_string(State::kMotorError), "MotorError");
   EXPECT_STREQ(to_string(CommandKind::kManualReelStop), "ManualReelStop");
   EXPECT_STREQ(to_string(RejectReason::kMotorErrorLatched), "MotorErrorLatched");
-  EXPECT_STREQ(to_string(ParamId::kWalkingAngle_rad), "WalkingAngle_rad");
+  EXPECT_STREQ(to_string(ParamId::kWalkingAngle_rad), "walking_angle_rad");  // the operator table's name
   EXPECT_STREQ(to_string(HapticKind::kDamper), "Damper");
 }
 

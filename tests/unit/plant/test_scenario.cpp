@@ -17,9 +17,10 @@ namespace {
 const std::string kScenarioDir = std::string(GPT_SOURCE_DIR) + "/config/scenarios";
 
 /// Load from text; return the issues (empty when it loaded).
-std::vector<yc::Issue> issues_of(const std::string& text, const std::string& name = "bad.yaml") {
+std::vector<yc::Issue> issues_of(const std::string& text, const std::string& name = "bad.yaml",
+                                 const gp::ScriptCheck& check = {}) {
   try {
-    gp::load_scenario_string(text, name);
+    gp::load_scenario_string(text, name, check);
   } catch (const yc::LoadError& e) {
     return e.errors().issues();
   }
@@ -110,8 +111,14 @@ TEST(ScenarioLoader, BadEnumsNameKey) {
   EXPECT_TRUE(has_issue(issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: jump}\n"), "script[0].command", 3,
                         23, "is not one of"));
   EXPECT_TRUE(has_issue(issues_of("end_time_s: 10\nrig: {kind: treadmill}\n"), "rig.kind", 2, 13, "is not one of"));
-  EXPECT_TRUE(has_issue(issues_of("end_time_s: 10\nscript:\n  - {t_s: 1, command: set, param: speed, value: 1}\n"),
-                        "script[0].param", 3, 35, "is not one of"));
+  // Parameter names belong to the daemon's operator table: the loader reports
+  // the daemon's verdict (ScriptCheck) at the command's line.
+  const gp::ScriptCheck check = [](const gp::ScriptCommand& c) -> std::string {
+    return c.param == "speed" ? "unknown parameter 'speed'" : "";
+  };
+  const std::string set_speed = "end_time_s: 10\nscript:\n  - {t_s: 1, command: set, param: speed, value: 1}\n";
+  EXPECT_TRUE(has_issue(issues_of(set_speed, "bad.yaml", check), "script[0].param", 3, 35, "unknown parameter"));
+  EXPECT_TRUE(issues_of(set_speed).empty()) << "without the daemon's check the loader takes any name";
 }
 
 TEST(ScenarioLoader, StartForceForms) {

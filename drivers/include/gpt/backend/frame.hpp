@@ -1,8 +1,8 @@
 // gpt/backend/frame.hpp — the plain structs that cross the backend boundary.
 //
-// Every backend (the virtual plant, the wire emulator, the real drivers)
-// produces a SensorFrame from read() and consumes an ActuatorCommand in
-// write(). The control core consumes SensorFrame and produces
+// The device components (the virtual plant, the real drivers; see
+// gpt/backend/device.hpp) together fill a SensorFrame in read() and consume
+// an ActuatorCommand in write(). The control core consumes SensorFrame and produces
 // ActuatorCommand. Neither side includes the other's headers: this file is
 // the port between them (DESIGN §4, Drake-style ports).
 //
@@ -68,30 +68,13 @@ enum BackendFlag : std::uint32_t {
   kBackendSerialLost = 1u << 0,   ///< microcontroller link (encoder) not answering
   kBackendRadioLost = 1u << 1,    ///< XBee link reports no frames (backend's own judgement)
   kBackendEncoderGlitch = 1u << 2,///< backend saw an implausible encoder jump
+  kBackendDeviceFault = 1u << 3,  ///< a device component is not Active (failed, recovering, awaiting consent)
 };
 
 /// What the controller asks of the actuators for one period.
 struct ActuatorCommand {
   double brake_current_A = 0.0;  ///< >= 0, magnetic particle brake coil current
   double motor_current_A = 0.0;  ///< + unwinds, - reels in (sign convention above)
-};
-
-/// Ground truth a simulated backend can expose for recording and tests.
-/// Real hardware backends leave `valid` false.
-struct GroundTruth {
-  bool valid = false;
-  bool r_contact = false;          ///< resisted foot truly on the ground
-  bool ur_contact = false;         ///< unresisted foot truly on the ground
-  double tension_N = 0.0;          ///< cable tension at the harness
-  double pelvis_x_m = 0.0;         ///< pelvis distance from the device
-  double pelvis_v_m_s = 0.0;       ///< pelvis speed, + away from the device
-  double grf_r_N = 0.0;            ///< resisted leg AP ground reaction force (+ propulsion)
-  double grf_ur_N = 0.0;           ///< unresisted leg AP ground reaction force
-  double brake_torque_Nm = 0.0;    ///< torque the brake applies to the shaft (signed, opposing motion)
-  double motor_torque_Nm = 0.0;    ///< torque the motor applies to the shaft (+ unwinds)
-  double shaft_angle_rad = 0.0;    ///< true shaft angle, + unwound
-  double shaft_speed_rad_s = 0.0;  ///< true shaft speed
-  bool attached = false;           ///< harness attached to the cable
 };
 
 }  // namespace gpt

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -135,7 +136,7 @@ struct ScriptCommand {
   std::uint8_t haptic = 0;
   double stiffness_N_m = 0.0;  ///< kStart: spring k, 0..1e5 N/m (core::ParamBounds)
   double damping_Ns_m = 0.0;   ///< kStart: damper c, 0..1e4 N·s/m (core::ParamBounds)
-  std::string param;   ///< kSet: ramp_time_s | reel_speed_rad_s | reel_tau0_Nm | friction_comp_Nm | force_N
+  std::string param;   ///< kSet: a name of the daemon's operator table (docs/parameters.md)
   double value = 0.0;  ///< kSet
 };
 
@@ -153,9 +154,17 @@ struct Scenario {
   std::vector<ScriptCommand> script;  ///< sorted by t_s
 };
 
+/// The daemon's own verdict on one script command (the plant does not know
+/// the controller's rules): "" when it would be accepted for its fields, else
+/// why not. The loader reports the message at the command's line.
+using ScriptCheck = std::function<std::string(const ScriptCommand&)>;
+
 /// Load and validate. Throws gpt::yamlcheck::LoadError listing every problem.
-Scenario load_scenario(const std::string& path);
-Scenario load_scenario_string(const std::string& text, const std::string& display_name);
+/// `set` takes any `param` name; with `check` the daemon's operator table
+/// decides which names and values are valid (gptd always passes it).
+Scenario load_scenario(const std::string& path, const ScriptCheck& check = {});
+Scenario load_scenario_string(const std::string& text, const std::string& display_name,
+                              const ScriptCheck& check = {});
 /// The embedded default: one 40 %-BL trial (56 N) started at t = 1.0 s,
 /// stop after the walk, detach, reel; end after the cable is in.
 Scenario default_scenario();

@@ -1,5 +1,7 @@
-// gpt/config/config.hpp — the device profile and controller parameters
-// loaded from YAML (yaml-cpp), validated strictly.
+// gpt/config/config.hpp — the device profile, controller parameters and
+// daemon settings loaded from YAML (yaml-cpp), validated strictly. The
+// parameters are read and written through the core's field list
+// (gpt/core/params_fields.hpp): one key, bound and unit per field.
 //
 // Every key is optional and defaults to the embedded seed values
 // (gpt::core::Params{} and DaemonConfig{}); config/gpt.yaml ships the same
@@ -9,7 +11,10 @@
 // returns a partially applied Config.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
+#include <vector>
 
 #include "gpt/core/params.hpp"
 
@@ -22,13 +27,16 @@ struct DaemonConfig {
   int cpu = -1;                    ///< pin the control thread to this CPU; -1: no pinning
   double telemetry_rate_Hz = 100;  ///< telemetry decimation (DDS, status line)
   double stats_window_s = 1.0;     ///< loop statistics window
-  std::string backend = "sim";     ///< backend name: sim (hardware backends later)
+  std::string backend = "sim";     ///< sim (the virtual plant) or rig (the `devices:` section)
   std::string record_dir;          ///< default recording directory ("" = no recording)
 };
 
 struct Config {
   core::Params params;
   DaemonConfig daemon;
+  /// `devices:` — one mapping per device component, validated by that
+  /// device's own loader (gptd's device factory), which reports file:line:col.
+  std::vector<YAML::Node> devices;
   std::string source = "<embedded defaults>";  ///< file it came from
 };
 

@@ -8,21 +8,11 @@
 #pragma once
 
 #include "gpt/backend/frame.hpp"
+#include "gpt/core/operator_params.hpp"
 #include "gpt/core/params.hpp"
 #include "gpt/core/types.hpp"
 
 namespace gpt::core {
-
-/// The operator-tunable values in force: the configured defaults as changed
-/// by accepted SetParam commands (the GUI fields of Fig. 3.5).
-struct OperatorSettings {
-  double ramp_time_s = 0.0;        ///< t_r (§3.3.3)
-  double reel_speed_rad_s = 0.0;   ///< v_des (eq. 3.3.1)
-  double reel_tau0_Nm = 0.0;       ///< τ_m0 (eq. 3.3.1)
-  double friction_comp_Nm = 0.0;   ///< forward friction compensation (§3.3.3)
-  double force_N = 0.0;            ///< resistance force target of the trial
-  double walking_angle_rad = 0.0;  ///< α (§3.7)
-};
 
 class Controller {
  public:
@@ -36,7 +26,11 @@ class Controller {
   void reset() noexcept;
 
   /// [control thread] One period. `cmd.kind == kNone` means no command.
-  /// `dt_s` is the nominal control period. Returns the safe output.
+  /// `dt_s` is the measured period: the frame time of this tick minus that
+  /// of the previous one (the runtime passes the nominal period on the first
+  /// tick). Every timer of the core runs on the frame clock; a period above
+  /// supervisor.max_tick_gap_s is a fault (outputs off on this tick).
+  /// Returns the safe output.
   const ControlOutput& step(const SensorFrame& frame, const OperatorCommand& cmd, double dt_s) noexcept;
 
   /// The ActuatorCommand that goes to Backend::write for the last step.
@@ -46,6 +40,8 @@ class Controller {
   const Params& params() const noexcept;
   /// Subject number of the running trial, for recording.
   std::int32_t trial_subject() const noexcept;
+  /// Force display: the haptic element of the running Start (§2.5).
+  HapticKind haptic() const noexcept;
   /// Operator-tunable values in force (config defaults + SetParam).
   OperatorSettings operator_settings() const noexcept;
 

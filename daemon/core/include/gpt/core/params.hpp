@@ -1,9 +1,10 @@
 // gpt/core/params.hpp — every tunable number of the control core.
 //
 // Defaults are the seed's values (thesis chapters 2 and 3); each cites its
-// section or equation. config/gpt.yaml ships the same values explicitly and
-// the loader (gpt/config) maps YAML keys 1:1 onto these fields (the key is
-// the field path, e.g. `brake.ramp_time_s`).
+// section or equation. The key, unit, bound and source of every field are
+// listed once in gpt/core/params_fields.hpp, which the config loader, the
+// canonical YAML writer and the core's own check all walk; config/gpt.yaml
+// ships the same values explicitly (key = field path, e.g. `brake.ramp_time_s`).
 #pragma once
 
 #include <array>
@@ -103,6 +104,11 @@ struct SupervisorParams {
   double reel_timeout_s = 60.0;
   /// Cable force command limit (safety invariant 3).
   double max_force_N = 140.0;
+  /// A control period longer than this (the loop stalled or skipped cycles)
+  /// is a fault: outputs go safe off and the trial ends (DESIGN §9.6). 50 ms
+  /// is half the Resisting Timer delay: a stall this long is already longer
+  /// than anything the state machine tolerates from its sensors.
+  double max_tick_gap_s = 0.05;
 };
 
 /// Force display (chapter 2) parameters.

@@ -26,6 +26,12 @@
 //   Idle --ManualReelStart--> ManualReel --ManualReelStop/Stop--> Idle
 //   Reeling/ManualReel --encoder stale--> Idle (motor off)
 //   any --runaway--> MotorError (latched; every command rejected kMotorErrorLatched)
+//   walking/reeling --device fault or tick gap--> Idle, outputs off this tick
+//     (kFaultBackend while a device is down: Start and the reels are refused
+//     with kDeviceFault; kFaultLoopStall stays until the next Start)
+// Command rules and bounds: gpt/core/command_check.hpp (one checker for every
+// front end); SetParam applies through the operator table
+// (gpt/core/operator_params.hpp).
 // Force-display profile: Start → Resisting means "haptic element active"
 // (the gait is ignored); Stop → Idle; the reel commands are the same.
 #pragma once
@@ -33,41 +39,11 @@
 #include <cstdint>
 
 #include "gpt/core/event_sink.hpp"
+#include "gpt/core/operator_params.hpp"
 #include "gpt/core/params.hpp"
 #include "gpt/core/types.hpp"
 
 namespace gpt::core {
-
-/// Values the operator may change at run time (Fig. 3.5 GUI fields).
-struct RuntimeParams {
-  double ramp_time_s = 0.060;
-  double reel_speed_rad_s = 25.13;
-  double reel_tau0_Nm = 0.14;
-  double friction_comp_Nm = 0.06;
-  double force_N = 0.0;           ///< trial force target
-  double walking_angle_rad = 0.0; ///< §3.7 α
-};
-
-/// SetParam bounds (inclusive unless noted):
-///   | ParamId            | min  | max                       | unit  |
-///   |--------------------|------|---------------------------|-------|
-///   | kRampTime_s        | 0    | 0.5                       | s     |
-///   | kReelSpeed_rad_s   | 1    | 60                        | rad/s |
-///   | kReelTau0_Nm       | 0    | 0.3                       | N·m   |
-///   | kFrictionComp_Nm   | 0    | 0.15                      | N·m   |
-///   | kForce_N           | 0    | supervisor.max_force_N    | N     |
-///   | kWalkingAngle_rad  | −1.2 (excl.) | 1.2 (excl.)       | rad   |
-/// Force-display Start: stiffness_N_m 0..1e5 N/m, damping_Ns_m 0..1e4 N·s/m.
-struct ParamBounds {
-  static constexpr double kRampMax_s = 0.5;
-  static constexpr double kReelSpeedMin_rad_s = 1.0;
-  static constexpr double kReelSpeedMax_rad_s = 60.0;
-  static constexpr double kTau0Max_Nm = 0.3;
-  static constexpr double kFrictionCompMax_Nm = 0.15;
-  static constexpr double kWalkingAngleMax_rad = 1.2;
-  static constexpr double kStiffnessMax_N_m = 1e5;
-  static constexpr double kDampingMax_Ns_m = 1e4;
-};
 
 enum class BrakeMode : std::uint8_t { kOff = 0, kResist = 1, kRelease = 2, kLock = 3 };
 enum class MotorMode : std::uint8_t { kOff = 0, kFrictionComp = 1, kReel = 2, kHaptic = 3 };
@@ -82,6 +58,8 @@ struct SupervisorInput {
   bool encoder_stale = true;
   bool sonar_stale = true;       ///< force display only
   bool display_reel_recent = false;  ///< force display reel commanded recently
+  bool device_fault = false;     ///< a device component is not delivering (SensorFrame::backend_flags)
+  bool tick_gap = false;         ///< this period exceeded supervisor.max_tick_gap_s
 };
 
 struct Decision {
@@ -112,7 +90,7 @@ class Supervisor {
   State state() const noexcept { return state_; }
   std::uint32_t faults() const noexcept { return faults_; }
   double theta_zero_rad() const noexcept { return theta_zero_rad_; }
-  const RuntimeParams& runtime() const noexcept { return rt_; }
+  const OperatorSettings& runtime() const noexcept { return rt_; }
   std::int32_t subject() const noexcept { return subject_; }
   HapticKind haptic() const noexcept { return haptic_; }
   double stiffness_N_m() const noexcept { return stiffness_N_m_; }
@@ -121,13 +99,12 @@ class Supervisor {
  private:
   void set_state(State s, double t_s, EventSink& ev) noexcept;
   bool handle_command(const SupervisorInput& in, const OperatorCommand& cmd, EventSink& ev) noexcept;
-  RejectReason validate_param(const OperatorCommand& cmd) const noexcept;
   void accept(const OperatorCommand& cmd, double t_s, EventSink& ev) noexcept;
   Decision decide(const SupervisorInput& in) noexcept;
   bool is_walking() const noexcept;
 
   Params p_;
-  RuntimeParams rt_{};
+  OperatorSettings rt_{};
   State state_ = State::kIdle;
   std::uint32_t faults_ = 0;
   std::uint32_t published_faults_ = 0;
@@ -141,7 +118,7 @@ class Supervisor {
   ParamId pending_id_ = ParamId::kNone;
   double pending_value_ = 0.0;
   // timers
-  double runaway_s_ = 0.0;
+  double runaway_since_s_ = -1.0;  ///< frame time the runaway began (< 0: none)
   double last_omega_rad_s_ = 0.0;   ///< speed estimate of the previous tick
   double coast_until_s_ = -1.0;     ///< end of the post-reel coast-down window
   double coast_limit_rad_s_ = 0.0;  ///< reel speed that counts as runaway while coasting

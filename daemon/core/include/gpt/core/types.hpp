@@ -42,11 +42,11 @@ enum class ParamId : std::uint8_t {
   kReelTau0_Nm = 3,       ///< motor.reel_tau0_Nm (τ_m0)
   kFrictionComp_Nm = 4,   ///< motor.friction_comp_Nm
   kForce_N = 5,           ///< resistance force of the running trial
-  kWalkingAngle_rad = 6,  ///< ADDED (core): walking angle α for §3.7 compensation, |α| < 1.2 rad
+  kWalkingAngle_rad = 6,  ///< walking angle α for the §3.7 compensation, |α| < 1.2 rad
 };
 const char* to_string(ParamId p) noexcept;
 
-/// ADDED (core): haptic element a force-display Start begins (§2.5).
+/// Haptic element a force-display Start begins (§2.5).
 enum class HapticKind : std::uint8_t {
   kFreeSpace = 0,      ///< §2.5.1 zero force, partial friction cancellation
   kConstantForce = 1,  ///< §2.5.1 constant force (force_N)
@@ -62,7 +62,7 @@ struct OperatorCommand {
   double force_N = 0.0;         ///< Start: desired resistance force
   ParamId param = ParamId::kNone;  ///< SetParam
   double value = 0.0;              ///< SetParam
-  // ADDED (core): force-display Start only (params.profile == kForceDisplay).
+  // Force-display Start only (params.profile == kForceDisplay).
   HapticKind haptic = HapticKind::kFreeSpace;
   double stiffness_N_m = 0.0;     ///< kSpring: k
   double damping_Ns_m = 0.0;      ///< kDamper: c
@@ -75,6 +75,7 @@ enum class RejectReason : std::uint8_t {
   kNotFinite = 3,          ///< NaN or inf in a field
   kUnknownCommand = 4,
   kMotorErrorLatched = 5,  ///< nothing but restart leaves Motor Error
+  kDeviceFault = 6,        ///< a device is down: nothing may drive the outputs until it is back
 };
 const char* to_string(RejectReason r) noexcept;
 
@@ -87,8 +88,9 @@ enum FaultBit : std::uint32_t {
   kFaultEncoderStale = 1u << 3,     ///< encoder data older than link_timeout_s
   kFaultSwitchImplausible = 1u << 4,///< Roff·URoff (neither foot down) while walking
   kFaultReelTimeout = 1u << 5,      ///< Reeling did not finish in reel_timeout_s
-  kFaultBackend = 1u << 6,          ///< backend read/write returned an error
+  kFaultBackend = 1u << 6,          ///< a device reported an error (live: clears when it is back)
   kFaultSonarStale = 1u << 7,       ///< force display: sonar data stale
+  kFaultLoopStall = 1u << 8,        ///< a control period exceeded supervisor.max_tick_gap_s (until the next Start)
 };
 
 /// Which limit of the safety stage acted this tick (ControlOutput::limits).

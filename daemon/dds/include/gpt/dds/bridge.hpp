@@ -48,10 +48,8 @@ inline constexpr std::uint32_t kInternalSeqMask = 0x3FFFFFFFu;
 
 struct BridgeOptions {
   std::uint32_t domain_id = 0;
-  double control_rate_Hz = 1000.0;     ///< core::Params::control_rate_Hz
-  double telemetry_rate_Hz = 100.0;    ///< config::DaemonConfig::telemetry_rate_Hz (issue 5: default 100 Hz)
-  core::DeviceProfile profile = core::DeviceProfile::kGpt;
-  double max_force_N = 140.0;          ///< core::SupervisorParams::max_force_N
+  core::Params params;                 ///< the daemon's parameters: command rules and bounds
+  double telemetry_rate_Hz = 100.0;    ///< config::DaemonConfig::telemetry_rate_Hz (default 100 Hz)
   std::string software_version = "unknown";
   std::string backend = "sim";
   std::string config_digest;           ///< config::digest()
@@ -62,14 +60,15 @@ struct BridgeOptions {
 };
 
 /// Pure command validation (no DDS, no clocks): what the command thread
-/// checks before a command may reach the control thread. Mirrors the core's
-/// own checks (supervisor.cpp) so that a rejection is immediate; the core
-/// stays the authority (it re-checks and its verdict is the final ack).
+/// checks before a command may reach the control thread — the wire's own
+/// rules (sender, sequence numbers) and the core's check_command() against
+/// the latest known state, so a rejection is immediate; the core stays the
+/// authority (it re-checks and its verdict is the final ack).
 class CommandValidator {
  public:
   static constexpr std::size_t kMaxSenders = 64;  ///< least recently used sender is forgotten beyond
 
-  CommandValidator(double max_force_N, double control_rate_Hz, core::DeviceProfile profile) noexcept;
+  explicit CommandValidator(const core::Params& params) noexcept;
 
   /// Reason::kNone if `c` may be posted, given the latest known state.
   /// Records the sender's sequence number (also for rejected commands, so a
@@ -85,9 +84,7 @@ class CommandValidator {
     std::uint64_t used = 0;  ///< LRU stamp; 0 = free slot
   };
   Reason check_seq(const gpt_dds_Command& c) noexcept;
-  double max_force_N_;
-  double control_rate_Hz_;
-  core::DeviceProfile profile_;
+  core::Params params_;
   SenderSeq senders_[kMaxSenders];
   std::uint64_t clock_ = 0;
 };

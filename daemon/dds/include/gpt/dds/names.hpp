@@ -17,6 +17,7 @@ enum class Reason : std::uint8_t {
   kNotFinite = 3,
   kUnknownCommand = 4,
   kMotorErrorLatched = 5,
+  kDeviceFault = 6,    ///< a device is down (core::RejectReason::kDeviceFault)
   kDuplicateSeq = 16,  ///< this sender already used this sequence number
   kStaleSeq = 17,      ///< lower than the sender's last sequence number
   kMalformed = 18,     ///< empty/unterminated/non-printable sender, or seq 0

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "gpt/core/types.hpp"
-#include "gpt/runtime/spsc_ring.hpp"
+#include "gpt/rt/spsc_ring.hpp"
 
 namespace gpt::runtime {
 
-using CommandRing = SpscRing<core::OperatorCommand>;
+using CommandRing = rt::SpscRing<core::OperatorCommand>;
 
 class CommandMailbox {
  public:

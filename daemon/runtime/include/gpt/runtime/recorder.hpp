@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "gpt/recording/schema.hpp"
 #include "gpt/runtime/telemetry.hpp"
 
 namespace gpt::runtime {
@@ -41,10 +42,13 @@ struct RecorderMeta {
   std::function<void(bool saved, std::uint32_t trial, const std::string& file, double t_s)> on_trial;
 };
 
-/// CSV header (without the truth columns unless `sim`), no trailing newline.
+/// CSV header (without the truth columns unless `sim`), no trailing newline
+/// (gpt/recording/schema.hpp).
 std::string csv_header(bool sim);
-/// Format one CSV row (with '\n') into buf; returns its length (< len).
-/// [any thread] no allocation.
+/// A sample as a row of the trial CSV. [any thread] no allocation.
+recording::Row to_row(const TelemetrySample& s) noexcept;
+/// Format one CSV row (with '\n') into buf; returns its length (< len), 0
+/// if it does not fit. [any thread] no allocation.
 int format_csv_row(const TelemetrySample& s, bool sim, char* buf, int len) noexcept;
 /// Highest NNNN of DIR/trial-NNNN.{csv,yaml}; 0 when none.
 unsigned highest_trial_number(const std::string& dir);

@@ -8,12 +8,13 @@
 
 #include <cstdint>
 
-#include "gpt/backend/backend.hpp"
+#include "gpt/backend/device.hpp"
 #include "gpt/backend/frame.hpp"
+#include "gpt/backend/sim_link.hpp"
 #include "gpt/core/controller.hpp"
 #include "gpt/core/types.hpp"
 #include "gpt/runtime/loop_stats.hpp"
-#include "gpt/runtime/spsc_ring.hpp"
+#include "gpt/rt/spsc_ring.hpp"
 
 namespace gpt::runtime {
 
@@ -34,6 +35,7 @@ enum SampleFlag : std::uint32_t {
   kSampleFastMode = 1u << 5,    ///< virtual time (--fast)
   kSampleBackendError = 1u << 6,///< backend read or write did not return kOk
   kSampleShutdown = 1u << 7,    ///< the run ends because of a signal (SIGTERM/SIGINT)
+  kSampleHaptic = 1u << 8,      ///< force-display profile: `haptic` names the element in force
 };
 
 struct TelemetrySample {
@@ -60,14 +62,17 @@ struct TelemetrySample {
   std::uint32_t flags = 0;       ///< SampleFlag bits
   std::uint32_t trial = 0;       ///< trials started since the daemon started (0: none yet)
   OperatorParams op;
+  core::HapticKind haptic = core::HapticKind::kFreeSpace;  ///< element of the force display (kSampleHaptic)
+  SensorFrame frame;             ///< the sensors as the devices delivered them this tick
+  double dt_s = 0.0;             ///< measured period handed to the core
   LoopStatsSnapshot loop;
   std::uint64_t recorder_drops = 0;  ///< samples the recorder ring dropped so far (real time)
-  GroundTruth truth;             ///< valid only with a simulated backend
+  GroundTruth truth;             ///< simulation side channel only (truth.valid)
 
   bool degraded() const noexcept { return (flags & kSampleDegraded) != 0; }
   bool in_trial() const noexcept { return (flags & kSampleInTrial) != 0; }
 };
 
-using TelemetryRing = SpscRing<TelemetrySample>;
+using TelemetryRing = rt::SpscRing<TelemetrySample>;
 
 }  // namespace gpt::runtime

@@ -78,6 +78,8 @@ class Reader {
   ErrorList& errors() { return *errs_; }
   bool ok() const { return ok_; }
   bool has(const char* key) const;
+  /// The mapping this reader walks (to hand a sub-section to its own loader).
+  const YAML::Node& node() const { return node_; }
 
   // Required keys: a missing key is an Issue. Optional keys: `out` keeps
   // its (default) value when the key is absent. Both return true when the
@@ -100,6 +102,9 @@ class Reader {
   std::vector<Reader> sequence(const char* key, bool required = false);
   /// A sequence of numbers.
   bool opt_numbers(const char* key, std::vector<double>& out, Range r = {});
+
+  /// A list of names, each one of `allowed`, none twice.
+  bool opt_names(const char* key, std::vector<std::string>& out, const std::vector<std::string>& allowed);
 
   /// Report an Issue located at this mapping (or at `key` if present).
   void error(const std::string& message, const char* key = nullptr);

@@ -1,4 +1,4 @@
-#include "gpt/runtime/rt.hpp"
+#include "gpt/rt/rt.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -8,7 +8,12 @@
 #include <cstdio>
 #include <cstring>
 
-namespace gpt::runtime {
+#if defined(__x86_64__) || defined(__i386__)
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+#endif
+
+namespace gpt::rt {
 
 // [control thread]
 void prefault_stack(std::uint32_t bytes) noexcept {
@@ -22,6 +27,7 @@ void prefault_stack(std::uint32_t bytes) noexcept {
 // [control thread]
 RtResult setup_control_thread_rt(const RtRequest& req) noexcept {
   RtResult r;
+  r.ftz_ok = flush_denormals();  // also in fast mode: the same arithmetic in every run
   if (!req.enable) return r;
   r.requested = true;
   if (req.lock_memory) {
@@ -48,6 +54,23 @@ RtResult setup_control_thread_rt(const RtRequest& req) noexcept {
   }
   prefault_stack(req.prefault_stack_bytes);
   return r;
+}
+
+// [control thread]
+bool flush_denormals() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);          // results that would be subnormal become 0
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);  // subnormal inputs read as 0
+  return true;
+#elif defined(__aarch64__)
+  std::uint64_t fpcr = 0;
+  __asm__ volatile("mrs %0, fpcr" : "=r"(fpcr));
+  fpcr |= (1ull << 24);  // FZ
+  __asm__ volatile("msr fpcr, %0" : : "r"(fpcr));
+  return true;
+#else
+  return false;
+#endif
 }
 
 std::int64_t monotonic_ns() noexcept {
@@ -82,4 +105,4 @@ void describe(const RtResult& r, const RtRequest& req, char* buf, unsigned len) 
   std::snprintf(buf, len, "%s, %s, %s%s", s, m, c, r.degraded() ? " — DEGRADED" : "");
 }
 
-}  // namespace gpt::runtime
+}  // namespace gpt::rt

@@ -1,4 +1,6 @@
-// gpt/plant/sim_backend.hpp — the virtual plant behind the Backend interface.
+// gpt/plant/virtual_plant.hpp — the virtual plant: one device component that
+// provides every sensor and actuator of the rig, and the simulation side
+// channel (operator cues in, ground truth out).
 //
 //   write(ActuatorCommand) → held (zero-order hold) → CVODE-integrated model
 //   (gpt/plant/model.hpp) with the walker's forces → TruthSample →
@@ -8,8 +10,9 @@
 // at most one control period (virtual time: now_s = k·dt; wall-clock time:
 // any increasing now_s). Faults from the scenario's timeline act on the
 // dynamics here (motor runaway adds its current, cable snap); the sensor
-// faults act in SensorModel. on_trial_event(kStarted) makes the person walk.
-// ground_truth() exposes the true contacts, tension, pelvis, GRFs, torques.
+// faults act in SensorModel. The side channel (gpt/backend/sim_link.hpp):
+// cue(kStart) makes the person walk, as the operator's word does; truth()
+// exposes the true contacts, tension, pelvis, GRFs, torques.
 //
 // No allocation in read()/write() (everything is built in the constructor).
 #pragma once
@@ -17,7 +20,8 @@
 #include <cstdint>
 #include <memory>
 
-#include "gpt/backend/backend.hpp"
+#include "gpt/backend/device.hpp"
+#include "gpt/backend/sim_link.hpp"
 #include "gpt/plant/model.hpp"
 #include "gpt/plant/scenario.hpp"
 #include "gpt/plant/sensors.hpp"
@@ -26,25 +30,28 @@
 
 namespace gpt::plant {
 
-class SimBackend : public gpt::Backend {
+class VirtualPlant : public gpt::Device, public gpt::SimLink {
  public:
   /// Throws std::invalid_argument for a non-positive period, std::runtime_error if SUNDIALS fails.
   /// `rtol`: CVODE relative tolerance (1e-4 default: the verification
   /// statistics agree with 1e-6 to < 1 %, see tests/integration/plant).
-  SimBackend(const Scenario& s, double control_period_s, double rtol = 1e-4);
-  ~SimBackend() override;
+  VirtualPlant(const Scenario& s, double control_period_s, double rtol = 1e-4);
+  ~VirtualPlant() override;
 
   const char* name() const noexcept override { return "sim"; }
-  /// [control thread]
-  bool ground_truth(GroundTruth& out) const noexcept override;
-  /// [control thread]
-  void on_trial_event(TrialEvent e, double now_s) noexcept override;
+  std::uint32_t provides() const noexcept override {
+    return kProvidesSwitches | kProvidesEncoder | kProvidesSonar | kProvidesLoadCell | kProvidesBrake | kProvidesMotor;
+  }
+  /// [control thread] Side channel: an accepted operator command.
+  void cue(OperatorCue c, double now_s) noexcept override;
+  /// [control thread] Side channel: the truth at the plant's current time.
+  void truth(GroundTruth& out) const noexcept override;
 
   // --- for tests, recording and benchmarks ---
   double time_s() const noexcept;
   const StateVec& state() const noexcept;
   const ModelOutputs& outputs() const noexcept;
-  const TruthSample& truth() const noexcept;
+  const TruthSample& truth_sample() const noexcept;
   const ModelParams& model_params() const noexcept;
   const Walker& walker() const noexcept;
   StepperStats stats() const noexcept;

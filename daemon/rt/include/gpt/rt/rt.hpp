@@ -1,4 +1,4 @@
-// gpt/runtime/rt.hpp — real-time setup of the control thread and its clock.
+// gpt/rt/rt.hpp — real-time setup of the control thread and its clock.
 //
 // Only the control thread is raised to SCHED_FIFO (pthread_setschedparam on
 // itself), never the process: DDS and logging threads must stay SCHED_OTHER
@@ -6,12 +6,14 @@
 // and the stack prefaulted so the loop never page-faults. When the kernel
 // refuses (no CAP_SYS_NICE/LimitRTPRIO, no CAP_IPC_LOCK/LimitMEMLOCK), the
 // daemon runs anyway, flagged `degraded` (LinuxCNC's stance, STYLE.md).
+// Subnormal floating-point numbers are flushed to zero on the thread
+// (FTZ/DAZ): a decaying filter must not slow the loop down by 100×.
 #pragma once
 
 #include <cstdint>
 #include <ctime>
 
-namespace gpt::runtime {
+namespace gpt::rt {
 
 struct RtRequest {
   bool enable = true;      ///< false: skip everything (fast mode, tests)
@@ -29,6 +31,7 @@ struct RtResult {
   int mlock_errno = 0;
   bool cpu_ok = true;  ///< true when no pinning was requested
   int cpu_errno = 0;
+  bool ftz_ok = false; ///< subnormals flushed to zero on this thread
   /// Requested but refused in part: run anyway, flag every sample.
   bool degraded() const noexcept { return requested && (!sched_ok || !mlock_ok || !cpu_ok); }
 };
@@ -39,6 +42,10 @@ RtResult setup_control_thread_rt(const RtRequest& req) noexcept;
 
 /// [control thread] Touch `bytes` of stack so later use never faults.
 void prefault_stack(std::uint32_t bytes) noexcept;
+
+/// [control thread] Flush subnormal results and inputs to zero on the
+/// calling thread (x86 MXCSR FTZ|DAZ, AArch64 FPCR.FZ). False where unsupported.
+bool flush_denormals() noexcept;
 
 /// CLOCK_MONOTONIC in nanoseconds.
 std::int64_t monotonic_ns() noexcept;
@@ -51,4 +58,4 @@ void sleep_until_ns(std::int64_t t_ns) noexcept;
 /// Not for the control thread (formats a string).
 void describe(const RtResult& r, const RtRequest& req, char* buf, unsigned len) noexcept;
 
-}  // namespace gpt::runtime
+}  // namespace gpt::rt

@@ -1,13 +1,13 @@
-// gptd — the Gait Propulsion Trainer control daemon (issue 4, DESIGN §3, §8).
+// gptd — the Gait Propulsion Trainer control daemon (DESIGN §3, §8).
 //
 //   gptd [--config FILE] [--sim] [--scenario FILE] [--fast] [--duration S]
 //        [--record DIR] [--rate HZ] [--log-level L] [--check-config [FILE]]
-//        [--status] [--version] [--help]
+//        [--print-params] [--status] [--version] [--help]
 //
-// Threads: main (signals, readiness, shutdown), control (the only SCHED_FIFO
-// thread), recorder/logger, status line (--status), watchdog supervisor
-// (when $WATCHDOG_USEC is set). Exit codes: see kExit* below and
-// docs/daemon.md.
+// Threads: main (signals, readiness, device service: recovery with back-off,
+// shutdown), control (the only SCHED_FIFO thread), recorder/logger, status
+// line (--status), watchdog supervisor (when $WATCHDOG_USEC is set). Exit
+// codes: see kExit* below and docs/daemon.md.
 #include <pthread.h>
 #include <signal.h>
 
@@ -26,21 +26,19 @@
 
 #include "gpt/config/config.hpp"
 #include "gpt/core/controller.hpp"
+#include "gpt/core/command_check.hpp"
+#include "gpt/core/operator_params.hpp"
+#include "gpt/core/params_fields.hpp"
+#include "gpt/dds/bridge.hpp"
+#include "gpt/gptd/devices.hpp"
+#include "gpt/gptd/script.hpp"
 #include "gpt/plant/scenario.hpp"
 #include "gpt/runtime/control_loop.hpp"
 #include "gpt/runtime/notify.hpp"
 #include "gpt/runtime/recorder.hpp"
-#include "gpt/runtime/script.hpp"
+#include "gpt/runtime/session.hpp"
 #include "gpt/runtime/status_line.hpp"
 #include "gpt/yamlcheck/reader.hpp"
-#include "gpt/dds/bridge.hpp"
-
-#if __has_include("gpt/plant/sim_backend.hpp")
-#include "gpt/plant/sim_backend.hpp"
-#define GPT_HAVE_SIM_BACKEND 1
-#else
-#define GPT_HAVE_SIM_BACKEND 0
-#endif
 
 #ifndef GPT_VERSION_STRING
 #define GPT_VERSION_STRING "unknown"
@@ -58,7 +56,7 @@ constexpr int kExitBackend = 4;   // no usable backend, or it failed to configur
 constexpr const char* kFooter =
     "Exit codes: 0 ok (also after SIGTERM/SIGINT), 1 other/internal or recording error, 2 bad command line, "
     "3 bad configuration/scenario/recording directory (errors name file:line:column: key), "
-    "4 no usable backend (only --sim exists so far) or backend failure.\n"
+    "4 no usable backend (daemon.backend sim without --sim, a device that fails to start) or backend failure.\n"
     "See docs/daemon.md and docs/recording.md.";
 
 void print_load_error(const char* what_kind, const gpt::yamlcheck::LoadError& e) {
@@ -67,7 +65,8 @@ void print_load_error(const char* what_kind, const gpt::yamlcheck::LoadError& e)
   if (e.errors().empty()) std::fprintf(stderr, "  %s\n", e.what());
 }
 
-void print_stats(const gpt::runtime::ControlLoop& loop, bool fast, double wall_s) {
+void print_stats(const gpt::runtime::ControlLoop& loop, const gpt::runtime::Session& session, bool fast,
+                 double wall_s) {
   using gpt::runtime::StatsSummary;
   const auto& st = loop.stats();
   const StatsSummary lat = st.total_latency();
@@ -82,8 +81,72 @@ void print_stats(const gpt::runtime::ControlLoop& loop, bool fast, double wall_s
   }
   spdlog::info("loop: execution time min {:.1f} mean {:.1f} p50 {:.1f} p99 {:.1f} p99.9 {:.1f} max {:.1f} us",
                ex.min_s * 1e6, ex.mean_s * 1e6, ex.p50_s * 1e6, ex.p99_s * 1e6, ex.p999_s * 1e6, ex.max_s * 1e6);
-  spdlog::info("loop: overruns {}, missed cycles {}, backend errors {}", st.overruns(), st.missed_cycles(),
-               loop.backend_errors());
+  spdlog::info("loop: overruns {}, missed cycles {}, device errors {}", st.overruns(), st.missed_cycles(),
+               session.device_errors());
+}
+
+struct ParamPrinter {
+  std::string prefix;
+  void section(const char* key, const auto& body) {
+    const std::string saved = prefix;
+    prefix += std::string(key) + ".";
+    body();
+    prefix = saved;
+  }
+  static std::string bound(const gpt::core::Bound& b) {
+    auto f = [](double v) { return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : fmt::format("{:g}", v); };
+    return std::string(b.lo_open ? "(" : "[") + f(b.lo) + ", " + f(b.hi) + (b.hi_open ? ")" : "]");
+  }
+  void real(const char* key, double v, const gpt::core::Bound& b, const char* unit, const char* src) {
+    std::printf("| `%s%s` | %g | %s | %s | %s |\n", prefix.c_str(), key, v, unit, bound(b).c_str(), src);
+  }
+  void integer(const char* key, int v, const gpt::core::Bound& b, const char* unit, const char* src) {
+    std::printf("| `%s%s` | %d | %s | %s | %s |\n", prefix.c_str(), key, v, unit, bound(b).c_str(), src);
+  }
+  void flag(const char* key, bool v, const char* src) {
+    std::printf("| `%s%s` | %s | — | true/false | %s |\n", prefix.c_str(), key, v ? "true" : "false", src);
+  }
+  template <class E, std::size_t N>
+  void choice(const char* key, E v, const std::array<const char*, N>& names, const char* src) {
+    std::string all;
+    for (const char* n : names) all += (all.empty() ? "" : ", ") + std::string(n);
+    std::printf("| `%s%s` | %s | — | %s | %s |\n", prefix.c_str(), key, names[static_cast<std::size_t>(v)],
+                all.c_str(), src);
+  }
+};
+
+/// `gptd --print-params`: the operator table and the field list, as the
+/// Markdown of docs/parameters.md.
+void print_params(const gpt::core::Params& p) {
+  std::printf("# Parameters\n\nGenerated by `gptd --print-params` from the core's tables "
+              "(gpt/core/operator_params.hpp, gpt/core/params_fields.hpp); a test keeps this file equal to it.\n\n");
+  std::printf("## Operator settings (scripts `set`, `gptctl set`, DDS SetParam; the GUI fields of Fig. 3.5)\n\n");
+  std::printf("| name | unit | bound | starts from | source | meaning |\n|---|---|---|---|---|---|\n");
+  for (const auto& i : gpt::core::kOperatorParams) {
+    const gpt::core::Bound b = gpt::core::operator_bound(i, p);
+    std::printf("| `%s` | %s | %s%g, %s%s | %s | %s | %s |\n", i.name, i.unit, b.lo_open ? "(" : "[", b.lo,
+                i.hi_is_force_limit ? "supervisor.max_force_N" : fmt::format("{:g}", b.hi).c_str(),
+                b.hi_open ? ")" : "]", *i.config_key ? fmt::format("`{}`", i.config_key).c_str() : "0", i.source,
+                i.description);
+  }
+  std::printf("\n## Configuration keys (config/gpt.yaml; defaults of the GPT profile)\n\n");
+  std::printf("| key | default | unit | bound | source |\n|---|---|---|---|---|\n");
+  ParamPrinter printer;
+  gpt::core::visit_params(p, printer);
+}
+
+/// The daemon's verdict on a scenario's script command, for the loader.
+gpt::plant::ScriptCheck script_check(const gpt::core::Params& params) {
+  return [params](const gpt::plant::ScriptCommand& c) -> std::string {
+    try {
+      (void)gpt::gptd::translate_script({c}, params);
+    } catch (const std::exception& e) {
+      const std::string m = e.what();
+      const auto colon = m.find("): ");
+      return colon == std::string::npos ? m : m.substr(colon + 3);
+    }
+    return "";
+  };
 }
 
 }  // namespace
@@ -97,7 +160,7 @@ int main(int argc, char** argv) {
   bool sim = false, fast = false, status = false;
   double duration_s = -1.0, rate_Hz = 0.0, stall_after_s = -1.0;
   app.add_option("--config", config_file, "device/controller configuration (YAML); default: embedded seed values");
-  app.add_flag("--sim", sim, "use the in-process virtual plant (the only backend so far)");
+  app.add_flag("--sim", sim, "drive the in-process virtual plant (otherwise the devices of daemon.backend: rig)");
   app.add_option("--scenario", scenario_file, "simulation scenario (YAML); default: the embedded default scenario");
   app.add_flag("--fast", fast, "virtual time: run as fast as possible, exit at the scenario's end_time_s");
   app.add_option("--duration", duration_s, "stop after S seconds of (virtual or real) time")
@@ -115,9 +178,18 @@ int main(int argc, char** argv) {
   app.add_option("--dds-domain", dds_domain, "DDS domain id (0..230, default 0)")->check(CLI::Range(0u, 230u));
   app.add_flag("--no-dds", no_dds, "run without DDS");
   app.add_flag("--status", status, "show one refreshing status line on stderr (~10 Hz)");
+  bool print_params_flag = false;
+  app.add_flag("--print-params", print_params_flag,
+               "print the operator settings and configuration keys with units and bounds (docs/parameters.md)");
   app.add_option("--test-stall-after", stall_after_s,
                  "TEST ONLY: the control thread stops ticking at this time (watchdog test)")
       ->group("");  // hidden
+  double pause_at_s = -1.0, pause_s = 0.0;
+  unsigned skip_every = 0, skip_cycles = 0;
+  app.add_option("--test-pause-at", pause_at_s, "TEST ONLY: hold the control thread once at this time")->group("");
+  app.add_option("--test-pause-s", pause_s, "TEST ONLY: for this long")->group("");
+  app.add_option("--test-skip-every", skip_every, "TEST ONLY: --fast: after every N ticks ...")->group("");
+  app.add_option("--test-skip-cycles", skip_cycles, "TEST ONLY: ... skip this many cycles")->group("");
 
   try {
     app.parse(argc, argv);
@@ -153,7 +225,7 @@ int main(int argc, char** argv) {
   }
   std::optional<gpt::plant::Scenario> scenario;
   try {
-    if (!scenario_file.empty()) scenario = gpt::plant::load_scenario(scenario_file);
+    if (!scenario_file.empty()) scenario = gpt::plant::load_scenario(scenario_file, script_check(cfg.params));
   } catch (const gpt::yamlcheck::LoadError& e) {
     print_load_error("scenario", e);
     return kExitBadInput;
@@ -162,6 +234,10 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   if (rate_Hz > 0.0) cfg.params.control_rate_Hz = rate_Hz;
+  if (print_params_flag) {
+    print_params(cfg.params);
+    return kExitOk;
+  }
 
   // The virtual rig must be the device the configuration drives (a GPT
   // configuration on the force-display rig, or the reverse, is a set-up error).
@@ -186,20 +262,30 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "gptd: %s: invalid parameters: %s\n", cfg.source.c_str(), e.what());
       return kExitBadInput;
     }
+    try {
+      gpt::gptd::check_devices(cfg);
+    } catch (const gpt::yamlcheck::LoadError& e) {
+      print_load_error("devices section", e);
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gptd: %s: devices: %s\n", cfg.source.c_str(), e.what());
+      return kExitBadInput;
+    }
     std::printf("configuration ok: %s (digest %s)\n", cfg.source.c_str(), gpt::config::digest(cfg).c_str());
     if (scenario) std::printf("scenario ok: %s (%s)\n", scenario->source.c_str(), scenario->name.c_str());
     return kExitOk;
   }
 
-  if (!sim) {
+  if (!sim && cfg.daemon.backend == "sim") {
     std::fprintf(stderr,
-                 "gptd: no hardware backend exists yet (config backend: '%s'); the only backend is the virtual "
-                 "plant: run with --sim (exit code %d)\n",
-                 cfg.daemon.backend.c_str(), kExitBackend);
+                 "gptd: %s: daemon.backend is sim: the virtual plant runs only with --sim (so a rig never drives it "
+                 "by mistake); for a rig set daemon.backend: rig and list its devices: (exit code %d)\n",
+                 cfg.source.c_str(), kExitBackend);
     return kExitBackend;
   }
-  if (!scenario) scenario = gpt::plant::default_scenario();
-  if (!rig_matches_profile(*scenario)) return kExitBadInput;  // the default scenario is the GPT rig
+  const bool use_sim = sim;
+  if (use_sim && !scenario) scenario = gpt::plant::default_scenario();
+  if (use_sim && !rig_matches_profile(*scenario)) return kExitBadInput;  // the default scenario is the GPT rig
   if (record_dir.empty()) record_dir = cfg.daemon.record_dir;
 
   const double period_s = 1.0 / cfg.params.control_rate_Hz;
@@ -214,34 +300,34 @@ int main(int argc, char** argv) {
   controller->reset();  // System Idle, outputs off (DESIGN §9.5)
 
   std::vector<gpt::runtime::ScriptEntry> script;
-  try {
-    script = gpt::runtime::translate_script(scenario->script);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "gptd: %s: %s\n", scenario->source.c_str(), e.what());
-    return kExitBadInput;
+  if (use_sim) {
+    try {
+      script = gpt::gptd::translate_script(scenario->script, cfg.params);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gptd: %s: %s\n", scenario->source.c_str(), e.what());
+      return kExitBadInput;
+    }
   }
 
-  // --- backend
-#if GPT_HAVE_SIM_BACKEND
-  std::unique_ptr<gpt::Backend> backend;
+  // --- devices
+  gpt::gptd::Rig rig;
   try {
-    backend = std::make_unique<gpt::plant::SimBackend>(*scenario, period_s);
+    rig = use_sim ? gpt::gptd::make_sim_rig(*scenario, period_s) : gpt::gptd::make_hardware_rig(cfg);
+  } catch (const gpt::yamlcheck::LoadError& e) {
+    print_load_error("devices section", e);
+    return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "gptd: sim backend: %s\n", e.what());
+    std::fprintf(stderr, "gptd: devices: %s\n", e.what());
     return kExitBackend;
   }
-#else
-  std::fprintf(stderr, "gptd: this build has no sim backend (plant/include/gpt/plant/sim_backend.hpp missing)\n");
-  return kExitBackend;
-  std::unique_ptr<gpt::Backend> backend;
-#endif
-  if (const auto s = backend->configure(); s != gpt::BackendStatus::kOk) {
-    std::fprintf(stderr, "gptd: backend %s: configure failed: %s\n", backend->name(), gpt::to_string(s));
-    return kExitBackend;
-  }
-  if (const auto s = backend->activate(); s != gpt::BackendStatus::kOk) {
-    std::fprintf(stderr, "gptd: backend %s: activate failed: %s\n", backend->name(), gpt::to_string(s));
-    return kExitBackend;
+  gpt::DeviceSet& devices = *rig.devices;
+  {
+    std::size_t which = 0;
+    if (const auto s = devices.start(&which); s != gpt::BackendStatus::kOk) {
+      std::fprintf(stderr, "gptd: device %s: failed to start: %s\n", devices.device(which).name(),
+                   gpt::to_string(s));
+      return kExitBackend;
+    }
   }
 
   // --- rings, recorder
@@ -253,19 +339,17 @@ int main(int argc, char** argv) {
   if (!no_dds) {
     gpt::dds::BridgeOptions bo;
     bo.domain_id = dds_domain;
-    bo.control_rate_Hz = 1.0 / period_s;
-    bo.telemetry_rate_Hz = std::min(cfg.daemon.telemetry_rate_Hz, bo.control_rate_Hz);
-    bo.profile = cfg.params.profile;
-    bo.max_force_N = cfg.params.supervisor.max_force_N;
+    bo.telemetry_rate_Hz = std::min(cfg.daemon.telemetry_rate_Hz, cfg.params.control_rate_Hz);
+    bo.params = cfg.params;
     bo.software_version = GPT_VERSION_STRING;
-    bo.backend = backend->name();
+    bo.backend = devices.name();
     bo.config_digest = gpt::config::digest(cfg);
     bo.rt_status = "starting";
     try {
       bridge = std::make_unique<gpt::dds::Bridge>(bo, dds_ring, mailbox.add_producer());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gptd: DDS: %s\n", e.what());
-      (void)backend->deactivate();
+      devices.stop();
       return kExitBackend;
     }
   }
@@ -273,17 +357,19 @@ int main(int argc, char** argv) {
   gpt::runtime::RecorderMeta meta;
   meta.dir = record_dir;
   meta.fast = fast;
-  meta.sim = true;
+  meta.sim = use_sim;
   meta.period_s = period_s;
   meta.software_version = GPT_VERSION_STRING;
-  meta.backend = backend->name();
+  meta.backend = devices.name();
   meta.config_source = cfg.source;
   meta.config_digest = gpt::config::digest(cfg);
   meta.config_yaml = gpt::config::to_yaml(cfg);
-  meta.scenario_source = scenario->source;
-  meta.scenario_name = scenario->name;
-  meta.scenario_yaml = gpt::plant::to_yaml(*scenario);
-  meta.seed = scenario->seed;
+  if (scenario) {
+    meta.scenario_source = scenario->source;
+    meta.scenario_name = scenario->name;
+    meta.scenario_yaml = gpt::plant::to_yaml(*scenario);
+    meta.seed = scenario->seed;
+  }
   if (bridge) {
     meta.on_trial = [b = bridge.get()](bool saved, std::uint32_t trial, const std::string& file, double t_s) {
       if (saved) b->trial_saved(trial, file, t_s);
@@ -295,15 +381,19 @@ int main(int argc, char** argv) {
     recorder = std::make_unique<gpt::runtime::Recorder>(rec_ring, meta);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gptd: --record: %s\n", e.what());
-    (void)backend->deactivate();
+    devices.stop();
     return kExitBadInput;
   }
 
   gpt::runtime::LoopOptions lo;
   lo.period_s = period_s;
   lo.fast = fast;
-  lo.end_time_s = duration_s > 0 ? duration_s : (fast ? scenario->end_time_s : -1.0);
+  lo.end_time_s = duration_s > 0 ? duration_s : (fast && scenario ? scenario->end_time_s : -1.0);
   lo.stall_after_s = stall_after_s;
+  lo.pause_at_s = pause_at_s;
+  lo.pause_s = pause_s;
+  lo.skip_every = skip_every;
+  lo.skip_cycles = skip_cycles;
   lo.stats_window_s = cfg.daemon.stats_window_s;
   lo.status_decimation =
       static_cast<std::uint32_t>(std::max(1.0, std::round(cfg.params.control_rate_Hz / cfg.daemon.telemetry_rate_Hz)));
@@ -312,8 +402,8 @@ int main(int argc, char** argv) {
   lo.rt.lock_memory = cfg.daemon.lock_memory;
   lo.rt.cpu = cfg.daemon.cpu;
 
-  gpt::runtime::ControlLoop loop(*backend, *controller, std::move(script), lo, rec_ring,
-                                 status ? &status_ring : nullptr, &mailbox);
+  gpt::runtime::Session session(devices, *controller, std::move(script), rig.sim, &mailbox);
+  gpt::runtime::ControlLoop loop(session, lo, rec_ring, status ? &status_ring : nullptr);
   if (bridge) loop.add_telemetry_ring(dds_ring);
 
   // Signals are taken synchronously by the main thread only.
@@ -323,9 +413,9 @@ int main(int argc, char** argv) {
   sigaddset(&sigs, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
-  spdlog::info("gptd {} starting: backend {}, {} Hz, {} time, scenario '{}' ({}), config {} (digest {}){}",
-               GPT_VERSION_STRING, backend->name(), cfg.params.control_rate_Hz, fast ? "virtual" : "real",
-               scenario->name, scenario->source, cfg.source, meta.config_digest,
+  spdlog::info("gptd {} starting: devices {}, {} Hz, {} time, scenario '{}' ({}), config {} (digest {}){}",
+               GPT_VERSION_STRING, devices.name(), cfg.params.control_rate_Hz, fast ? "virtual" : "real",
+               scenario ? scenario->name : "none", scenario ? scenario->source : "-", cfg.source, meta.config_digest,
                record_dir.empty() ? "" : ", recording to " + record_dir);
 
   const auto wall0 = std::chrono::steady_clock::now();
@@ -340,7 +430,7 @@ int main(int argc, char** argv) {
   while (!loop.finished() && loop.ticks() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   {
     char rtbuf[256];
-    gpt::runtime::describe(loop.rt_result(), lo.rt, rtbuf, sizeof rtbuf);
+    gpt::rt::describe(loop.rt_result(), lo.rt, rtbuf, sizeof rtbuf);
     if (bridge) bridge->set_rt_status(rtbuf, loop.rt_result().degraded());
     if (loop.rt_result().degraded()) spdlog::warn("control thread: {}", rtbuf);
     else spdlog::info("control thread: {}", rtbuf);
@@ -351,8 +441,23 @@ int main(int argc, char** argv) {
 
   bool stopping_sent = false;
   const timespec poll{0, 100'000'000};
+  std::size_t devices_down = 0;
   while (!loop.finished()) {
     const int sig = sigtimedwait(&sigs, nullptr, &poll);
+    // Device service: recover failed devices with back-off; they come back
+    // only with the core's consent (outputs off in System Idle).
+    const std::size_t down =
+        devices.service(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+    if (down != devices_down) {
+      for (std::size_t i = 0; i < devices.size(); ++i) {
+        gpt::Device& d = devices.device(i);
+        if (d.state() != gpt::LifecycleState::kActive)
+          spdlog::warn("device {}: {} (last error: {}, {} failures)", d.name(), gpt::to_string(d.state()),
+                       gpt::to_string(d.last_error()), d.failures());
+      }
+      if (down == 0) spdlog::info("devices: all active again");
+      devices_down = down;
+    }
     if (sig == SIGINT || sig == SIGTERM) {
       spdlog::info("{} received: outputs to safe off, stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
       gpt::runtime::notify_stopping();
@@ -368,10 +473,10 @@ int main(int argc, char** argv) {
   rec_thread.join();
   if (bridge) bridge->stop();
   if (status_line) status_line->stop();
-  (void)backend->deactivate();
+  devices.stop();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  print_stats(loop, fast, wall_s);
+  print_stats(loop, session, fast, wall_s);
   spdlog::info("recorder: {} samples, {} trials completed, {} recorder drops{}", recorder->samples_seen(),
                recorder->trials_completed(), rec_ring.dropped(),
                record_dir.empty() ? "" : ", files in " + record_dir);

@@ -1,5 +1,5 @@
-// The virtual plant behind the Backend interface. See gpt/plant/sim_backend.hpp.
-#include "gpt/plant/sim_backend.hpp"
+// The virtual plant as a device component and side channel. See gpt/plant/virtual_plant.hpp.
+#include "gpt/plant/virtual_plant.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +26,7 @@ ModelParams params_for(const Scenario& s) {
 }
 }  // namespace
 
-struct SimBackend::Impl {
+struct VirtualPlant::Impl {
   Impl(const Scenario& s, double dt, double rtol)
       : scen(s),
         dt_s(dt),
@@ -127,16 +127,16 @@ struct SimBackend::Impl {
   bool failed = false;
 };
 
-SimBackend::SimBackend(const Scenario& s, double dt, double rtol) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("SimBackend: control period must be > 0");
-  if (!(rtol > 0.0 && rtol < 0.1)) throw std::invalid_argument("SimBackend: rtol must be in (0, 0.1)");
+VirtualPlant::VirtualPlant(const Scenario& s, double dt, double rtol) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("VirtualPlant: control period must be > 0");
+  if (!(rtol > 0.0 && rtol < 0.1)) throw std::invalid_argument("VirtualPlant: rtol must be in (0, 0.1)");
   impl_ = std::make_unique<Impl>(s, dt, rtol);
 }
 
-SimBackend::~SimBackend() = default;
+VirtualPlant::~VirtualPlant() = default;
 
 // [control thread]
-BackendStatus SimBackend::do_read(double now_s, SensorFrame& out) noexcept {
+BackendStatus VirtualPlant::do_read(double now_s, SensorFrame& out) noexcept {
   auto& m = *impl_;
   double t = m.stepper.time_s();
   while (now_s - t > 1e-12 && !m.failed) {
@@ -149,7 +149,7 @@ BackendStatus SimBackend::do_read(double now_s, SensorFrame& out) noexcept {
 }
 
 // [control thread]
-BackendStatus SimBackend::do_write(const ActuatorCommand& cmd) noexcept {
+BackendStatus VirtualPlant::do_write(const ActuatorCommand& cmd) noexcept {
   impl_->cmd = cmd;
   if (!std::isfinite(cmd.brake_current_A) || !std::isfinite(cmd.motor_current_A)) {
     impl_->cmd = ActuatorCommand{};
@@ -159,7 +159,7 @@ BackendStatus SimBackend::do_write(const ActuatorCommand& cmd) noexcept {
 }
 
 // [control thread]
-bool SimBackend::ground_truth(GroundTruth& g) const noexcept {
+void VirtualPlant::truth(GroundTruth& g) const noexcept {
   const auto& m = *impl_;
   const StateVec& x = m.stepper.state();
   const double t = m.stepper.time_s();
@@ -167,6 +167,7 @@ bool SimBackend::ground_truth(GroundTruth& g) const noexcept {
   g.r_contact = m.truth.r_contact;
   g.ur_contact = m.truth.ur_contact;
   g.tension_N = m.out.tension_N;
+  g.path_force_N = m.out.path_force_N;
   g.pelvis_x_m = x[kPos];
   g.pelvis_v_m_s = x[kVel];
   g.grf_r_N = m.walker.grf_N(0, t);
@@ -175,26 +176,31 @@ bool SimBackend::ground_truth(GroundTruth& g) const noexcept {
   g.motor_torque_Nm = m.out.motor_torque_Nm;
   g.shaft_angle_rad = x[kTheta];
   g.shaft_speed_rad_s = x[kOmega];
+  g.brake_applied_A = m.u.brake_cmd_A;
+  g.motor_applied_A = m.u.motor_cmd_A;
+  g.wearable_switches = m.sensors.wearable_switches();
+  g.walker_mode = static_cast<std::uint8_t>(m.walker.mode());
   g.attached = m.u.attached && !m.u.snapped;
-  return true;
 }
 
 // [control thread]
-void SimBackend::on_trial_event(TrialEvent e, double now_s) noexcept {
-  if (e == TrialEvent::kStarted) impl_->walker.on_start(now_s);
+void VirtualPlant::cue(OperatorCue c, double now_s) noexcept {
+  // The person sets off when told the trial has started (walker reaction
+  // time); the plant's script already says when they stop and turn back.
+  if (c == OperatorCue::kStart) impl_->walker.on_start(now_s);
 }
 
-double SimBackend::time_s() const noexcept { return impl_->stepper.time_s(); }
-const StateVec& SimBackend::state() const noexcept { return impl_->stepper.state(); }
-const ModelOutputs& SimBackend::outputs() const noexcept { return impl_->out; }
-const TruthSample& SimBackend::truth() const noexcept { return impl_->truth; }
-const ModelParams& SimBackend::model_params() const noexcept { return impl_->p; }
-const Walker& SimBackend::walker() const noexcept { return impl_->walker; }
-StepperStats SimBackend::stats() const noexcept { return impl_->stepper.stats(); }
-ActuatorCommand SimBackend::applied_command() const noexcept {
+double VirtualPlant::time_s() const noexcept { return impl_->stepper.time_s(); }
+const StateVec& VirtualPlant::state() const noexcept { return impl_->stepper.state(); }
+const ModelOutputs& VirtualPlant::outputs() const noexcept { return impl_->out; }
+const TruthSample& VirtualPlant::truth_sample() const noexcept { return impl_->truth; }
+const ModelParams& VirtualPlant::model_params() const noexcept { return impl_->p; }
+const Walker& VirtualPlant::walker() const noexcept { return impl_->walker; }
+StepperStats VirtualPlant::stats() const noexcept { return impl_->stepper.stats(); }
+ActuatorCommand VirtualPlant::applied_command() const noexcept {
   return ActuatorCommand{impl_->u.brake_cmd_A, impl_->u.motor_cmd_A};
 }
-std::uint16_t SimBackend::wearable_switches() const noexcept { return impl_->sensors.wearable_switches(); }
-bool SimBackend::failed() const noexcept { return impl_->failed; }
+std::uint16_t VirtualPlant::wearable_switches() const noexcept { return impl_->sensors.wearable_switches(); }
+bool VirtualPlant::failed() const noexcept { return impl_->failed; }
 
 }  // namespace gpt::plant

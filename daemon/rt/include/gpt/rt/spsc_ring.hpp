@@ -1,4 +1,4 @@
-// gpt/runtime/spsc_ring.hpp — lock-free single-producer/single-consumer ring.
+// gpt/rt/spsc_ring.hpp — lock-free single-producer/single-consumer ring.
 //
 // The only way data leaves or enters the control thread (DESIGN §3).
 //   * capacity: a power of two, fixed at construction; storage is allocated
@@ -19,7 +19,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-namespace gpt::runtime {
+namespace gpt::rt {
 
 template <typename T>
 class SpscRing {
@@ -87,4 +87,4 @@ class SpscRing {
   alignas(kLine) std::atomic<std::uint64_t> dropped_{0};
 };
 
-}  // namespace gpt::runtime
+}  // namespace gpt::rt

@@ -1,0 +1,126 @@
+// gpt/core/params_fields.hpp — the field list of Params: every tunable
+// number of the core with its key, unit, bound and seed source, written once.
+//
+// visit_params(p, v) calls, in order, for every field of p (Params or const
+// Params):
+//   v.section(key, body)                       nested mapping; body() visits its fields
+//   v.real(key, double&, Bound, unit, source)
+//   v.integer(key, int&, Bound, unit, source)
+//   v.flag(key, bool&, source)
+//   v.choice(key, Enum&, names, source)         names[i] is the spelling of Enum(i)
+// The config loader reads YAML through it, to_yaml() writes through it, the
+// core's Params check and `gptd --print-params` walk it. The device profile
+// (`profile`) is not in the list: it selects the defaults the list starts from.
+// check_params_consistency() holds the rules that join two fields.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "gpt/core/operator_params.hpp"
+#include "gpt/core/params.hpp"
+
+namespace gpt::core {
+
+inline constexpr std::array<const char*, 2> kProfileNames{"gpt", "force_display"};
+inline constexpr std::array<const char*, 2> kBrakeModelNames{"gpt_power", "force_display_hysteresis"};
+
+namespace bounds {
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr Bound closed(double lo, double hi) { return Bound{lo, hi, false, false}; }
+constexpr Bound above_upto(double lo, double hi) { return Bound{lo, hi, true, false}; }
+constexpr Bound at_least(double lo) { return Bound{lo, kInf, false, false}; }
+}  // namespace bounds
+
+template <class P, class V>
+void visit_power_model(P& m, V& v, const char* source) {
+  using namespace bounds;
+  v.real("c0_A", m.c0_A, closed(-10, 10), "A", source);
+  v.real("c1_A", m.c1_A, closed(-100, 100), "A/(N·m)^(1/2)", source);
+  v.real("c2_A", m.c2_A, closed(-100, 100), "A/(N·m)^(1/3)", source);
+  v.real("c3_A", m.c3_A, closed(-100, 100), "A/(N·m)^(1/4)", source);
+}
+
+template <class P, class V>
+void visit_params(P& p, V& v) {
+  using namespace bounds;
+  v.real("control_rate_Hz", p.control_rate_Hz, closed(10, 10000), "Hz", "DESIGN §3 (1 kHz)");
+  v.section("spool", [&] {
+    v.real("radius_m", p.spool.radius_m, above_upto(0.001, 0.2), "m", "§3.3.2 (GPT), §2.2.1 (force display)");
+    v.integer("encoder_counts_per_rev", p.spool.encoder_counts_per_rev, closed(4, 1 << 24), "counts", "§2.2.1");
+  });
+  v.section("brake", [&] {
+    v.choice("model", p.brake.model, kBrakeModelNames, "eq. 3.3.2 / eqs. 2.3.1, 2.3.2");
+    v.section("gpt", [&] { visit_power_model(p.brake.gpt, v, "eq. 3.3.2"); });
+    v.section("rising", [&] { visit_power_model(p.brake.rising, v, "eq. 2.3.1"); });
+    v.section("falling", [&] { visit_power_model(p.brake.falling, v, "eq. 2.3.2"); });
+    v.real("max_torque_Nm", p.brake.max_torque_Nm, above_upto(0, 100), "N·m", "§3.3.2, §2.2.1");
+    v.real("max_current_A", p.brake.max_current_A, above_upto(0, 10), "A", "eq. 3.3.2 at 6.78 N·m gives 0.32 A");
+    v.real("ramp_time_s", p.brake.ramp_time_s, kRampTimeBound, "s", "§3.3.3, Fig. 3.4");
+    v.real("lock_torque_Nm", p.brake.lock_torque_Nm, above_upto(0, 100), "N·m", "§3.3.4 Motor Error");
+    v.real("rate_limit_A_s", p.brake.rate_limit_A_s, above_upto(0, 1e6), "A/s", "safety stage (not in the seed)");
+    v.flag("compensate_walking_angle", p.brake.compensate_walking_angle, "§3.7");
+  });
+  v.section("motor", [&] {
+    v.real("kt_Nm_A", p.motor.kt_Nm_A, above_upto(0, 10), "N·m/A", "eq. 3.3.1");
+    v.real("max_current_A", p.motor.max_current_A, above_upto(0, 50), "A", "§2.5.1");
+    v.real("friction_comp_Nm", p.motor.friction_comp_Nm, kFrictionCompBound, "N·m", "§3.3.3");
+    v.real("reel_tau0_Nm", p.motor.reel_tau0_Nm, kReelTau0Bound, "N·m", "eq. 3.3.1");
+    v.real("reel_gain_Nms", p.motor.reel_gain_Nms, closed(0, 1), "N·m·s", "eq. 3.3.1");
+    v.real("reel_speed_rad_s", p.motor.reel_speed_rad_s, kReelSpeedBound, "rad/s", "eq. 3.3.1");
+    v.real("rate_limit_A_s", p.motor.rate_limit_A_s, above_upto(0, 1e6), "A/s", "safety stage (not in the seed)");
+  });
+  v.section("gait", [&] {
+    v.real("link_timeout_s", p.gait.link_timeout_s, closed(0.005, 5), "s", "§3.3.1 (100 Hz frames)");
+  });
+  v.section("supervisor", [&] {
+    auto& s = p.supervisor;
+    v.real("resisting_timer_s", s.resisting_timer_s, closed(0, 1), "s", "Fig. 3.6 (delay not printed)");
+    v.real("motor_error_speed_rad_s", s.motor_error_speed_rad_s, above_upto(0, 100), "rad/s", "§3.3.4");
+    v.real("motor_error_window_s", s.motor_error_window_s, closed(0, 1), "s", "§3.3.4");
+    v.real("reel_overspeed_rad_s", s.reel_overspeed_rad_s, above_upto(0, 1000), "rad/s", "§3.3.4");
+    v.real("reel_coast_s", s.reel_coast_s, closed(0, 5), "s", "§3.3.4");
+    v.real("reel_done_angle_rad", s.reel_done_angle_rad, closed(0, 100), "rad", "§3.3.4");
+    v.real("reel_timeout_s", s.reel_timeout_s, above_upto(0, 3600), "s", "§3.3.4");
+    v.real("max_force_N", s.max_force_N, above_upto(0, 1000), "N", "DESIGN §9.3");
+    v.real("max_tick_gap_s", s.max_tick_gap_s, closed(0.002, 1), "s", "DESIGN §9.6");
+  });
+  v.section("force_display", [&] {
+    auto& f = p.force_display;
+    v.real("reel_threshold_rad", f.reel_threshold_rad, closed(0, 100), "rad", "eq. 2.4.1");
+    v.real("free_space_comp_Nm", f.free_space_comp_Nm, closed(0, 0.15), "N·m", "§2.5.1");
+    v.real("sonar_timeout_s", f.sonar_timeout_s, closed(0.01, 5), "s", "§2.2.2 (25 Hz)");
+    v.real("reel_kp_1_s2", f.reel_kp_1_s2, at_least(0), "1/s²", "eq. 2.3.4");
+    v.real("reel_kd_1_s", f.reel_kd_1_s, at_least(0), "1/s", "eq. 2.3.4");
+    v.real("inertia_kgm2", f.inertia_kgm2, above_upto(0, 1), "kg·m²", "Table 2.1");
+    v.real("damping_Nms", f.damping_Nms, closed(0, 1), "N·m·s", "Table 2.1");
+    v.real("friction_Nm", f.friction_Nm, closed(0, 1), "N·m", "Table 2.1");
+  });
+  v.section("ident", [&] {
+    auto& i = p.ident;
+    v.real("amplitude_rad", i.amplitude_rad, above_upto(0, 1000), "rad", "eq. 2.3.6");
+    v.real("kp_1_s2", i.kp_1_s2, at_least(0), "1/s²", "eq. 2.3.4");
+    v.real("kd_1_s", i.kd_1_s, at_least(0), "1/s", "eq. 2.3.4");
+    v.real("friction_Nm", i.friction_Nm, closed(0, 1), "N·m", "§2.3.2");
+    v.real("gamma_J", i.gamma_J, at_least(0), "—", "eq. 2.3.5");
+    v.real("gamma_b", i.gamma_b, at_least(0), "—", "eq. 2.3.5");
+    v.real("J0_kgm2", i.J0_kgm2, above_upto(0, 1), "kg·m²", "eq. 2.3.5");
+    v.real("b0_Nms", i.b0_Nms, closed(0, 1), "N·m·s", "eq. 2.3.5");
+  });
+}
+
+/// Rules joining two fields. report(section, key, message) once per broken rule.
+template <class Report>
+void check_params_consistency(const Params& p, Report&& report) {
+  if (p.brake.lock_torque_Nm > p.brake.max_torque_Nm)
+    report("brake", "lock_torque_Nm", "must not exceed brake.max_torque_Nm");
+  if (p.supervisor.reel_overspeed_rad_s <= p.motor.reel_speed_rad_s)
+    report("supervisor", "reel_overspeed_rad_s", "must exceed motor.reel_speed_rad_s, or every reel would be a runaway");
+  if (p.spool.radius_m > 0 && p.supervisor.max_force_N * p.spool.radius_m > p.brake.max_torque_Nm + 1e-12)
+    report("supervisor", "max_force_N", "max_force_N x spool.radius_m exceeds brake.max_torque_Nm");
+  if (p.supervisor.max_tick_gap_s * p.control_rate_Hz < 2.0)
+    report("supervisor", "max_tick_gap_s", "must be at least two control periods (1 / control_rate_Hz)");
+}
+
+}  // namespace gpt::core

@@ -1,0 +1,59 @@
+#include "gpt/gptd/script.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "gpt/core/command_check.hpp"
+#include "gpt/core/operator_params.hpp"
+
+namespace gpt::gptd {
+
+std::vector<runtime::ScriptEntry> translate_script(const std::vector<plant::ScriptCommand>& script,
+                                                   const core::Params& params) {
+  std::vector<runtime::ScriptEntry> out;
+  out.reserve(script.size());
+  std::uint32_t seq = 0;
+  for (std::size_t i = 0; i < script.size(); ++i) {
+    const plant::ScriptCommand& c = script[i];
+    const std::string where = "script[" + std::to_string(i) + "] (t_s " + std::to_string(c.t_s) + ")";
+    runtime::ScriptEntry e;
+    e.t_s = c.t_s;
+    e.cmd.seq = ++seq;
+    switch (c.kind) {
+      case plant::ScriptKind::kStart:
+        e.cmd.kind = core::CommandKind::kStart;
+        e.cmd.subject = c.subject;
+        e.cmd.force_N = c.force_N;
+        // Same numbering as core::HapticKind; only the force-display profile uses it.
+        if (c.haptic > static_cast<std::uint8_t>(core::HapticKind::kDamper))
+          throw std::invalid_argument(where + ": unknown haptic element " + std::to_string(c.haptic));
+        e.cmd.haptic = static_cast<core::HapticKind>(c.haptic);
+        e.cmd.stiffness_N_m = c.stiffness_N_m;
+        e.cmd.damping_Ns_m = c.damping_Ns_m;
+        break;
+      case plant::ScriptKind::kStop: e.cmd.kind = core::CommandKind::kStop; break;
+      case plant::ScriptKind::kReel: e.cmd.kind = core::CommandKind::kReel; break;
+      case plant::ScriptKind::kManualReelStart: e.cmd.kind = core::CommandKind::kManualReelStart; break;
+      case plant::ScriptKind::kManualReelStop: e.cmd.kind = core::CommandKind::kManualReelStop; break;
+      case plant::ScriptKind::kSet: {
+        const core::OperatorParamInfo* info = core::find_operator_param(c.param);
+        if (info == nullptr) throw std::invalid_argument(where + ": unknown parameter '" + c.param + "'");
+        e.cmd.kind = core::CommandKind::kSetParam;
+        e.cmd.param = info->id;
+        e.cmd.value = c.value;
+        break;
+      }
+    }
+    const core::RejectReason why = core::check_command_fields(e.cmd, params);
+    if (why != core::RejectReason::kNone)
+      throw std::invalid_argument(where + ": the daemon would reject this " + core::to_string(e.cmd.kind) +
+                                  ": " + core::to_string(why));
+    out.push_back(e);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const runtime::ScriptEntry& a, const runtime::ScriptEntry& b) { return a.t_s < b.t_s; });
+  return out;
+}
+
+}  // namespace gpt::gptd
