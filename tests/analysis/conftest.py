@@ -33,3 +33,7 @@ def run_tool():
             e.update(env)
         return subprocess.run([path, *args], capture_output=True, text=True, env=e)
     return run
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "integration: runs build/bin/gptd --sim --fast on shipped scenarios")

@@ -185,6 +185,15 @@ def text_report(rep: dict) -> str:
                          _fmt(c["residual_N"], 2), _fmt(c["onset_s"]), _fmt(c["termination_s"]),
                          _fmt(c["heel_strike_s"]), _fmt(c["toe_off_s"]), apart])
         out += _table(hdr, rows)
+        out.append("")
+        out.append("  Cross-check: every brake episode in the walk, intended events = latest toe-off <= 0.3 s before "
+                   "(tests/integration/plant/analysis.hpp)")
+        rows = []
+        for c in gait:
+            a = c["all_walking_episodes"]
+            rows.append([c["name"], str(a["episodes"]), _fmt(a["force_N"], 2), _fmt(a["onset_s"]),
+                         _fmt(a["termination_s"])])
+        out += _table(["condition", "episodes", "force N", "onset s", "termination s"], rows)
         pil = [c for c in gait if c.get("pilot")]
         if pil:
             out.append("")
