@@ -194,3 +194,27 @@ def test_group_by_subject_and_reference(tmp_path):
     assert rep["conditions"][1]["pilot"]["vs_reference"]["reference"] == "0 N / subject 1"
     with pytest.raises(ValueError, match="no such condition"):
         analyze.analyse(trials, ["force"], 4.5, "auto", None, 999, 1, "99 N")
+
+
+def test_force_display_spring_slope_and_haptic_column(tmp_path):
+    # Hand away at 0.3 m/s for 5 s and back; a 40 N/m spring from Start: F = 40·x away, 0 back.
+    t = np.round(np.arange(0.0, 10.0 + 1e-9, synth.DT), 6)
+    v = np.where(t < 5.0, 0.3, -0.3)
+    x = np.where(t < 5.0, 0.3 * t, 1.5 - 0.3 * (t - 5.0))
+    F = np.where(v > 0, 40.0 * x, 0.0)
+    n = len(t)
+    cols = {k: np.zeros(n) for k in synth.BASE}
+    cols.update({"t_s": t, "state": np.full(n, "NonResisting"), "haptic": np.full(n, 2.0),
+                 "true_tension_N": F, "true_pelvis_x_m": 0.2 + x, "true_pelvis_v_m_s": v})
+    synth.write(str(tmp_path), 1, cols, force_N=0.0, profile="force_display")
+    rep = analyze.analyse([read_trial(str(tmp_path / "trial-0001.csv"))], ["force", "profile", "haptic"], 4.5,
+                          "auto", None, 99, 1, None)
+    c = rep["conditions"][0]
+    assert c["name"] == "0 N / spring" and c["pilot"] is None and c["force_N"] is None
+    fd = c["force_display"]
+    assert fd["haptic"] == "spring"
+    assert fd["force_vs_position_away"]["slope"] == pytest.approx(40.0)
+    assert fd["force_vs_position_away"]["residual_sd_N"] == pytest.approx(0.0, abs=1e-9)
+    assert fd["back_N"]["mean"] == pytest.approx(0.0)
+    assert fd["away_max_N"] == pytest.approx(40.0 * 0.3 * 4.999, rel=1e-3)
+    assert "Force display" in analyze.text_report(rep)

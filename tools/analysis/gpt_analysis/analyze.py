@@ -79,7 +79,7 @@ def _sort_key(v):
 def _name(keys: list, vals: tuple, varying: set) -> str:
     parts = []
     for k, v in zip(keys, vals):
-        if (k not in varying and len(keys) > 1 and k != "force") or v is None:
+        if (k not in varying and len(keys) > 1 and k not in ("force", "haptic")) or v is None:
             continue
         if k == "force":
             parts.append(f"{v:g} N")
