@@ -20,8 +20,8 @@ Analyse gptd trial recordings (trial-NNNN.csv + trial-NNNN.yaml, docs/recording.
 device verification per condition (§3.5.1, Tables 3.2 and 3.3, Fig. 3.9), the pilot-study propulsion
 metrics (§3.4.2, eq. 3.4.1, Figs. 3.11-3.13) and, for force-display recordings, the §2.5 force figures.
 
-Trials are grouped into conditions by the trial YAML: force level, subject and configuration profile
-(or by --group-by). Force comes from the load cell (load_cell_N) on a rig recording and from the
+Trials are grouped into conditions by the trial YAML: force level, subject, configuration profile and,
+on the force display, haptic element (or by --group-by). Force comes from the load cell (load_cell_N) on a rig recording and from the
 plant's true cable tension (true_tension_N) in simulation; the output says which it used."""
 
 EPILOG = """\
@@ -276,7 +276,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("paths", nargs="+", metavar="PATH", help="trial CSV files or directories of them")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of the text tables")
     ap.add_argument("--plots", metavar="DIR", help="write SVG and PNG figures into DIR (created if missing; "
-                                                   "existing figure files are not overwritten)")
+                                                   "refuses to overwrite existing figure files)")
     ap.add_argument("--group-by", default="force,subject,profile,haptic", metavar="KEYS",
                     help=f"comma-separated condition keys from {', '.join(GROUP_KEYS)} "
                          "(default: force,subject,profile,haptic)")

@@ -245,7 +245,8 @@ def text_report(res: dict) -> str:
 def build_parser():
     ap = argparse.ArgumentParser(
         prog="gpt-calibrate", formatter_class=argparse.RawDescriptionHelpFormatter,
-        description=__doc__.split("\n\n", 1)[1].split("The config snippet")[0].strip() + "\n",
+        description="Least-squares fit of the brake's inverse model (current from torque) from calibration pairs.\n\n"
+        + __doc__.split("\n\n", 1)[1].split("The config snippet")[0].strip() + "\n",
         epilog="exit status: 0 ok, 1 bad input (the file, row and column are named), 2 bad usage.")
     ap.add_argument("pairs", metavar="PAIRS.csv", help="calibration pairs (current_A, torque_Nm or force_N)")
     ap.add_argument("--model", choices=("gpt_power", "force_display_hysteresis"), default="gpt_power",
