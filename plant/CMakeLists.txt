@@ -1,6 +1,5 @@
-# plant: the virtual plant (issue 3). One library; the sensors/scenario
-# engineer's sources (scenario*.cpp, sensors*.cpp, faults*.cpp) land in the
-# same glob. The plant never includes gpt/core/* (controller) headers.
+# plant: the virtual plant. One library (model, walker, sensors, faults,
+# scenarios, the VirtualPlant device component). The plant never includes gpt/core/* (controller) headers.
 file(GLOB GPT_PLANT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(gpt_plant STATIC ${GPT_PLANT_SOURCES})
 target_include_directories(gpt_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

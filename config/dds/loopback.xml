@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Cyclone DDS 0.10 configuration: keep all DDS traffic of gptd, gptctl,
-     gpt-record and the tests on the loopback interface (issue 5).
+     gpt-record and the tests on the loopback interface.
      Use it with  CYCLONEDDS_URI=file://$PWD/config/dds/loopback.xml
      lo is not multicast-capable; Cyclone then discovers peers by unicast
      to the local ports of every domain's participant indices (the

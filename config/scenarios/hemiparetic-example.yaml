@@ -30,7 +30,7 @@ subject:
   cadence_steps_min: 75            # ≈ 0.40 m steps at 0.5 m/s (estimate; slower than healthy 110)
   stance_fraction: 0.65            # longer stance / double support than healthy 0.60 (estimate)
   paretic_propulsion_share: 0.36   # Bowden et al. 2006, moderate severity
-  paretic_stance_scale: 0.85       # shorter paretic single-limb stance (estimate; issue 3 walker spec)
+  paretic_stance_scale: 0.85       # shorter paretic single-limb stance (estimate)
   paretic_is_resisted: true        # resist the paretic leg (§3.6)
   walking_angle_rad: 0.0
   reaction_time_s: 1.0             # slower to get going (estimate)

@@ -1,4 +1,4 @@
-# DDS bridge (issue 5): IDL types, the gpt_dds library (telemetry/events/
+# DDS bridge: IDL types, the gpt_dds library (telemetry/events/
 # status publisher, command validator). Cyclone DDS C API used from C++.
 idlc_generate(TARGET gpt_dds_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/gpt.idl
   DEFAULT_EXTENSIBILITY final)

@@ -1,16 +1,11 @@
 // gpt-record — a DDS subscriber that writes gptd's telemetry and events to
-// CSV on any machine (issue 5; docs/dds.md). Telemetry columns start with
-// exactly the daemon's own trial-CSV columns in the same order and number
-// formats (docs/recording.md; gpt::runtime::csv_header/format_csv_row):
-//   t_s,state,r_stance,ur_stance,switches,link_age_s,theta_rad,omega_rad_s,
-//   force_des_N,brake_cmd_A,motor_cmd_A,faults
-//   [sim: true_r_contact,true_ur_contact,true_tension_N,true_pelvis_x_m,
-//    true_pelvis_v_m_s,true_grf_r_N,true_grf_ur_N,true_brake_torque_Nm,
-//    true_motor_torque_Nm]
-// followed by columns only DDS has (tick, trial, loop statistics, ...).
-// The truth columns are written when the first sample carries ground truth.
-// Telemetry is best-effort and decimated (the daemon's telemetry_rate_Hz):
-// gaps show as tick jumps; the daemon's own recording has every tick.
+// CSV on any machine (docs/dds.md). The telemetry file starts with exactly
+// the daemon's own trial-CSV columns, written by the same code
+// (gpt/recording/schema.hpp; docs/recording.md), followed by columns only
+// DDS has (tick, trial, loop statistics, ...). The truth columns are written
+// when the first sample carries ground truth. Telemetry is best-effort and
+// decimated (the daemon's telemetry_rate_Hz): gaps show as tick jumps; the
+// daemon's own recording has every tick.
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -21,31 +16,54 @@
 
 #include "gpt/dds/client.hpp"
 #include "gpt/dds/names.hpp"
+#include "gpt/recording/schema.hpp"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
-constexpr const char* kBase =
-    "t_s,state,r_stance,ur_stance,switches,link_age_s,theta_rad,omega_rad_s,force_des_N,brake_cmd_A,motor_cmd_A,"
-    "faults";
-constexpr const char* kTruth =
-    ",true_r_contact,true_ur_contact,true_tension_N,true_pelvis_x_m,true_pelvis_v_m_s,true_grf_r_N,true_grf_ur_N,"
-    "true_brake_torque_Nm,true_motor_torque_Nm";
 constexpr const char* kExtra =
     ",tick,trial,link_ok,limits,flags,subject,trial_force_N,latency_p99_s,exec_p99_s,overruns,missed_cycles,"
     "degraded,telemetry_drops";
 
+/// A telemetry sample as a row of the trial CSV.
+gpt::recording::Row to_row(const gpt_dds_Telemetry& t) {
+  gpt::recording::Row r;
+  r.t_s = t.t_s;
+  r.state = t.state;
+  r.r_stance = t.r_stance ? 1 : 0;
+  r.ur_stance = t.ur_stance ? 1 : 0;
+  r.switches = t.switches;
+  r.link_age_s = t.link_age_s;
+  r.theta_rad = t.theta_rad;
+  r.omega_rad_s = t.omega_rad_s;
+  r.force_des_N = t.force_des_N;
+  r.brake_cmd_A = t.brake_cmd_A;
+  r.motor_cmd_A = t.motor_cmd_A;
+  r.faults = t.faults;
+  r.load_cell_N = (t.sensors & 1) != 0 ? t.load_cell_N : gpt::recording::kNoValue;
+  r.sonar_m = (t.sensors & 2) != 0 ? t.sonar_m : gpt::recording::kNoValue;
+  r.encoder_counts = (t.sensors & 4) != 0 ? t.encoder_counts : gpt::recording::kAbsent;
+  r.walking_angle_rad = t.walking_angle_rad;
+  r.haptic = t.haptic >= 0 ? t.haptic : gpt::recording::kAbsent;
+  r.true_r_contact = t.true_r_contact ? 1 : 0;
+  r.true_ur_contact = t.true_ur_contact ? 1 : 0;
+  r.true_tension_N = t.true_tension_N;
+  r.true_pelvis_x_m = t.true_pelvis_x_m;
+  r.true_pelvis_v_m_s = t.true_pelvis_v_m_s;
+  r.true_grf_r_N = t.true_grf_r_N;
+  r.true_grf_ur_N = t.true_grf_ur_N;
+  r.true_brake_torque_Nm = t.true_brake_torque_Nm;
+  r.true_motor_torque_Nm = t.true_motor_torque_Nm;
+  return r;
+}
+
 void write_row(std::FILE* f, const gpt_dds_Telemetry& t, bool sim) {
-  std::fprintf(f, "%.6f,%s,%d,%d,%u,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u", t.t_s, gpt::dds::state_name(t.state),
-               t.r_stance ? 1 : 0, t.ur_stance ? 1 : 0, static_cast<unsigned>(t.switches), t.link_age_s, t.theta_rad,
-               t.omega_rad_s, t.force_des_N, t.brake_cmd_A, t.motor_cmd_A, t.faults);
-  if (sim) {
-    std::fprintf(f, ",%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", t.true_r_contact ? 1 : 0, t.true_ur_contact ? 1 : 0,
-                 t.true_tension_N, t.true_pelvis_x_m, t.true_pelvis_v_m_s, t.true_grf_r_N, t.true_grf_ur_N,
-                 t.true_brake_torque_Nm, t.true_motor_torque_Nm);
-  }
+  char buf[gpt::recording::kMaxRowBytes];
+  std::size_t n = gpt::recording::format_row(to_row(t), sim, buf, sizeof buf);
+  if (n > 0 && buf[n - 1] == '\n') --n;  // the DDS-only columns follow on the same line
+  std::fwrite(buf, 1, n, f);
   std::fprintf(f, ",%llu,%u,%d,%u,%u,%d,%.6f,%.6e,%.6e,%llu,%llu,%d,%llu\n", static_cast<unsigned long long>(t.tick),
                t.trial, t.link_ok ? 1 : 0, t.limits, t.flags, t.subject, t.trial_force_N, t.latency_p99_s,
                t.exec_p99_s, static_cast<unsigned long long>(t.overruns),
@@ -114,7 +132,7 @@ int main(int argc, char** argv) {
         for (const auto& t : cl.take_telemetry(4096, ef ? 0.02 : 0.1)) {
           if (!header) {
             sim = t.truth_valid;
-            std::fprintf(tf, "%s%s%s\n", kBase, sim ? kTruth : "", kExtra);
+            std::fprintf(tf, "%s%s\n", gpt::recording::header(sim).c_str(), kExtra);
             header = true;
           }
           write_row(tf, t, sim);
@@ -145,7 +163,7 @@ int main(int argc, char** argv) {
         break;
       }
     }
-    if (tf && !header) std::fprintf(tf, "%s%s\n", kBase, kExtra);
+    if (tf && !header) std::fprintf(tf, "%s%s\n", gpt::recording::header(false).c_str(), kExtra);
     std::fprintf(stderr, "gpt-record: %ld telemetry rows\n", rows);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gpt-record: %s\n", e.what());

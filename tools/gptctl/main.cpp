@@ -1,4 +1,4 @@
-// gptctl — operator console for gptd over DDS (issue 5; docs/dds.md).
+// gptctl — operator console for gptd over DDS (docs/dds.md).
 //
 //   gptctl [--domain N] [--json] [--timeout S] COMMAND ...
 //     status | start --subject N (--force-N F | --percent-bl P --baseline-N B)

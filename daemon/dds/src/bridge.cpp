@@ -1,5 +1,5 @@
 // bridge.cpp — gpt::dds::Bridge: telemetry/events/status publisher and the
-// command validator/forwarder (issue 5). Runs on two non-real-time threads;
+// command validator/forwarder. Runs on two non-real-time threads;
 // the control thread only pushes into the TelemetryRing and pops from the
 // CommandRing (DESIGN §3).
 #include "gpt/dds/bridge.hpp"
@@ -339,6 +339,14 @@ struct Bridge::Impl {
     t.reel_speed_rad_s = s.op.reel_speed_rad_s;
     t.reel_tau0_Nm = s.op.reel_tau0_Nm;
     t.friction_comp_Nm = s.op.friction_comp_Nm;
+    t.walking_angle_rad = s.op.walking_angle_rad;
+    t.haptic = (s.flags & runtime::kSampleHaptic) != 0 ? static_cast<std::int16_t>(s.haptic) : std::int16_t{-1};
+    t.sensors = static_cast<std::uint8_t>((s.frame.load_cell_stamp_s >= 0.0 ? 1 : 0) |
+                                          (s.frame.sonar_stamp_s >= 0.0 ? 2 : 0) |
+                                          (s.frame.encoder_stamp_s >= 0.0 ? 4 : 0));
+    t.load_cell_N = s.frame.load_cell_N;
+    t.sonar_m = s.frame.sonar_m;
+    t.encoder_counts = s.frame.encoder_counts;
     t.latency_p50_s = s.loop.latency.p50_s;
     t.latency_p99_s = s.loop.latency.p99_s;
     t.latency_max_s = s.loop.latency.max_s;

@@ -1,4 +1,4 @@
-// qos.cpp — QoS per topic (issue 5; docs/dds.md "QoS per topic").
+// qos.cpp — QoS per topic (docs/dds.md "QoS per topic").
 #include "gpt/dds/qos.hpp"
 
 namespace gpt::dds {

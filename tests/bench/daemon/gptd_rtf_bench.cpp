@@ -1,6 +1,5 @@
 // Real-time factor of `gptd --sim --fast` on the embedded default scenario,
-// with and without --record (issue 4 "A benchmark reports the real-time
-// factor"). Usage: gptd_rtf_bench PATH/TO/gptd [repeats]
+// with and without --record. Usage: gptd_rtf_bench PATH/TO/gptd [repeats]
 // Prints a table; exits non-zero only if gptd fails. RTF_med uses the whole
 // process wall time (start-up, config, plant set-up, file close included);
 // RTF_loop_med is gptd's own "real-time factor" log line (loop only).

@@ -1,4 +1,4 @@
-// dds_daemon_bench — issue 5's benchmark against the REAL daemon: telemetry
+// dds_daemon_bench — benchmark against the REAL daemon: telemetry
 // latency gptd → subscriber on loopback at 1 kHz (p50, p99, max), beside
 // `ddsperf ping` measured in the same run, and gptd's control-loop overruns
 // while publishing at 1 kHz versus the same daemon with --no-dds.

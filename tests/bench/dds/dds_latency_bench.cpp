@@ -1,5 +1,5 @@
 // dds_latency_bench — telemetry latency producer → subscriber on loopback
-// at 1 kHz (issue 5), printed beside `ddsperf ping` measured in the same run.
+// at 1 kHz, printed beside `ddsperf ping` measured in the same run.
 //
 //   producer thread (stand-in for the control thread, 1 kHz absolute deadlines)
 //     → TelemetryRing → gpt::dds::Bridge publisher thread → gpt_telemetry
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   gpt::runtime::CommandRing commands(64);
   gpt::dds::BridgeOptions opt;
   opt.domain_id = domain;
-  opt.telemetry_rate_Hz = 1000.0;  // every tick (issue 5: 1 kHz must work)
+  opt.telemetry_rate_Hz = 1000.0;  // every tick (1 kHz must work)
   opt.software_version = "bench";
   opt.poll_period_s = poll_s;
   gpt::dds::Bridge bridge(opt, ring, commands);

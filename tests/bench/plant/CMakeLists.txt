@@ -1,4 +1,4 @@
-# Plant benchmark (issue 3): 60 s walking trial, plant + control core, virtual
+# Plant benchmark: 60 s walking trial, plant + control core, virtual
 # time. Registered with add_test (label bench); prints a table, never asserts
 # a time. Run: build/bin/gpt_plant_bench [repetitions]
 if(NOT TARGET gpt_plant OR NOT TARGET gpt_core)

@@ -1,4 +1,4 @@
-# gptd runtime tests (owned by the runtime engineer).
+# gptd runtime tests.
 #  * gpt_runtime_units_test: pieces that need neither core nor plant (label unit)
 #  * gpt_control_loop_test:  the loop with a fake backend and the real core (label unit)
 #  * gptd_integration_test:  build/bin/gptd as a subprocess (label integration)

@@ -1,4 +1,4 @@
-// gptd end to end: build/bin/gptd as a subprocess (issue 4 "Tests").
+// gptd end to end: build/bin/gptd as a subprocess.
 //
 // Tolerances for "resistance only during resisted single-limb stance"
 // (checked against the plant's truth columns): a brake-on tick must lie in

@@ -1,4 +1,4 @@
-# DDS integration tests (issue 5): real Cyclone DDS on loopback.
+# DDS integration tests: real Cyclone DDS on loopback.
 gpt_add_gtest(NAME gpt_dds_test SOURCES test_dds.cpp LIBS gpt_dds LABELS integration TIMEOUT 120)
 target_compile_definitions(gpt_dds_test PRIVATE
   GPT_DDS_LOOPBACK_XML="${PROJECT_SOURCE_DIR}/config/dds/loopback.xml"

@@ -1,4 +1,4 @@
-// Integration tests of the DDS bridge, gptctl and gpt-record (issue 5):
+// Integration tests of the DDS bridge, gptctl and gpt-record:
 // real Cyclone DDS on loopback (config/dds/loopback.xml), every test on its
 // own domain id (180..199) so parallel ctest processes never cross-talk.
 // Waits are bounded by generous timeouts; nothing asserts on timing.
@@ -574,7 +574,8 @@ TEST_F(DdsTest, GptRecordWritesTheDaemonsColumns) {
   ASSERT_TRUE(std::getline(f, header));
   // Same names and order as the daemon's trial CSV (recorder.cpp), truth columns in sim.
   EXPECT_EQ(header.rfind("t_s,state,r_stance,ur_stance,switches,link_age_s,theta_rad,omega_rad_s,force_des_N,"
-                         "brake_cmd_A,motor_cmd_A,faults,true_r_contact,true_ur_contact,true_tension_N,"
+                         "brake_cmd_A,motor_cmd_A,faults,load_cell_N,sonar_m,encoder_counts,walking_angle_rad,haptic,"
+                         "true_r_contact,true_ur_contact,true_tension_N,"
                          "true_pelvis_x_m,true_pelvis_v_m_s,true_grf_r_N,true_grf_ur_N,true_brake_torque_Nm,"
                          "true_motor_torque_Nm,tick,",
                          0),
@@ -600,8 +601,7 @@ TEST_F(DdsTest, EndToEndSimDaemonCommandedOnlyThroughGptctl) {
   const std::string gptd = GPT_GPTD;
   if (!fs::exists(gptd)) GTEST_SKIP() << gptd << " not built";
   const Proc help = run(gptd + " --help");
-  if (help.out.find("--dds-domain") == std::string::npos)
-    GTEST_SKIP() << "gptd has no --dds-domain option yet (the lead wires the Bridge into main)";
+  ASSERT_NE(help.out.find("--dds-domain"), std::string::npos) << "gptd --help lists --dds-domain";
 
   const unsigned dom = 193;
   const fs::path dir = fs::temp_directory_path() / ("gptd-e2e-" + std::to_string(::getpid()));

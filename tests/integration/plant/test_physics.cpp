@@ -1,4 +1,4 @@
-// Physics checks of the virtual plant (issue 3, validation items 4, 5 and
+// Physics checks of the virtual plant (validation items 4, 5 and
 // the reeling speed of eq. 3.3.1 with the controller's defaults).
 #include <gtest/gtest.h>
 

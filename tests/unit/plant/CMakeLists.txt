@@ -1,5 +1,5 @@
 # Unit tests of the plant's sensor models, fault timeline and scenario loader
-# (issue 3). Fast (label unit); link gpt_plant.
+#. Fast (label unit); link gpt_plant.
 if(NOT TARGET gpt_plant)
   message(STATUS "tests/unit/plant: gpt_plant not defined, skipping")
   return()

@@ -14,8 +14,8 @@
 //
 // Walking angle (§3.7): with the user at angle α the tension is
 // T = τ/(r·cos α), so delivering T_des needs τ = T_des·r·cos α.
-// (The brief said "÷ cos α"; the seed's own relation requires × cos α —
-// dividing would make the error worse. See docs/control-core.md.)
+// (Dividing by cos α, as a hasty reading of §3.7 suggests, would make the
+// error worse: T_des/cos² α. See docs/control-core.md.)
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// gpt/dds/bridge.hpp — the daemon's DDS side (issue 5; docs/dds.md).
+// gpt/dds/bridge.hpp — the daemon's DDS side (docs/dds.md).
 //
 //   control thread ──TelemetryRing──► [publisher thread] ──► gpt_telemetry (decimated)
 //                                            │              ──► gpt_events (state, gait,
