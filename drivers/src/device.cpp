@@ -171,7 +171,6 @@ std::size_t DeviceSet::service(double now_s) {
       sl.backoff_s = 0.0;
       continue;
     }
-    ++down;
     if (st == LifecycleState::kError && now_s >= sl.next_try_s) {
       if (d.recover() != BackendStatus::kOk) {
         sl.backoff_s = sl.backoff_s <= 0.0 ? min_backoff_s : std::min(2.0 * sl.backoff_s, max_backoff_s);
@@ -186,6 +185,7 @@ std::size_t DeviceSet::service(double now_s) {
         sl.next_try_s = now_s + sl.backoff_s;
       }
     }
+    if (d.state() != LifecycleState::kActive) ++down;
   }
   return down;
 }

@@ -39,6 +39,11 @@ void VelocityEstimator::update(double theta_raw_rad, double stamp_s, double t_s,
   const double omega_prev = omega_;
   omega_ += a * (omega_raw - omega_);
   accel_ += a * ((omega_ - omega_prev) / dt - accel_);
+  // A first-order filter decays geometrically towards 0 and would pass
+  // through subnormal numbers (slow on x86, meaningless here): below
+  // kZero the estimate is exactly 0.
+  if (std::fabs(omega_) < kZero) omega_ = 0.0;
+  if (std::fabs(accel_) < kZero) accel_ = 0.0;
 }
 
 }  // namespace gpt::core

@@ -8,85 +8,18 @@
 #include <vector>
 
 #include "gpt/core/controller.hpp"
+#include "fake_rig.hpp"
 #include "gpt/runtime/control_loop.hpp"
 
 using namespace gpt;
 using namespace gpt::runtime;
+using namespace gpt::test;
 
 namespace {
 
 /// Walks in place: the resisted foot alternates stance with the other foot
 /// every 0.3 s; radio frames every 10 ms (100 Hz, §3.3.1); the encoder
 /// unwinds slowly while a trial runs so nothing looks like a runaway.
-class FakeDevice final : public Device {
- public:
-  const char* name() const noexcept override { return "fake"; }
-  std::uint32_t provides() const noexcept override {
-    return kProvidesSwitches | kProvidesEncoder | kProvidesBrake | kProvidesMotor;
-  }
-  ActuatorCommand last{};
-  int writes = 0;
-
- protected:
-  BackendStatus do_configure() override { return BackendStatus::kOk; }
-  BackendStatus do_activate() override { return BackendStatus::kOk; }
-  BackendStatus do_deactivate() override { return BackendStatus::kOk; }
-  BackendStatus do_read(double now_s, SensorFrame& f) noexcept override {
-    f.t_s = now_s;
-    const double stamp = static_cast<double>(static_cast<long>(now_s / 0.01)) * 0.01;
-    const bool r_phase = static_cast<long>(now_s / 0.3) % 2 == 0;
-    f.switches = r_phase ? kResistedMask : kUnresistedMask;
-    f.switches_stamp_s = stamp;
-    f.radio_frames = static_cast<std::uint32_t>(now_s / 0.01);
-    f.encoder_counts = static_cast<std::int32_t>(now_s * 100.0);  // slow unwinding
-    f.encoder_stamp_s = now_s;
-    return BackendStatus::kOk;
-  }
-  BackendStatus do_write(const ActuatorCommand& c) noexcept override {
-    last = c;
-    ++writes;
-    return BackendStatus::kOk;
-  }
-};
-
-/// The simulation side channel: records the cues it is given.
-class FakeSim final : public SimLink {
- public:
-  struct Ev {
-    OperatorCue e;
-    double t;
-  };
-  Ev events[16]{};
-  int n_events = 0;
-  const FakeDevice* dev = nullptr;
-  void cue(OperatorCue e, double t) noexcept override {
-    if (n_events < 16) events[n_events++] = {e, t};
-  }
-  void truth(GroundTruth& g) const noexcept override {
-    g = GroundTruth{};
-    g.valid = true;
-    g.tension_N = dev != nullptr ? dev->last.brake_current_A * 100.0 : 0.0;
-  }
-};
-
-/// Walks in place: the resisted foot alternates stance with the other foot
-/// every 0.3 s; radio frames every 10 ms (100 Hz, §3.3.1); the encoder
-/// unwinds slowly while a trial runs so nothing looks like a runaway.
-struct FakeRig {
-  FakeDevice* dev;
-  std::unique_ptr<DeviceSet> set;
-  FakeSim sim;
-  FakeRig() {
-    auto d = std::make_unique<FakeDevice>();
-    dev = d.get();
-    std::vector<std::unique_ptr<Device>> v;
-    v.push_back(std::move(d));
-    set = std::make_unique<DeviceSet>(std::move(v));
-    sim.dev = dev;
-  }
-  BackendStatus start() { return set->start(); }
-};
-
 std::vector<ScriptEntry> start_stop_script() {
   std::vector<ScriptEntry> s(2);
   s[0].t_s = 0.1;

@@ -24,6 +24,9 @@ class VelocityEstimator {
   static constexpr int kCapacity = 64;
   static constexpr double kWindow_s = 0.005;
   static constexpr double kCutoff_Hz = 50.0;
+  /// Speeds and accelerations below this magnitude are 0 (1e-9 rad/s is one
+  /// encoder count, 1.6e-3 rad, in 50 years).
+  static constexpr double kZero = 1e-9;
 
   explicit VelocityEstimator(double stale_s) noexcept : stale_s_(stale_s) {}
   void reset() noexcept;

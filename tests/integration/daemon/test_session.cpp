@@ -1,0 +1,168 @@
+// The one tick (Session) and its clock (ControlLoop) against a fake rig:
+// timers true to time under skipped cycles, a stalled loop, a device that
+// fails and comes back.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "fake_rig.hpp"
+#include "gpt/core/controller.hpp"
+#include "gpt/runtime/control_loop.hpp"
+#include "gpt/runtime/session.hpp"
+
+using namespace gpt;
+using namespace gpt::runtime;
+using namespace gpt::test;
+
+namespace {
+
+ScriptEntry start_at(double t_s) {
+  ScriptEntry e;
+  e.t_s = t_s;
+  e.cmd.kind = core::CommandKind::kStart;
+  e.cmd.seq = 1;
+  e.cmd.force_N = 56.0;
+  return e;
+}
+
+/// Virtual time through the ControlLoop, every sample collected.
+std::vector<TelemetrySample> run_loop(FakeRig& rig, const LoopOptions& o, std::vector<ScriptEntry> script) {
+  core::Controller ctl(core::Params{});
+  ctl.reset();
+  EXPECT_EQ(rig.start(), BackendStatus::kOk);
+  Session session(*rig.set, ctl, std::move(script), &rig.sim, nullptr);
+  TelemetryRing ring(1024);
+  ControlLoop loop(session, o, ring, nullptr);
+  std::vector<TelemetrySample> out;
+  std::atomic<bool> done{false};
+  std::thread consumer([&] {
+    TelemetrySample s;
+    for (;;) {
+      if (ring.try_pop(s)) {
+        out.push_back(s);
+      } else if (done.load()) {
+        if (ring.empty()) break;
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  });
+  loop.run();
+  done = true;
+  consumer.join();
+  return out;
+}
+
+struct Timing {
+  double ramp_s = -1.0;        ///< Resisting entry → brake at its plateau
+  double motor_error_s = -1.0; ///< runaway motion begins → Motor Error
+};
+
+Timing measure(std::uint32_t skip_every, std::uint32_t skip_cycles) {
+  FakeRig rig;
+  rig.dev->runaway_from_s = 1.0;  // after the first resisted stance (0.6 .. 0.9 s)
+  LoopOptions o;
+  o.fast = true;
+  o.end_time_s = 1.2;
+  o.skip_every = skip_every;
+  o.skip_cycles = skip_cycles;
+  const auto v = run_loop(rig, o, {start_at(0.1)});
+  Timing t;
+  double t_on = -1.0, plateau = 0.0;
+  for (const auto& s : v)
+    if (s.t_s > 0.6 && s.t_s < 0.9) plateau = std::max(plateau, s.brake_cmd_A);
+  for (const auto& s : v) {
+    if (t_on < 0 && s.state == core::State::kResisting) t_on = s.t_s;
+    if (t_on >= 0 && t.ramp_s < 0 && s.brake_cmd_A >= plateau - 1e-9) t.ramp_s = s.t_s - t_on;
+    if (t.motor_error_s < 0 && s.state == core::State::kMotorError) t.motor_error_s = s.t_s - 1.0;
+  }
+  EXPECT_GT(plateau, 0.05);
+  return t;
+}
+
+}  // namespace
+
+TEST(Session, RampAndMotorErrorWindowKeepTheirTimeUnderSkippedCycles) {
+  const Timing steady = measure(0, 0);
+  const Timing skipping = measure(7, 3);  // 3 cycles lost after every 7th tick: 30 % of the periods
+  ASSERT_GT(steady.ramp_s, 0.0);
+  ASSERT_GT(steady.motor_error_s, 0.0);
+  EXPECT_NEAR(steady.ramp_s, 0.060, 0.0015) << "brake.ramp_time_s (§3.3.3, Fig. 3.4)";
+  // Measured in ticks of the daemon clock (skipped cycles included), the same
+  // to within one skip (4 ms).
+  EXPECT_NEAR(skipping.ramp_s, steady.ramp_s, 0.004);
+  EXPECT_NEAR(skipping.motor_error_s, steady.motor_error_s, 0.004);
+  std::printf("ramp %.4f s vs %.4f s; runaway to Motor Error %.4f s vs %.4f s (steady vs skipping)\n",
+              steady.ramp_s, skipping.ramp_s, steady.motor_error_s, skipping.motor_error_s);
+}
+
+TEST(Session, AStalledLoopRaisesTheFaultAndZeroesTheOutputsOnTheFirstTickBack) {
+  FakeRig rig;
+  LoopOptions o;
+  o.fast = false;
+  o.end_time_s = 1.2;
+  o.rt.enable = false;
+  o.pause_at_s = 0.75;  // inside the resisted stance 0.6 .. 0.9 s
+  o.pause_s = 0.15;
+  const auto v = run_loop(rig, o, {start_at(0.1)});
+  std::size_t back = 0;
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (v[i].t_s > 0.75 && v[i].dt_s > 0.1) {
+      back = i;
+      break;
+    }
+  ASSERT_GT(back, 0u) << "the pause shows as one long measured period";
+  EXPECT_GT(v[back - 1].brake_cmd_A, 0.05) << "resisting before the stall";
+  EXPECT_EQ(v[back].brake_cmd_A, 0.0);
+  EXPECT_EQ(v[back].motor_cmd_A, 0.0);
+  EXPECT_EQ(v[back].state, core::State::kIdle);
+  EXPECT_NE(v[back].faults & core::kFaultLoopStall, 0u);
+  EXPECT_NE(v[back].flags & kSampleTrialEnd, 0u) << "the trial ends with the stall";
+  for (std::size_t i = back; i < v.size(); ++i) ASSERT_EQ(v[i].brake_cmd_A, 0.0) << "no resistance after a stall";
+}
+
+TEST(Session, AFailedDeviceRaisesTheFaultRecoversWithBackoffAndNeedsConsent) {
+  FakeRig rig;
+  ASSERT_EQ(rig.start(), BackendStatus::kOk);
+  core::Controller ctl(core::Params{});
+  ctl.reset();
+  Session session(*rig.set, ctl, {start_at(0.1)}, &rig.sim, nullptr);
+  const double dt = 1e-3;
+  std::uint64_t k = 0;
+  auto tick = [&] { return session.tick(k, static_cast<double>(k) * dt, dt); };
+  for (; k < 700; ++k) tick();
+  ASSERT_EQ(ctl.state(), core::State::kResisting);
+  // Unplugged: the read fails, the device leaves Active, the core goes safe.
+  rig.dev->fail_reads = true;
+  rig.dev->plugged = false;
+  const TelemetrySample& s = tick();
+  ++k;
+  EXPECT_NE(s.flags & kSampleBackendError, 0u);
+  EXPECT_EQ(rig.set->device(0).state(), LifecycleState::kError);
+  EXPECT_EQ(s.state, core::State::kIdle);
+  EXPECT_NE(s.faults & core::kFaultBackend, 0u);
+  EXPECT_EQ(s.brake_cmd_A, 0.0);
+  // Recovery fails while unplugged and backs off: 0.1 s, 0.2 s, ...
+  EXPECT_EQ(rig.set->service(10.0), 1u);
+  EXPECT_EQ(rig.set->service(10.05), 1u);  // within the back-off: no new attempt
+  EXPECT_EQ(rig.dev->configures.load(), 2) << "start + one recovery attempt";
+  EXPECT_EQ(rig.set->service(10.11), 1u);
+  EXPECT_EQ(rig.dev->configures.load(), 3);
+  // Plugged back, but without the core's consent the outputs stay off.
+  rig.dev->plugged = true;
+  rig.dev->fail_reads = false;
+  rig.set->set_consent(false);
+  EXPECT_EQ(rig.set->service(20.0), 1u);
+  EXPECT_EQ(rig.set->device(0).state(), LifecycleState::kInactive);
+  EXPECT_NE(tick().faults & core::kFaultBackend, 0u) << "not Active: still a device fault";
+  ++k;
+  // The tick published the consent (the core is in System Idle): activation.
+  EXPECT_EQ(rig.set->service(20.1), 0u);
+  EXPECT_EQ(rig.set->device(0).state(), LifecycleState::kActive);
+  EXPECT_EQ(tick().faults & core::kFaultBackend, 0u);
+  ++k;
+  EXPECT_EQ(rig.set->device(0).failures(), 1u);
+}
