@@ -53,6 +53,7 @@ supervisor:
   reel_done_angle_rad: 0.5      # §3.3.4 Reeling ends when the cable is back (angle since Start)
   reel_timeout_s: 60.0          # Reeling gives up after this long
   max_force_N: 130.0            # §2.4.1: "cable tensions up to about 130 N" (130 N × 1.27 cm ≤ 1.69 N·m)
+  max_tick_gap_s: 0.05          # a control period longer than this is a fault: outputs off, trial ends (DESIGN §9.6)
 
 force_display:
   reel_threshold_rad: 3.0       # eq. 2.4.1: δ_th, reel only when δ = θ − x/r exceeds it
@@ -80,5 +81,5 @@ daemon:
   cpu: -1                       # pin the control thread to this CPU (-1: no pinning)
   telemetry_rate_Hz: 100.0      # telemetry decimation
   stats_window_s: 1.0           # loop statistics window
-  backend: sim                  # sim (hardware backends arrive with the drivers issue)
+  backend: sim                  # sim: the virtual plant (with --sim); rig: the devices: section (docs/devices.md)
   record_dir: ""                # default recording directory ("" = only with --record)

@@ -142,7 +142,7 @@ gpt::plant::ScriptCheck script_check(const gpt::core::Params& params) {
       (void)gpt::gptd::translate_script({c}, params);
     } catch (const std::exception& e) {
       const std::string m = e.what();
-      const auto colon = m.find("): ");
+      const auto colon = m.find("): ");  // drop the "script[i] (t_s ...)" prefix: the loader names the line
       return colon == std::string::npos ? m : m.substr(colon + 3);
     }
     return "";

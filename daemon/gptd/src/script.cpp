@@ -1,6 +1,7 @@
 #include "gpt/gptd/script.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -46,6 +47,14 @@ std::vector<runtime::ScriptEntry> translate_script(const std::vector<plant::Scri
       }
     }
     const core::RejectReason why = core::check_command_fields(e.cmd, params);
+    if (why == core::RejectReason::kOutOfRange && e.cmd.kind == core::CommandKind::kSetParam) {
+      const core::OperatorParamInfo& info = *core::find_operator_param(e.cmd.param);
+      const core::Bound b = core::operator_bound(info, params);
+      char msg[256];
+      std::snprintf(msg, sizeof msg, "%s: value %g is outside %s's bound %s%g, %g%s %s", where.c_str(), c.value,
+                    info.name, b.lo_open ? "(" : "[", b.lo, b.hi, b.hi_open ? ")" : "]", info.unit);
+      throw std::invalid_argument(msg);
+    }
     if (why != core::RejectReason::kNone)
       throw std::invalid_argument(where + ": the daemon would reject this " + core::to_string(e.cmd.kind) +
                                   ": " + core::to_string(why));

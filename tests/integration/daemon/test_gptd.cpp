@@ -361,6 +361,48 @@ TEST(GptdCli, BadFlagsAreUsageErrors) {
   EXPECT_EQ(lvl.code, 2);
 }
 
+TEST(GptdCli, PrintParamsIsDocsParametersMd) {
+  Result r = run({"--print-params"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, slurp(fs::path(GPT_SOURCE_DIR) / "docs" / "parameters.md"))
+      << "docs/parameters.md is generated: build/bin/gptd --print-params > docs/parameters.md";
+  EXPECT_NE(r.out.find("`walking_angle_rad`"), std::string::npos);
+  EXPECT_NE(r.out.find("`supervisor.max_tick_gap_s`"), std::string::npos);
+}
+
+TEST(GptdCli, RigBackendRunsTheDevicesOfTheConfig) {
+  const fs::path cfg = fs::path(GPT_SOURCE_DIR) / "config" / "rig-bench.yaml";
+  Result chk = run({"--config", cfg.string(), "--check-config"});
+  EXPECT_EQ(chk.code, 0) << chk.err;
+  Result r = run({"--config", cfg.string(), "--no-dds", "--duration", "0.5"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("devices wearable+micro+amplifiers"), std::string::npos) << r.err;
+  // A device section's own keys are checked by its driver, with file:line:column.
+  const fs::path d = fresh_dir("badrig");
+  const fs::path bad = d / "rig.yaml";
+  std::ofstream(bad) << "daemon:\n  backend: rig\ndevices:\n  - {type: mock, provides: [brake], baud: 9600}\n";
+  Result b = run({"--config", bad.string(), "--check-config"});
+  EXPECT_EQ(b.code, 3);
+  EXPECT_NE(b.err.find(bad.string() + ":4:"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("devices[0].baud: unknown key"), std::string::npos) << b.err;
+}
+
+TEST(GptdCli, ScenarioScriptIsJudgedByTheDaemonsCommandRules) {
+  const fs::path d = fresh_dir("scriptcheck");
+  const fs::path f = d / "s.yaml";
+  std::ofstream(f) << "end_time_s: 10\nscript:\n"
+                      "  - {t_s: 1, command: set, param: walking_angle_rad, value: -0.3}\n"
+                      "  - {t_s: 2, command: set, param: speed, value: 1}\n"
+                      "  - {t_s: 3, command: set, param: ramp_time_s, value: 0.9}\n";
+  Result r = run({"--sim", "--fast", "--no-dds", "--scenario", f.string()});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find(f.string() + ":4:"), std::string::npos) << r.err;  // speed: no such setting
+  EXPECT_NE(r.err.find("unknown parameter 'speed'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(f.string() + ":5:"), std::string::npos) << r.err;  // 0.9 s > the ramp's bound
+  EXPECT_NE(r.err.find("0.9 is outside ramp_time_s's bound [0, 0.5] s"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(f.string() + ":3:"), std::string::npos) << "a negative walking angle is valid: " << r.err;
+}
+
 TEST(GptdCli, WithoutSimThereIsNoBackend) {
   Result r = run({});
   EXPECT_EQ(r.code, 4);
