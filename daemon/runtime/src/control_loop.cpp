@@ -69,7 +69,7 @@ void ControlLoop::run() noexcept {
 
   LoopEnd why = LoopEnd::kStopRequested;
   double t_s = 0.0;
-  double prev_t_s = -dt;  // the first tick is handed the nominal period
+  std::uint64_t prev_tick = 0;  // the first tick is handed the nominal period
   bool paused = false;
   for (;;) {
     t_s = static_cast<double>(tick_) * dt;
@@ -95,8 +95,11 @@ void ControlLoop::run() noexcept {
       wake_ns = rt::monotonic_ns();
     }
 
-    publish(session_.tick(tick_, t_s, t_s - prev_t_s));
-    prev_t_s = t_s;
+    // The measured period: whole control periods since the previous tick
+    // (t_s is tick·period, so this is t_s − previous t_s without rounding).
+    const double period_s = tick_ == 0 ? dt : static_cast<double>(tick_ - prev_tick) * dt;
+    publish(session_.tick(tick_, t_s, period_s));
+    prev_tick = tick_;
     last_t_s_ = t_s;
 
     if (!paused && opt_.pause_at_s >= 0.0 && t_s >= opt_.pause_at_s && !opt_.fast) {

@@ -5,11 +5,13 @@ if(NOT TARGET gpt_plant OR NOT TARGET gpt_core)
   return()
 endif()
 gpt_add_gtest(NAME gpt_plant_integration_test
-  SOURCES test_verification.cpp test_physics.cpp test_backend.cpp test_walker.cpp
-  LIBS gpt_assembly gpt_plant gpt_core
+  SOURCES test_verification.cpp test_physics.cpp test_backend.cpp test_walker.cpp test_same_loop.cpp
+  LIBS gpt_assembly gpt_plant gpt_core gpt_recording
   LABELS integration
   TIMEOUT 200)
-target_compile_definitions(gpt_plant_integration_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(gpt_plant_integration_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GPTD_BIN="$<TARGET_FILE:gptd>")
+add_dependencies(gpt_plant_integration_test gptd)
 # Own executable: it replaces malloc/operator new for the whole binary.
 gpt_add_gtest(NAME gpt_plant_no_alloc_test
   SOURCES test_no_alloc.cpp

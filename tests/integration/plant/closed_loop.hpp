@@ -15,6 +15,7 @@
 #include "gpt/gptd/devices.hpp"
 #include "gpt/gptd/script.hpp"
 #include "gpt/plant/virtual_plant.hpp"
+#include "gpt/rt/rt.hpp"
 #include "gpt/runtime/session.hpp"
 
 namespace gpt::plant::test {
@@ -43,6 +44,7 @@ inline core::Params seed_params() { return core::Params{}; }
 inline RunResult run_closed_loop(const Scenario& s, const core::Params& params, double end_s = -1.0,
                                  bool record = true, double rtol = 1e-4) {
   const double dt = 1.0 / params.control_rate_Hz;
+  (void)rt::flush_denormals();  // as gptd's control thread does (gpt/rt/rt.hpp)
   gptd::Rig rig = gptd::make_sim_rig(s, dt, rtol);
   rig.devices->start();
   core::Controller ctrl(params);
