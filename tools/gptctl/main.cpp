@@ -18,9 +18,12 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <thread>
 
+#include "gpt/core/command_check.hpp"
+#include "gpt/core/operator_params.hpp"
 #include "gpt/dds/client.hpp"
 #include "gpt/dds/names.hpp"
 
@@ -261,6 +264,60 @@ int run_events(const Options& o, bool follow, double duration_s) {
 
 }  // namespace
 
+std::string fmt_bound(const char* what, double hi) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%s (0..%g)", what, hi);
+  return buf;
+}
+
+/// The keys of `gptctl set`: the core's operator table and the bridge's own.
+std::string set_keys_help() {
+  std::string h;
+  for (const auto& p : gpt::core::kOperatorParams) {
+    const gpt::core::Bound& b = p.bound;
+    char buf[160];
+    if (p.hi_is_force_limit) {
+      std::snprintf(buf, sizeof buf, "%s (%s, 0..the daemon's max_force_N)", p.name, p.unit);
+    } else {
+      std::snprintf(buf, sizeof buf, "%s (%s, %s%g..%g%s)", p.name, p.unit, b.lo_open ? "(" : "", b.lo, b.hi,
+                    b.hi_open ? ")" : "");
+    }
+    h += (h.empty() ? "" : " | ") + std::string(buf);
+  }
+  return h + " | telemetry_rate_Hz (Hz, 1..the control rate)";
+}
+
+/// The command check this console can make without the daemon (the core's
+/// rules, gpt/core/command_check.hpp; limits that only the daemon's
+/// configuration knows, such as max_force_N, are left to it).
+gpt::core::RejectReason precheck(const gpt_dds_Command& c) {
+  if (c.kind == 6 && c.param == gpt::dds::kParamTelemetryRate_Hz) return gpt::core::RejectReason::kNone;
+  gpt::core::Params local = gpt::core::force_display_defaults();  // so the haptic fields are checked too
+  local.supervisor.max_force_N = std::numeric_limits<double>::max();
+  gpt::core::OperatorCommand oc;
+  oc.kind = static_cast<gpt::core::CommandKind>(c.kind);
+  oc.subject = c.subject;
+  oc.force_N = c.force_N;
+  oc.param = static_cast<gpt::core::ParamId>(c.param);
+  oc.value = c.value;
+  oc.haptic = static_cast<gpt::core::HapticKind>(c.haptic);
+  oc.stiffness_N_m = c.stiffness_N_m;
+  oc.damping_Ns_m = c.damping_Ns_m;
+  return gpt::core::check_command_fields(oc, local);
+}
+
+/// A command the pre-check refused, reported as the daemon reports a rejection.
+int rejected_locally(const Options& o, gpt::core::RejectReason why) {
+  const auto r = static_cast<std::uint8_t>(why);
+  if (o.json) {
+    std::printf("{\"result\":\"rejected\",\"reason\":\"%s\",\"checked_by\":\"gptctl\"}\n",
+                gpt::dds::reason_name(r));
+  } else {
+    std::printf("rejected: %s (checked before sending)\n", gpt::dds::reason_name(r));
+  }
+  return kRejected;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"gptctl — operator console for gptd (DDS). Exit: 0 accepted, 1 rejected, 2 usage, 3 no daemon/timeout"};
   app.require_subcommand(1);
@@ -284,16 +341,16 @@ int main(int argc, char** argv) {
   p_opt->needs(b_opt);
   b_opt->needs(p_opt);
   // Force-display profile (§2.5): the haptic element of this Start; numbering of
-  // core::HapticKind / gpt.idl Command.haptic. The daemon's bridge checks the
-  // bounds (core::ParamBounds: k 0..1e5 N/m, c 0..1e4 N·s/m); a GPT daemon ignores them.
+  // core::HapticKind / gpt.idl Command.haptic. Bounds: the core's command check
+  // (gpt/core/command_check.hpp); a GPT daemon ignores them.
   std::string haptic = "free-space";
   double stiffness_N_m = 0.0, damping_Ns_m = 0.0;
   start->add_option("--haptic", haptic, "force display: haptic element (default free-space)")
       ->check(CLI::IsMember({"free-space", "constant-force", "spring", "damper"}));
-  start->add_option("--stiffness-N-m", stiffness_N_m, "force display: spring stiffness k, N/m (0..1e5)")
-      ->check(CLI::Range(0.0, 1e5));
-  start->add_option("--damping-Ns-m", damping_Ns_m, "force display: damper coefficient c, N*s/m (0..1e4)")
-      ->check(CLI::Range(0.0, 1e4));
+  start->add_option("--stiffness-N-m", stiffness_N_m,
+                    fmt_bound("force display: spring stiffness k, N/m", gpt::core::kStiffnessMax_N_m));
+  start->add_option("--damping-Ns-m", damping_Ns_m,
+                    fmt_bound("force display: damper coefficient c, N*s/m", gpt::core::kDampingMax_Ns_m));
 
   auto* stop = app.add_subcommand("stop", "stop the trial / reel (-> Idle; the trial is saved)");
   auto* reel = app.add_subcommand("reel", "reel the cable in (Idle -> Reeling)");
@@ -304,9 +361,7 @@ int main(int argc, char** argv) {
   auto* set = app.add_subcommand("set", "set a parameter");
   std::string key;
   double value = NAN;
-  set->add_option("key", key, "ramp_time_s | reel_speed_rad_s | reel_tau0_Nm | friction_comp_Nm | force_N | "
-                              "walking_angle_rad | telemetry_rate_Hz")
-      ->required();
+  set->add_option("key", key, set_keys_help())->required();
   set->add_option("value", value, "new value (SI units of the key)")->required();
 
   auto* monitor = app.add_subcommand("monitor", "a refreshing line of live telemetry");
@@ -371,6 +426,7 @@ int main(int argc, char** argv) {
       c.param = *id;
       c.value = value;
     }
+    if (const auto why = precheck(c); why != gpt::core::RejectReason::kNone) return rejected_locally(o, why);
     return run_command(o, c);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gptctl: %s\n", e.what());

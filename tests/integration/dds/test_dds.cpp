@@ -385,13 +385,15 @@ TEST_F(DdsTest, RandomGarbageCommandsNeverPostNonFiniteOrOutOfBoundsCommands) {
 
 TEST_F(DdsTest, GptctlStartCarriesTheHapticElementToAForceDisplay) {
   start_bridge(194, 100.0, gpt::core::DeviceProfile::kForceDisplay);
-  // Out of the core's bounds (core::kStiffnessMax_N_m, core::kDampingMax_Ns_m) or an unknown element: usage errors.
+  // Out of the core's bounds (core::kStiffnessMax_N_m, core::kDampingMax_Ns_m): refused by the
+  // core's own check before sending, reported as a rejection; an unknown element: usage error.
   for (const char* bad : {"start --subject 1 --force-N 0 --haptic spring --stiffness-N-m 100001",
-                          "start --subject 1 --force-N 0 --haptic damper --damping-Ns-m 10001",
-                          "start --subject 1 --force-N 0 --haptic wall"}) {
+                          "start --subject 1 --force-N 0 --haptic damper --damping-Ns-m 10001"}) {
     Proc b = run(gptctl(194, bad));
-    EXPECT_EQ(b.rc, 2) << bad << "\n" << b.out;
+    EXPECT_EQ(b.rc, 1) << bad << "\n" << b.out;
+    EXPECT_NE(b.out.find("rejected: out of range (checked before sending)"), std::string::npos) << b.out;
   }
+  EXPECT_EQ(run(gptctl(194, "start --subject 1 --force-N 0 --haptic wall")).rc, 2);
   Proc r = run(gptctl(194, "start --subject 1 --force-N 0 --haptic spring --stiffness-N-m 200 --damping-Ns-m 5"));
   EXPECT_EQ(r.rc, 0) << r.out;
   ASSERT_TRUE(wait_core_state(State::kNonResisting));
