@@ -85,33 +85,26 @@ void print_stats(const gpt::runtime::ControlLoop& loop, const gpt::runtime::Sess
                session.device_errors());
 }
 
-struct ParamPrinter {
-  std::string prefix;
-  void section(const char* key, const auto& body) {
-    const std::string saved = prefix;
-    prefix += std::string(key) + ".";
-    body();
-    prefix = saved;
-  }
+struct ParamPrinter : gpt::core::KeyPath {
   static std::string bound(const gpt::core::Bound& b) {
     auto f = [](double v) { return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : fmt::format("{:g}", v); };
     return std::string(b.lo_open ? "(" : "[") + f(b.lo) + ", " + f(b.hi) + (b.hi_open ? ")" : "]");
   }
-  void real(const char* key, double v, const gpt::core::Bound& b, const char* unit, const char* src) {
-    std::printf("| `%s%s` | %g | %s | %s | %s |\n", prefix.c_str(), key, v, unit, bound(b).c_str(), src);
+  void row(const char* k, const std::string& value, const char* unit, const std::string& range, const char* src) {
+    std::printf("| `%s` | %s | %s | %s | %s |\n", key(k).c_str(), value.c_str(), unit, range.c_str(), src);
   }
-  void integer(const char* key, int v, const gpt::core::Bound& b, const char* unit, const char* src) {
-    std::printf("| `%s%s` | %d | %s | %s | %s |\n", prefix.c_str(), key, v, unit, bound(b).c_str(), src);
+  void real(const char* k, double v, const gpt::core::Bound& b, const char* unit, const char* src) {
+    row(k, fmt::format("{:g}", v), unit, bound(b), src);
   }
-  void flag(const char* key, bool v, const char* src) {
-    std::printf("| `%s%s` | %s | — | true/false | %s |\n", prefix.c_str(), key, v ? "true" : "false", src);
+  void integer(const char* k, int v, const gpt::core::Bound& b, const char* unit, const char* src) {
+    row(k, std::to_string(v), unit, bound(b), src);
   }
+  void flag(const char* k, bool v, const char* src) { row(k, v ? "true" : "false", "—", "true/false", src); }
   template <class E, std::size_t N>
-  void choice(const char* key, E v, const std::array<const char*, N>& names, const char* src) {
+  void choice(const char* k, E v, const std::array<const char*, N>& names, const char* src) {
     std::string all;
     for (const char* n : names) all += (all.empty() ? "" : ", ") + std::string(n);
-    std::printf("| `%s%s` | %s | — | %s | %s |\n", prefix.c_str(), key, names[static_cast<std::size_t>(v)],
-                all.c_str(), src);
+    row(k, names[static_cast<std::size_t>(v)], "—", all, src);
   }
 };
 

@@ -33,16 +33,9 @@ bool fin(double x) { return std::isfinite(x); }
 
 /// Walks the field list (gpt/core/params_fields.hpp) and throws at the
 /// first field outside its bound, naming its key path.
-struct ParamCheck {
-  std::string prefix;
-  void section(const char* key, const auto& body) {
-    const std::string saved = prefix;
-    prefix += std::string(key) + ".";
-    body();
-    prefix = saved;
-  }
-  [[noreturn]] void fail(const char* key, const std::string& what) const {
-    throw std::invalid_argument("gpt::core::Params: " + prefix + key + " " + what);
+struct ParamCheck : KeyPath {
+  [[noreturn]] void fail(const char* k, const std::string& what) const {
+    throw std::invalid_argument("gpt::core::Params: " + key(k) + " " + what);
   }
   static std::string interval(const Bound& b) {
     return std::string(b.lo_open ? "(" : "[") + fmt_num(b.lo) + ", " + fmt_num(b.hi) + (b.hi_open ? ")" : "]");

@@ -28,18 +28,11 @@ OperatorCommand set_cmd(ParamId id, double v) {
 }
 
 /// Walks the field list and records every key with its value and bound.
-struct Collect {
-  std::string prefix;
+struct Collect : KeyPath {
   std::set<std::string> keys;
   std::vector<std::string> outside;
-  void section(const char* key, const auto& body) {
-    const std::string saved = prefix;
-    prefix += std::string(key) + ".";
-    body();
-    prefix = saved;
-  }
-  void add(const char* key, bool inside) {
-    const std::string k = prefix + key;
+  void add(const char* name, bool inside) {
+    const std::string k = key(name);
     EXPECT_TRUE(keys.insert(k).second) << "key listed twice: " << k;
     if (!inside) outside.push_back(k);
   }

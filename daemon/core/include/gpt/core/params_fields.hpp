@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "gpt/core/operator_params.hpp"
 #include "gpt/core/params.hpp"
@@ -32,6 +33,20 @@ constexpr Bound closed(double lo, double hi) { return Bound{lo, hi, false, false
 constexpr Bound above_upto(double lo, double hi) { return Bound{lo, hi, true, false}; }
 constexpr Bound at_least(double lo) { return Bound{lo, kInf, false, false}; }
 }  // namespace bounds
+
+/// Keeps the dotted key path ("brake.ramp_time_s") for visitors that need it:
+/// derive from it and use key(k). Setup time only (allocates).
+struct KeyPath {
+  std::string prefix;
+  template <class Body>
+  void section(const char* k, const Body& body) {
+    const std::string saved = prefix;
+    prefix += std::string(k) + ".";
+    body();
+    prefix = saved;
+  }
+  std::string key(const char* k) const { return prefix + k; }
+};
 
 template <class P, class V>
 void visit_power_model(P& m, V& v, const char* source) {
