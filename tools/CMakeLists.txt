@@ -1,3 +1,4 @@
 # Operator tools (gptctl, gpt-record) arrive with the DDS issue.
 add_subdirectory(gptctl)
 add_subdirectory(gpt-record)
+add_subdirectory(gpt-console)

@@ -1,0 +1,413 @@
+// server.cpp — gpt::console::Server (see server.hpp).
+#include "server.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <civetweb.h>
+
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "command_json.hpp"
+
+namespace gpt::console {
+
+namespace {
+
+const char* status_text(int s) {
+  switch (s) {
+    case 200: return "OK";
+    case 400: return "Bad Request";
+    case 403: return "Forbidden";
+    case 404: return "Not Found";
+    case 405: return "Method Not Allowed";
+    case 409: return "Conflict";
+    case 413: return "Payload Too Large";
+    case 415: return "Unsupported Media Type";
+    case 500: return "Internal Server Error";
+    case 503: return "Service Unavailable";
+    case 504: return "Gateway Timeout";
+  }
+  return "Error";
+}
+
+// Headers on every answer: nothing cached, no content sniffing, no framing
+// by other sites; the page may load only its own scripts and connect only
+// to this console.
+constexpr const char* kCommonHeaders =
+    "Cache-Control: no-store\r\n"
+    "X-Content-Type-Options: nosniff\r\n"
+    "X-Frame-Options: DENY\r\n"
+    "Referrer-Policy: no-referrer\r\n"
+    "Content-Security-Policy: default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self'; "
+    "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'\r\n"
+    "Connection: close\r\n";
+
+int respond(mg_connection* conn, int status, const char* content_type, const std::string& body,
+            const std::string& extra_headers = "") {
+  mg_printf(conn, "HTTP/1.1 %d %s\r\nContent-Type: %s\r\nContent-Length: %zu\r\n%s%s\r\n", status, status_text(status),
+            content_type, body.size(), kCommonHeaders, extra_headers.c_str());
+  if (body.size() > 0) mg_write(conn, body.data(), body.size());
+  return status;
+}
+
+int respond_json(mg_connection* conn, int status, const json& j, const std::string& extra_headers = "") {
+  return respond(conn, status, "application/json; charset=utf-8", j.dump() + "\n", extra_headers);
+}
+
+/// Every refused request: {"result":"invalid","reason":...}.
+int refuse(mg_connection* conn, int status, const std::string& reason, const std::string& extra_headers = "") {
+  return respond_json(conn, status, json{{"result", "invalid"}, {"reason", reason}}, extra_headers);
+}
+
+const char* content_type_of(const std::string& uri) {
+  auto ends = [&](const char* s) {
+    const std::size_t n = std::strlen(s);
+    return uri.size() >= n && uri.compare(uri.size() - n, n, s) == 0;
+  };
+  if (ends(".html") || uri == "/") return "text/html; charset=utf-8";
+  if (ends(".js")) return "text/javascript; charset=utf-8";
+  if (ends(".css")) return "text/css; charset=utf-8";
+  return "application/octet-stream";
+}
+
+/// Strict "a=1&b=2" with only the given names, each a decimal integer.
+bool parse_query(const char* q, const std::vector<std::string>& names, std::map<std::string, std::uint64_t>& out,
+                 std::string& why) {
+  if (q == nullptr || *q == '\0') return true;
+  std::string s(q);
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    const std::size_t amp = s.find('&', pos);
+    const std::string part = s.substr(pos, amp == std::string::npos ? std::string::npos : amp - pos);
+    const std::size_t eq = part.find('=');
+    const std::string name = part.substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : part.substr(eq + 1);
+    bool known = false;
+    for (const auto& n : names) known |= n == name;
+    if (!known) {
+      why = "unknown query parameter '" + name.substr(0, 40) + "'";
+      return false;
+    }
+    if (value.empty() || value.size() > 18 || value.find_first_not_of("0123456789") != std::string::npos) {
+      why = "query parameter '" + name + "' must be a non-negative integer";
+      return false;
+    }
+    out[name] = std::stoull(value);
+    if (amp == std::string::npos) break;
+    pos = amp + 1;
+  }
+  return true;
+}
+
+// C trampolines
+int request_cb(mg_connection* c, void* self) { return static_cast<Server*>(self)->on_request(c); }
+int ws_connect_cb(const mg_connection* c, void* self) { return static_cast<Server*>(self)->on_ws_connect(c); }
+void ws_ready_cb(mg_connection* c, void* self) { static_cast<Server*>(self)->on_ws_ready(c); }
+int ws_data_cb(mg_connection* c, int bits, char* d, std::size_t n, void* self) {
+  return static_cast<Server*>(self)->on_ws_data(c, bits, d, n);
+}
+void ws_close_cb(const mg_connection* c, void* self) { static_cast<Server*>(self)->on_ws_close(c); }
+
+int log_cb(const mg_connection*, const char* message) {
+  std::fprintf(stderr, "gpt-console: http: %s\n", message);
+  return 1;
+}
+
+}  // namespace
+
+/// One WebSocket: a bounded queue and its own writer thread, so that a slow
+/// browser delays nobody else; one that falls kMaxQueued messages behind is
+/// closed ("too slow").
+struct Server::WsClient {
+  static constexpr std::size_t kMaxQueued = 200;  // 10 s of telemetry messages
+  mg_connection* conn = nullptr;
+  std::mutex qmu;
+  std::condition_variable cv;
+  std::deque<std::string> q;
+  bool stop = false, overflow = false;
+  std::mutex wmu;  // held around every write; the close handler takes it before the connection goes
+  bool closed = false;
+  std::thread writer;
+
+  void push(const std::string& m) {
+    {
+      std::lock_guard lk(qmu);
+      if (q.size() >= kMaxQueued) overflow = true;
+      else q.push_back(m);
+    }
+    cv.notify_one();
+  }
+  void run() {
+    for (;;) {
+      std::unique_lock lk(qmu);
+      cv.wait(lk, [&] { return stop || overflow || !q.empty(); });
+      if (stop) return;
+      if (overflow) {
+        lk.unlock();
+        std::lock_guard w(wmu);
+        if (!closed) {
+          static const char kTooSlow[] = "\x03\xf0" "too slow: messages queued beyond the limit";  // 1008
+          (void)mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE, kTooSlow, sizeof kTooSlow - 1);
+        }
+        return;
+      }
+      std::string m = std::move(q.front());
+      q.pop_front();
+      lk.unlock();
+      std::lock_guard w(wmu);
+      if (closed) return;
+      if (mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_TEXT, m.data(), m.size()) <= 0) return;
+    }
+  }
+};
+
+Server::Server(ServerOptions opt) : opt_(std::move(opt)) {
+  mg_init_library(MG_FEATURES_WEBSOCKET);
+  const std::string ports = opt_.address + ":" + std::to_string(opt_.port);
+  const std::string threads = std::to_string(opt_.threads);
+  const char* options[] = {
+      "listening_ports", ports.c_str(),
+      "num_threads", threads.c_str(),
+      // A client that sends its request (or reads its answer) more slowly
+      // than this loses its connection and frees its worker thread.
+      "request_timeout_ms", "10000",
+      // WebSocket reads wake every 10 s; a browser that answers 5 pings in
+      // a row with nothing is gone.
+      "websocket_timeout_ms", "10000",
+      "enable_websocket_ping_pong", "yes",
+      "enable_keep_alive", "no",
+      "max_request_size", "16384",
+      nullptr,
+  };
+  mg_callbacks cb{};
+  cb.log_message = log_cb;
+  char err[256] = "";
+  unsigned code = 0;
+  mg_error_data ed{&code, err, sizeof err};
+  mg_init_data init{&cb, this, options};
+  ctx_ = mg_start2(&init, &ed);
+  if (ctx_ == nullptr) throw std::runtime_error("cannot listen on " + ports + ": " + (err[0] ? err : "civetweb failed"));
+  mg_server_port sp[4]{};
+  const int n = mg_get_server_ports(ctx_, 4, sp);
+  port_ = n > 0 ? static_cast<unsigned>(sp[0].port) : opt_.port;
+  mg_set_request_handler(ctx_, "/", request_cb, this);
+  mg_set_websocket_handler(ctx_, "/ws", ws_connect_cb, ws_ready_cb, ws_data_cb, ws_close_cb, this);
+}
+
+Server::~Server() {
+  stop();
+  mg_exit_library();
+}
+
+void Server::stop() {
+  if (ctx_ != nullptr) mg_stop(ctx_);  // ends every connection (close handlers join the writers)
+  ctx_ = nullptr;
+}
+
+std::string Server::url() const { return "http://" + opt_.address + ":" + std::to_string(port_) + "/"; }
+
+void Server::broadcast(const std::string& message) {
+  std::lock_guard lk(ws_mu_);
+  for (auto& [conn, c] : ws_)
+    if (c->conn != nullptr) c->push(message);
+}
+
+bool Server::host_ok(const mg_connection* conn, std::string& why) const {
+  // The Host header must name this console's loopback address (a page that
+  // re-resolved its own name to 127.0.0.1 sends its own name here), and an
+  // Origin, when present, must be this console's page.
+  const char* host = mg_get_header(conn, "Host");
+  if (host == nullptr) {
+    why = "the request has no Host header";
+    return false;
+  }
+  const std::string p = ":" + std::to_string(port_);
+  const std::string h = host;
+  const bool ok_host = h == opt_.address + p || h == "localhost" + p || h == "127.0.0.1" + p;
+  if (!ok_host) {
+    why = "Host '" + h.substr(0, 80) + "' is not this console (" + opt_.address + p + ")";
+    return false;
+  }
+  const char* origin = mg_get_header(conn, "Origin");
+  if (origin != nullptr && std::string(origin) != "http://" + h) {
+    why = "Origin '" + std::string(origin).substr(0, 80) + "' is not this console's page (http://" + h + ")";
+    return false;
+  }
+  return true;
+}
+
+int Server::on_request(mg_connection* conn) {
+  const mg_request_info* ri = mg_get_request_info(conn);
+  std::string why;
+  if (!host_ok(conn, why)) return refuse(conn, 403, why);
+  if (ri->local_uri == nullptr) return refuse(conn, 400, "the request URI does not address this console");
+  const std::string uri = ri->local_uri;
+  const std::string method = ri->request_method ? ri->request_method : "";
+  const bool get = method == "GET" || method == "HEAD";
+
+  // Static files: a fixed table loaded at start; nothing else of the disk.
+  if (const auto it = opt_.assets.find(uri); it != opt_.assets.end()) {
+    if (!get) return refuse(conn, 405, "only GET is allowed on " + uri, "Allow: GET\r\n");
+    return respond(conn, 200, content_type_of(uri), it->second);
+  }
+  if (hub_ == nullptr) return refuse(conn, 503, "the console is starting");
+
+  if (uri == "/api/status") {
+    if (!get) return refuse(conn, 405, "only GET is allowed on " + uri, "Allow: GET\r\n");
+    if (ri->query_string != nullptr) return refuse(conn, 400, uri + " takes no query parameters");
+    return respond_json(conn, 200, hub_->status_json());
+  }
+  if (uri == "/api/events") {
+    if (!get) return refuse(conn, 405, "only GET is allowed on " + uri, "Allow: GET\r\n");
+    std::map<std::string, std::uint64_t> q;
+    if (!parse_query(ri->query_string, {"limit", "since", "gait"}, q, why)) return refuse(conn, 400, why);
+    const std::uint64_t limit = q.count("limit") ? q["limit"] : 200;
+    if (limit < 1 || limit > kEventHistory)
+      return refuse(conn, 400, "query parameter 'limit' must be 1.." + std::to_string(kEventHistory));
+    if (q.count("gait") && q["gait"] > 1) return refuse(conn, 400, "query parameter 'gait' must be 0 or 1");
+    return respond_json(conn, 200, hub_->events_json(limit, q.count("since") ? q["since"] : 0, q["gait"] == 1));
+  }
+  if (uri == "/api/trials") {
+    if (!get) return refuse(conn, 405, "only GET is allowed on " + uri, "Allow: GET\r\n");
+    if (ri->query_string != nullptr) return refuse(conn, 400, uri + " takes no query parameters");
+    return respond_json(conn, 200, hub_->trials_json());
+  }
+  if (uri.rfind("/api/trials/", 0) == 0) {
+    // /api/trials/<id>/csv | /api/trials/<id>/yaml — the id indexes the
+    // trials the daemon announced; the URI never names a path.
+    const std::string rest = uri.substr(std::strlen("/api/trials/"));
+    const std::size_t slash = rest.find('/');
+    const std::string id_s = rest.substr(0, slash);
+    const std::string what = slash == std::string::npos ? "" : rest.substr(slash + 1);
+    if (id_s.empty() || id_s.size() > 9 || id_s.find_first_not_of("0123456789") != std::string::npos ||
+        (what != "csv" && what != "yaml"))
+      return refuse(conn, 404, "no such resource: expected /api/trials/<id>/csv or /api/trials/<id>/yaml");
+    if (!get) return refuse(conn, 405, "only GET is allowed on " + uri, "Allow: GET\r\n");
+    const auto f = hub_->trial_file(std::stoull(id_s), what == "yaml");
+    if (f.http_status != 200) return refuse(conn, f.http_status, f.reason);
+    const int fd = ::open(f.file.path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    struct stat sb {};
+    if (fd < 0 || ::fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+      if (fd >= 0) ::close(fd);
+      return refuse(conn, 404, "cannot open " + f.file.path + ": " + std::strerror(errno));
+    }
+    mg_printf(conn,
+              "HTTP/1.1 200 OK\r\nContent-Type: %s\r\nContent-Length: %lld\r\n"
+              "Content-Disposition: attachment; filename=\"%s\"\r\n%s\r\n",
+              what == "csv" ? "text/csv; charset=utf-8" : "application/yaml; charset=utf-8",
+              static_cast<long long>(sb.st_size), f.file.name.c_str(), kCommonHeaders);
+    if (method == "GET") {
+      std::vector<char> buf(65536);
+      long long left = sb.st_size;  // exactly the length announced, even if the file grows
+      while (left > 0) {
+        const ssize_t n = ::read(fd, buf.data(), static_cast<std::size_t>(std::min<long long>(left, 65536)));
+        if (n <= 0 || mg_write(conn, buf.data(), static_cast<std::size_t>(n)) <= 0) break;
+        left -= n;
+      }
+    }
+    ::close(fd);
+    return 200;
+  }
+  if (uri == "/api/command") {
+    if (method != "POST") return refuse(conn, 405, "only POST is allowed on " + uri, "Allow: POST\r\n");
+    const char* ct = mg_get_header(conn, "Content-Type");
+    const std::string cts = ct ? ct : "";
+    if (cts != "application/json" && cts.rfind("application/json;", 0) != 0)
+      return refuse(conn, 415, "Content-Type must be application/json (got '" + cts.substr(0, 60) + "')");
+    if (ri->content_length > static_cast<long long>(kMaxCommandBody))
+      return refuse(conn, 413,
+                    "body of " + std::to_string(ri->content_length) + " bytes is larger than " +
+                        std::to_string(kMaxCommandBody));
+    std::string body;
+    char buf[1024];
+    for (;;) {
+      const int n = mg_read(conn, buf, sizeof buf);
+      if (n <= 0) break;
+      body.append(buf, static_cast<std::size_t>(n));
+      if (body.size() > kMaxCommandBody)
+        return refuse(conn, 413, "body is larger than " + std::to_string(kMaxCommandBody) + " bytes");
+    }
+    const CommandParse p = parse_command(body);
+    if (!p.ok) return refuse(conn, p.http_status, p.reason);
+    const CommandOutcome o = hub_->command(p.command, opt_.ack_timeout_s);
+    json j;
+    switch (o.result) {
+      case CommandOutcome::kAccepted: j = {{"result", "accepted"}, {"reason", nullptr}}; break;
+      case CommandOutcome::kRejected: j = {{"result", "rejected"}, {"reason", o.reason}}; break;
+      case CommandOutcome::kNoDaemon: j = {{"result", "no_daemon"}, {"reason", o.reason}}; break;
+    }
+    j["event"] = o.event;
+    const bool timed_out = o.result == CommandOutcome::kNoDaemon && !o.reason.empty() &&
+                           o.reason.rfind("no acknowledgement", 0) == 0;
+    return respond_json(conn, o.result == CommandOutcome::kNoDaemon ? (timed_out ? 504 : 503) : 200, j);
+  }
+  return refuse(conn, 404, "no such resource: " + uri.substr(0, 100));
+}
+
+int Server::on_ws_connect(const mg_connection* conn) {
+  std::string why;
+  if (!host_ok(conn, why)) {
+    std::fprintf(stderr, "gpt-console: WebSocket refused: %s\n", why.c_str());
+    return 1;
+  }
+  std::lock_guard lk(ws_mu_);
+  if (ws_.size() >= opt_.max_clients) {
+    std::fprintf(stderr, "gpt-console: WebSocket refused: %u already open (--max-clients)\n", opt_.max_clients);
+    return 1;
+  }
+  ws_[conn] = std::make_shared<WsClient>();
+  return 0;
+}
+
+void Server::on_ws_ready(mg_connection* conn) {
+  std::shared_ptr<WsClient> c;
+  {
+    std::lock_guard lk(ws_mu_);
+    const auto it = ws_.find(conn);
+    if (it == ws_.end()) return;
+    c = it->second;
+    c->conn = conn;
+    if (hub_ != nullptr) c->push(hub_->hello_message());  // first in the queue, before any broadcast
+  }
+  c->writer = std::thread([c] { c->run(); });
+}
+
+int Server::on_ws_data(mg_connection*, int bits, char*, std::size_t) {
+  // The stream is one-way: a browser that sends a text or binary message is
+  // closed; control frames (close) end the connection as usual.
+  const int op = bits & 0xf;
+  if (op == MG_WEBSOCKET_OPCODE_TEXT || op == MG_WEBSOCKET_OPCODE_BINARY ||
+      op == MG_WEBSOCKET_OPCODE_CONTINUATION || op == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE)
+    return 0;
+  return 1;
+}
+
+void Server::on_ws_close(const mg_connection* conn) {
+  std::shared_ptr<WsClient> c;
+  {
+    std::lock_guard lk(ws_mu_);
+    const auto it = ws_.find(conn);
+    if (it == ws_.end()) return;
+    c = it->second;
+    ws_.erase(it);
+  }
+  {
+    std::lock_guard w(c->wmu);  // waits for a write in progress
+    c->closed = true;
+  }
+  {
+    std::lock_guard q(c->qmu);
+    c->stop = true;
+  }
+  c->cv.notify_one();
+  if (c->writer.joinable()) c->writer.join();
+}
+
+}  // namespace gpt::console
