@@ -20,3 +20,4 @@ foreach(dir unit/core unit/config unit/plant integration/plant integration/daemo
     add_subdirectory(${dir})
   endif()
 endforeach()
+add_subdirectory(integration/console)

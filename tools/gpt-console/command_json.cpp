@@ -104,7 +104,9 @@ CommandParse parse_command(std::string_view body) {
     // or "number overflow" for a number beyond double (1e999).
     std::string w = e.what();
     if (const auto p = w.find("] "); p != std::string::npos) w = w.substr(p + 2);
-    return fail("malformed JSON: " + w);
+    std::string printable;  // the message quotes the input: keep it ASCII
+    for (const char ch : w) printable += (ch >= 0x20 && ch < 0x7f) ? ch : '?';
+    return fail("malformed JSON: " + printable);
   }
   if (!dup.empty()) return fail("field '" + shown(dup) + "' appears twice");
   if (!o.is_object()) return fail(std::string("body must be a JSON object, not ") + o.type_name());

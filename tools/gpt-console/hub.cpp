@@ -283,11 +283,10 @@ std::string Hub::hello_message() {
   for (auto it = events_.rbegin(); it != events_.rend() && picked.size() < 100; ++it)
     if (it->e.kind != ev(EventKind::kHeelStrike) && it->e.kind != ev(EventKind::kToeOff)) picked.push_back(&*it);
   for (auto it = picked.rbegin(); it != picked.rend(); ++it) recent.push_back(event_json(**it));
-  return json{{"type", "hello"},
-              {"status", status_json_locked()},
-              {"events", recent},
-              {"trials", trials_json_locked()["trials"]}}
-      .dump();
+  return dump(json{{"type", "hello"},
+                   {"status", status_json_locked()},
+                   {"events", recent},
+                   {"trials", trials_json_locked()["trials"]}});
 }
 
 Hub::FileLookup Hub::trial_file(std::uint64_t id, bool yaml) {
@@ -444,20 +443,20 @@ void Hub::run() {
       }
       for (const auto& e : evs) {
         on_event(e);
-        out.push_back(json{{"type", "event"}, {"event", event_json(events_.back())}}.dump());
+        out.push_back(dump(json{{"type", "event"}, {"event", event_json(events_.back())}}));
       }
       if (trials_changed_) {
         trials_changed_ = false;
-        out.push_back(json{{"type", "trials"}, {"trials", trials_json_locked()["trials"]}}.dump());
+        out.push_back(dump(json{{"type", "trials"}, {"trials", trials_json_locked()["trials"]}}));
       }
       json sj = status_json_locked();
       json cmp = sj;  // changes of the daemon's status or of its presence
       cmp.erase("telemetry");
       cmp.erase("telemetry_age_s");
-      std::string d = cmp.dump();
+      std::string d = dump(cmp);
       if (d != last_status) {
         last_status = std::move(d);
-        out.push_back(json{{"type", "status"}, {"status", sj}}.dump());
+        out.push_back(dump(json{{"type", "status"}, {"status", sj}}));
       }
       if (Clock::now() - last_push >= std::chrono::milliseconds(50)) {
         last_push = Clock::now();
@@ -475,7 +474,7 @@ void Hub::run() {
             s["ur_stance"].push_back(v[4] != 0.0);
           }
           series_.clear();
-          out.push_back(json{{"type", "telemetry"}, {"latest", telemetry_json(*latest_)}, {"series", s}}.dump());
+          out.push_back(dump(json{{"type", "telemetry"}, {"latest", telemetry_json(*latest_)}, {"series", s}}));
         }
       }
     }

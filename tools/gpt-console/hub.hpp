@@ -37,6 +37,10 @@ using nlohmann::json;
 
 inline constexpr std::size_t kEventHistory = 2000;
 
+/// JSON text; bytes that are not UTF-8 (a string from DDS or a request) are
+/// replaced, never thrown.
+inline std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
 /// Plain words for a gpt::core::FaultBit mask (gpt/core/types.hpp), e.g.
 /// ["foot-switch radio data stale"]; empty for 0.
 std::vector<std::string> fault_words(std::uint32_t bits);

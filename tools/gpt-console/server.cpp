@@ -23,6 +23,7 @@ namespace {
 const char* status_text(int s) {
   switch (s) {
     case 200: return "OK";
+    case 204: return "No Content";
     case 400: return "Bad Request";
     case 403: return "Forbidden";
     case 404: return "Not Found";
@@ -58,7 +59,9 @@ int respond(mg_connection* conn, int status, const char* content_type, const std
 }
 
 int respond_json(mg_connection* conn, int status, const json& j, const std::string& extra_headers = "") {
-  return respond(conn, status, "application/json; charset=utf-8", j.dump() + "\n", extra_headers);
+  // Strings from DDS or from a request may hold bytes that are not UTF-8: replaced, never thrown.
+  return respond(conn, status, "application/json; charset=utf-8",
+                 dump(j) + "\n", extra_headers);
 }
 
 /// Every refused request: {"result":"invalid","reason":...}.
@@ -107,7 +110,14 @@ bool parse_query(const char* q, const std::vector<std::string>& names, std::map<
 }
 
 // C trampolines
-int request_cb(mg_connection* c, void* self) { return static_cast<Server*>(self)->on_request(c); }
+int request_cb(mg_connection* c, void* self) {
+  try {
+    return static_cast<Server*>(self)->on_request(c);
+  } catch (const std::exception& e) {  // nothing a request does may end the console
+    std::fprintf(stderr, "gpt-console: request failed: %s\n", e.what());
+    return respond(c, 500, "text/plain; charset=utf-8", std::string("internal error: ") + e.what() + "\n");
+  }
+}
 int ws_connect_cb(const mg_connection* c, void* self) { return static_cast<Server*>(self)->on_ws_connect(c); }
 void ws_ready_cb(mg_connection* c, void* self) { static_cast<Server*>(self)->on_ws_ready(c); }
 int ws_data_cb(mg_connection* c, int bits, char* d, std::size_t n, void* self) {
@@ -257,6 +267,7 @@ int Server::on_request(mg_connection* conn) {
     if (!get) return refuse(conn, 405, "only GET is allowed on " + uri, "Allow: GET\r\n");
     return respond(conn, 200, content_type_of(uri), it->second);
   }
+  if (uri == "/favicon.ico") return respond(conn, 204, "text/plain", "");  // the page has no icon
   if (hub_ == nullptr) return refuse(conn, 503, "the console is starting");
 
   if (uri == "/api/status") {

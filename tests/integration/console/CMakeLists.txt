@@ -1,0 +1,32 @@
+# gpt-console: the command pre-check (unit), the HTTP API and WebSocket
+# against a real `gptd --sim` (integration, DDS domains 201 and 203) and the
+# page in headless Chromium driven by Selenium (integration, domain 202).
+gpt_add_gtest(NAME gpt_console_command_json_test SOURCES test_command_json.cpp LIBS gpt_console
+  LABELS unit TIMEOUT 60)
+
+# Debian's Python 3 (python3-pytest, python3-selenium): /usr/bin/python3, not
+# whatever python3 comes first on PATH.
+find_program(GPT_CONSOLE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT GPT_CONSOLE_PYTHON)
+  message(WARNING "gpt-console tests: /usr/bin/python3 not found; the API and browser tests are not registered")
+  return()
+endif()
+
+set(_env
+  "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/loopback.xml"
+  "GPT_GPTD=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/gptd"
+  "GPT_CONSOLE=$<TARGET_FILE:gpt-console>")
+set(_pytest ${GPT_CONSOLE_PYTHON} -m pytest -v -rs -p no:cacheprovider)
+
+add_test(NAME gpt_console_api
+  COMMAND ${_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_console_api.py)
+set_tests_properties(gpt_console_api PROPERTIES LABELS integration TIMEOUT 300
+  ENVIRONMENT "${_env};GPT_TEST_DOMAIN=201;GPT_TEST_NO_DAEMON_DOMAIN=203")
+
+set(_out ${CMAKE_CURRENT_BINARY_DIR}/browser-output)
+add_test(NAME gpt_console_browser
+  COMMAND ${_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_console_browser.py)
+set_tests_properties(gpt_console_browser PROPERTIES LABELS integration TIMEOUT 300
+  ENVIRONMENT "${_env};GPT_TEST_DOMAIN=202;GPT_TEST_OUTPUT=${_out}"
+  # pytest -rs prints "SKIPPED [1] ...: reason" when chromium is absent
+  SKIP_REGULAR_EXPRESSION "SKIPPED \\[")
