@@ -277,8 +277,13 @@
     renderState();
   }
 
+  const statesSeen = [];  // the sequence of states the page has shown
   function onTelemetry(m) {
     st.latest = m.latest;
+    if (statesSeen[statesSeen.length - 1] !== m.latest.state) {
+      statesSeen.push(m.latest.state);
+      if (statesSeen.length > 100) statesSeen.shift();
+    }
     st.allowed = m.latest.allowed;
     const s = m.series;
     for (let i = 0; i < s.t_s.length; i++) {
@@ -422,6 +427,7 @@
   window.gptConsole = {
     get state() { return st.latest ? st.latest.state : null; },
     get allowed() { return st.allowed.slice(); },
+    get statesSeen() { return statesSeen.slice(); },
     get plotPoints() { return chart ? chart.data.datasets.map((d) => d.data.length) : [0, 0]; },
     get plotMax() {
       return chart ? chart.data.datasets.map((d) => d.data.reduce((m, p) => Math.max(m, p.y || 0), 0)) : [0, 0];

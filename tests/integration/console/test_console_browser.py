@@ -1,0 +1,116 @@
+"""The console's page in a real browser: headless Chromium driven by
+Selenium loads it, starts a trial, sees the state go Non-Resisting ->
+Resisting and the force plot move, stops it, sees the trial in the list and
+downloads its CSV. Screenshots of the running page (1280x800) go to
+$GPT_TEST_OUTPUT."""
+import os
+import pathlib
+import shutil
+import tempfile
+import time
+
+import pytest
+
+CHROMIUM = shutil.which("chromium")
+CHROMEDRIVER = shutil.which("chromedriver")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if CHROMIUM is None or CHROMEDRIVER is None:
+        pytest.skip("chromium and chromium-driver are not installed (tools/setup installs them)")
+    try:
+        from selenium import webdriver
+        from selenium.webdriver.chrome.service import Service
+    except ImportError:
+        pytest.skip("python3-selenium is not installed (tools/setup installs it)")
+    out = pathlib.Path(os.environ["GPT_TEST_OUTPUT"])
+    shutil.rmtree(out, ignore_errors=True)
+    (out / "downloads").mkdir(parents=True)
+    profile = tempfile.mkdtemp(prefix="gpt-console-chromium-")
+    o = webdriver.ChromeOptions()
+    o.binary_location = CHROMIUM
+    for a in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+              "--disable-component-update", "--disable-sync", "--no-first-run", f"--user-data-dir={profile}",
+              "--window-size=1280,800"]:
+        o.add_argument(a)
+    o.add_experimental_option("prefs", {"download.default_directory": str(out / "downloads"),
+                                        "download.prompt_for_download": False})
+    d = webdriver.Chrome(service=Service(CHROMEDRIVER), options=o)
+    # The page's viewport itself is 1280x800 (the window size includes no frame in headless mode,
+    # but set the metrics explicitly so the screenshot shows exactly that screen).
+    d.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                      {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
+    d.execute_cdp_cmd("Page.setDownloadBehavior", {"behavior": "allow", "downloadPath": str(out / "downloads")})
+    yield d, out
+    d.quit()
+    shutil.rmtree(profile, ignore_errors=True)
+
+
+def wait_for(fn, timeout_s, what):
+    t_end = time.monotonic() + timeout_s
+    last = None
+    while time.monotonic() < t_end:
+        last = fn()
+        if last:
+            return last
+        time.sleep(0.05)
+    pytest.fail(f"timed out after {timeout_s} s waiting for {what} (last: {last!r})")
+
+
+def test_trial_from_the_page(browser, console, daemon):
+    from selenium.webdriver.common.by import By
+    d, out = browser
+    d.get(console.url)
+    js = lambda expr: d.execute_script("return " + expr)
+    assert d.title == "GPT console"
+    assert js("window.innerWidth") == 1280 and js("window.innerHeight") == 800
+
+    start = d.find_element(By.ID, "btn-start")
+    stop = d.find_element(By.ID, "btn-stop")
+    wait_for(lambda: js("document.body.dataset.state") == "Idle", 20, "the page to show Idle")
+    wait_for(lambda: start.is_enabled(), 5, "Start to be enabled in Idle")
+    assert not stop.is_enabled(), "Stop must be disabled in Idle (Fig. 3.6)"
+    assert not d.find_element(By.ID, "btn-manual-stop").is_enabled()
+    assert d.find_element(By.ID, "state").text == "IDLE"
+
+    subject = d.find_element(By.ID, "subject")
+    subject.clear()
+    subject.send_keys("7")
+    start.click()
+    wait_for(lambda: "Start: accepted" in d.find_element(By.ID, "result").text, 10, "Start accepted on the page")
+    wait_for(lambda: js("document.body.dataset.state") == "Resisting", 30, "the page to show Resisting")
+    seen = js("window.gptConsole.statesSeen")
+    assert "NonResisting" in seen and seen.index("NonResisting") < len(seen) - 1 - seen[::-1].index("Resisting"), seen
+    wait_for(lambda: stop.is_enabled(), 5, "Stop to be enabled while walking")
+    assert not start.is_enabled() and not d.find_element(By.ID, "btn-reel").is_enabled()
+
+    # The force plot moves: points arrive and both curves leave zero.
+    n0 = js("window.gptConsole.plotPoints")[0]
+    wait_for(lambda: js("window.gptConsole.plotMax")[0] > 50, 10, "the intended force to reach 56 N on the plot")
+    wait_for(lambda: js("window.gptConsole.plotMax")[1] > 10, 10, "the measured force to rise on the plot")
+    assert js("window.gptConsole.plotPoints")[0] > n0
+    assert d.find_element(By.ID, "trial").text != "–"
+    assert d.find_element(By.ID, "subject-now").text == "7"
+    time.sleep(1.0)
+    d.save_screenshot(str(out / "console-running.png"))
+
+    stop.click()
+    wait_for(lambda: js("document.body.dataset.state") == "Idle", 10, "Idle after Stop")
+    link = wait_for(lambda: (d.find_elements(By.CSS_SELECTOR, "#trials a.dl-csv") or [None])[0], 15,
+                    "the trial's CSV link in the list")
+    row = link.find_element(By.XPATH, "./ancestor::tr")
+    assert "saved" in row.text
+    name = link.get_attribute("download")
+    assert name.startswith("trial-") and name.endswith(".csv"), name
+    d.save_screenshot(str(out / "console-after-stop.png"))
+
+    link.click()
+    target = out / "downloads" / name
+    wait_for(lambda: target.exists() and not (out / "downloads" / (name + ".crdownload")).exists(), 15,
+             f"the download of {name}")
+    on_disk = daemon["record_dir"] / name
+    assert target.read_bytes() == on_disk.read_bytes()
+    assert target.read_text().splitlines()[0].startswith("t_s,state,")
+    yml = (daemon["record_dir"] / name.replace(".csv", ".yaml")).read_text()
+    assert "subject: 7" in yml, yml[:400]
