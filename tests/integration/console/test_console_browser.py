@@ -74,6 +74,15 @@ def test_trial_from_the_page(browser, console, daemon):
     assert not d.find_element(By.ID, "btn-manual-stop").is_enabled()
     assert d.find_element(By.ID, "state").text == "IDLE"
 
+    # Keyboard: Tab alone reaches the subject field and the Start button.
+    from selenium.webdriver.common.keys import Keys
+    from selenium.webdriver.common.action_chains import ActionChains
+    reached = set()
+    for _ in range(30):
+        ActionChains(d).send_keys(Keys.TAB).perform()
+        reached.add(js("document.activeElement.id"))
+    assert {"subject", "percent", "baseline", "btn-start"} <= reached, reached
+
     subject = d.find_element(By.ID, "subject")
     subject.clear()
     subject.send_keys("7")
@@ -86,10 +95,11 @@ def test_trial_from_the_page(browser, console, daemon):
     assert not start.is_enabled() and not d.find_element(By.ID, "btn-reel").is_enabled()
 
     # The force plot moves: points arrive and both curves leave zero.
-    n0 = js("window.gptConsole.plotPoints")[0]
+    t0 = js("window.gptConsole.plotLastT")
     wait_for(lambda: js("window.gptConsole.plotMax")[0] > 50, 10, "the intended force to reach 56 N on the plot")
     wait_for(lambda: js("window.gptConsole.plotMax")[1] > 10, 10, "the measured force to rise on the plot")
-    assert js("window.gptConsole.plotPoints")[0] > n0
+    assert js("window.gptConsole.plotLastT") > t0  # the plot scrolls with the daemon's time
+    assert min(js("window.gptConsole.plotPoints")) > 100
     assert d.find_element(By.ID, "trial").text != "–"
     assert d.find_element(By.ID, "subject-now").text == "7"
     time.sleep(1.0)
@@ -114,3 +124,10 @@ def test_trial_from_the_page(browser, console, daemon):
     assert target.read_text().splitlines()[0].startswith("t_s,state,")
     yml = (daemon["record_dir"] / name.replace(".csv", ".yaml")).read_text()
     assert "subject: 7" in yml, yml[:400]
+
+    # A tablet held upright: the columns stack, nothing runs off the side.
+    d.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                      {"width": 800, "height": 1280, "deviceScaleFactor": 1, "mobile": False})
+    time.sleep(0.5)
+    assert js("document.documentElement.scrollWidth") <= 800
+    d.save_screenshot(str(out / "console-tablet.png"))

@@ -428,6 +428,7 @@
     get state() { return st.latest ? st.latest.state : null; },
     get allowed() { return st.allowed.slice(); },
     get statesSeen() { return statesSeen.slice(); },
+    get plotLastT() { return st.series.length ? st.series[st.series.length - 1].t : null; },
     get plotPoints() { return chart ? chart.data.datasets.map((d) => d.data.length) : [0, 0]; },
     get plotMax() {
       return chart ? chart.data.datasets.map((d) => d.data.reduce((m, p) => Math.max(m, p.y || 0), 0)) : [0, 0];
