@@ -145,6 +145,10 @@
       fillSettings(t);
     } else if (st.daemon) {
       renderFaults(st.daemon.fault_words);
+    } else {
+      renderFaults(null);
+      for (const id of ['h-lat', 'h-latmax', 'h-runmax', 'h-exec', 'h-over', 'h-missed', 'h-rt', 'h-link']) $(id).textContent = '–';
+      $('rt-status').textContent = '';
     }
     renderButtons();
   }
@@ -172,9 +176,11 @@
   function renderHealth(t) {
     const L = t.loop;
     $('h-lat').textContent = `${ms(L.latency_p50_s)} / ${ms(L.latency_p99_s)}`;
-    $('h-latmax').textContent = `${ms(L.latency_max_s)} (${ms(L.run_max_latency_s)})`;
+    $('h-latmax').textContent = ms(L.latency_max_s);
+    $('h-runmax').textContent = ms(L.run_max_latency_s);
     $('h-exec').textContent = ms(L.exec_p99_s);
-    $('h-over').textContent = `${L.overruns} / ${L.missed_cycles}`;
+    $('h-over').textContent = String(L.overruns);
+    $('h-missed').textContent = String(L.missed_cycles);
     const rt = $('h-rt');
     rt.textContent = L.degraded ? 'DEGRADED' : 'ok';
     rt.classList.toggle('warn', !!L.degraded);
@@ -272,13 +278,18 @@
   function onStatus(s) {
     st.daemon = s.daemon;
     st.allowed = s.allowed || [];
-    if (s.telemetry) st.latest = s.telemetry;
+    if (s.telemetry) {
+      st.latest = s.telemetry;
+      lastTelemetryMs = Math.max(lastTelemetryMs, Date.now() - 1000 * (s.telemetry_age_s || 0));
+    }
     if (!s.daemon) st.latest = null;
     renderState();
   }
 
   const statesSeen = [];  // the sequence of states the page has shown
+  let lastTelemetryMs = 0;
   function onTelemetry(m) {
+    lastTelemetryMs = Date.now();
     st.latest = m.latest;
     if (statesSeen[statesSeen.length - 1] !== m.latest.state) {
       statesSeen.push(m.latest.state);
@@ -325,6 +336,23 @@
       setTimeout(connect, 1000);
     };
   }
+
+  // A daemon that stopped publishing (killed, hung) still has a status until
+  // its DDS lease ends: say so instead of showing a frozen state as live.
+  let staleShown = false;
+  function checkStale() {
+    const stale = st.daemon && st.latest && Date.now() - lastTelemetryMs > 2000;
+    if (stale) {
+      ui.state.classList.add('stale');
+      ui.daemon.className = 'daemon absent';
+      ui.daemon.textContent = `no telemetry for ${((Date.now() - lastTelemetryMs) / 1000).toFixed(0)} s`;
+    } else if (staleShown) {
+      ui.state.classList.remove('stale');
+      renderState();
+    }
+    staleShown = !!stale;
+  }
+  setInterval(checkStale, 500);
 
   let plotDirty = true;
   function frame() {
