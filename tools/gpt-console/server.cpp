@@ -7,6 +7,7 @@
 
 #include <civetweb.h>
 
+#include <chrono>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
@@ -31,6 +32,7 @@ const char* status_text(int s) {
     case 409: return "Conflict";
     case 413: return "Payload Too Large";
     case 415: return "Unsupported Media Type";
+    case 429: return "Too Many Requests";
     case 500: return "Internal Server Error";
     case 503: return "Service Unavailable";
     case 504: return "Gateway Timeout";
@@ -145,6 +147,7 @@ struct Server::WsClient {
   std::mutex wmu;  // held around every write; the close handler takes it before the connection goes
   bool closed = false;
   std::thread writer;
+  std::chrono::steady_clock::time_point created;
 
   void push(const std::string& m) {
     {
@@ -363,17 +366,30 @@ int Server::on_request(mg_connection* conn) {
 }
 
 int Server::on_ws_connect(const mg_connection* conn) {
+  // A refused handshake is answered like any refused request (JSON reason);
+  // civetweb hands the connect handler a const connection, the answer is
+  // written on it before the handshake would have been.
+  auto* w = const_cast<mg_connection*>(conn);
   std::string why;
   if (!host_ok(conn, why)) {
-    std::fprintf(stderr, "gpt-console: WebSocket refused: %s\n", why.c_str());
+    refuse(w, 403, why);
     return 1;
   }
   std::lock_guard lk(ws_mu_);
+  // A handshake that failed after this handler accepted it never reaches the
+  // close handler: its slot is reclaimed here once it is 10 s old.
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = ws_.begin(); it != ws_.end();) {
+    if (it->second->conn == nullptr && now - it->second->created > std::chrono::seconds(10)) it = ws_.erase(it);
+    else ++it;
+  }
   if (ws_.size() >= opt_.max_clients) {
-    std::fprintf(stderr, "gpt-console: WebSocket refused: %u already open (--max-clients)\n", opt_.max_clients);
+    refuse(w, 429, std::to_string(opt_.max_clients) + " WebSockets are open already (gpt-console --max-clients)");
     return 1;
   }
-  ws_[conn] = std::make_shared<WsClient>();
+  auto c = std::make_shared<WsClient>();
+  c->created = now;
+  ws_[conn] = c;
   return 0;
 }
 

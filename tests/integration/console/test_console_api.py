@@ -304,23 +304,25 @@ def test_websocket_from_a_foreign_page_is_refused(console):
     s.sendall((f"GET /ws HTTP/1.1\r\nHost: {console.host}:{console.port}\r\nUpgrade: websocket\r\n"
                f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n"
                f"Origin: http://evil.example\r\n\r\n").encode())
-    r = s.recv(4096)
-    assert b" 101 " not in r.split(b"\r\n")[0], r[:200]
+    r = b""
+    while True:
+        b = s.recv(4096)
+        if not b:
+            break
+        r += b
+    assert r.startswith(b"HTTP/1.1 403") and b"Origin 'http://evil.example'" in r, r[:300]
     s.close()
 
 
 def test_a_hundred_websockets_get_at_most_max_clients_and_the_rest_are_refused(console):
     socks, opened, refused = [], 0, 0
     for _ in range(100):
-        try:
-            s, line = ws_open(console)
-        except OSError:
-            refused += 1
-            continue
+        s, line = ws_open(console)
         socks.append(s)
         if b" 101 " in line:
             opened += 1
         else:
+            assert line == b"HTTP/1.1 429 Too Many Requests", line
             refused += 1
     assert opened == 16 and refused == 84, (opened, refused)  # --max-clients default 16
     assert console.status()["daemon"] is not None  # HTTP still answers
