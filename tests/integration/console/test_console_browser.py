@@ -47,7 +47,7 @@ def browser():
     shutil.rmtree(profile, ignore_errors=True)
 
 
-def wait_for(fn, timeout_s, what):
+def wait_for(fn, timeout_s, what, detail=None):
     t_end = time.monotonic() + timeout_s
     last = None
     while time.monotonic() < t_end:
@@ -55,7 +55,8 @@ def wait_for(fn, timeout_s, what):
         if last:
             return last
         time.sleep(0.05)
-    pytest.fail(f"timed out after {timeout_s} s waiting for {what} (last: {last!r})")
+    more = f"; {detail()}" if detail else ""
+    pytest.fail(f"timed out after {timeout_s} s waiting for {what} (last: {last!r}){more}")
 
 
 def test_trial_from_the_page(browser, console, daemon):
@@ -88,7 +89,8 @@ def test_trial_from_the_page(browser, console, daemon):
     subject.send_keys("7")
     start.click()
     wait_for(lambda: "Start: accepted" in d.find_element(By.ID, "result").text, 10, "Start accepted on the page")
-    wait_for(lambda: js("document.body.dataset.state") == "Resisting", 30, "the page to show Resisting")
+    wait_for(lambda: js("document.body.dataset.state") == "Resisting", 30, "the page to show Resisting",
+             lambda: f"page states {js('window.gptConsole.statesSeen')}, console status {console.status()}")
     seen = js("window.gptConsole.statesSeen")
     assert "NonResisting" in seen and seen.index("NonResisting") < len(seen) - 1 - seen[::-1].index("Resisting"), seen
     wait_for(lambda: stop.is_enabled(), 5, "Stop to be enabled while walking")
