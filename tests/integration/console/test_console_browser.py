@@ -89,10 +89,13 @@ def test_trial_from_the_page(browser, console, daemon):
     subject.send_keys("7")
     start.click()
     wait_for(lambda: "Start: accepted" in d.find_element(By.ID, "result").text, 10, "Start accepted on the page")
-    wait_for(lambda: js("document.body.dataset.state") == "Resisting", 30, "the page to show Resisting",
+    # Every state the page showed, in order (window.gptConsole.statesSeen): polling
+    # the page from here could miss a short Resisting on a loaded machine.
+    def went_non_resisting_to_resisting():
+        seen = js("window.gptConsole.statesSeen")
+        return "NonResisting" in seen and "Resisting" in seen[seen.index("NonResisting"):]
+    wait_for(went_non_resisting_to_resisting, 30, "the page to show Non-Resisting, then Resisting",
              lambda: f"page states {js('window.gptConsole.statesSeen')}, console status {console.status()}")
-    seen = js("window.gptConsole.statesSeen")
-    assert "NonResisting" in seen and seen.index("NonResisting") < len(seen) - 1 - seen[::-1].index("Resisting"), seen
     wait_for(lambda: stop.is_enabled(), 5, "Stop to be enabled while walking")
     assert not start.is_enabled() and not d.find_element(By.ID, "btn-reel").is_enabled()
 
@@ -100,11 +103,14 @@ def test_trial_from_the_page(browser, console, daemon):
     t0 = js("window.gptConsole.plotLastT")
     wait_for(lambda: js("window.gptConsole.plotMax")[0] > 50, 10, "the intended force to reach 56 N on the plot")
     wait_for(lambda: js("window.gptConsole.plotMax")[1] > 10, 10, "the measured force to rise on the plot")
-    assert js("window.gptConsole.plotLastT") > t0  # the plot scrolls with the daemon's time
+    wait_for(lambda: js("window.gptConsole.plotLastT") > t0 + 1.0, 10, "the plot to scroll by 1 s of daemon time")
     assert min(js("window.gptConsole.plotPoints")) > 100
     assert d.find_element(By.ID, "trial").text != "–"
     assert d.find_element(By.ID, "subject-now").text == "7"
-    time.sleep(1.0)
+    # The screenshot shows the page while it resists, if that is caught within 10 s.
+    t_end = time.monotonic() + 10
+    while time.monotonic() < t_end and js("document.body.dataset.state") != "Resisting":
+        time.sleep(0.02)
     d.save_screenshot(str(out / "console-running.png"))
 
     stop.click()

@@ -117,9 +117,14 @@
     Reeling: 'REELING', ManualReel: 'MANUAL REEL', MotorError: 'MOTOR ERROR',
   };
 
+  const statesSeen = [];  // the sequence of states the page has shown
   function renderState() {
     const t = st.latest;
     const name = !st.daemon ? null : t ? t.state : st.daemon.state;
+    if (name && statesSeen[statesSeen.length - 1] !== name) {
+      statesSeen.push(name);
+      if (statesSeen.length > 200) statesSeen.shift();
+    }
     ui.state.className = 'state ' + (name ? 'state-' + name : 'state-none');
     ui.state.textContent = name ? STATE_WORDS[name] || name : st.wsOpen ? 'NO DAEMON' : 'CONSOLE OFFLINE';
     ui.state.dataset.state = name || '';
@@ -286,15 +291,11 @@
     renderState();
   }
 
-  const statesSeen = [];  // the sequence of states the page has shown
   let lastTelemetryMs = 0;
   function onTelemetry(m) {
     lastTelemetryMs = Date.now();
     st.latest = m.latest;
-    if (statesSeen[statesSeen.length - 1] !== m.latest.state) {
-      statesSeen.push(m.latest.state);
-      if (statesSeen.length > 100) statesSeen.shift();
-    }
+
     st.allowed = m.latest.allowed;
     const s = m.series;
     for (let i = 0; i < s.t_s.length; i++) {
