@@ -2,3 +2,4 @@
 add_subdirectory(gptctl)
 add_subdirectory(gpt-record)
 add_subdirectory(analysis)
+add_subdirectory(gpt-console)
