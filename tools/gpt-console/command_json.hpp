@@ -4,11 +4,11 @@
 // arrives on POST /api/command (docs/console.md). It answers only what the
 // console itself must know before anything is written to DDS: the body is
 // one JSON object of bounded size, every field is known for its kind, has
-// the right type and every number is finite and representable. Ranges and
-// states are the daemon's to judge: the command goes out and its
-// CommandAccepted / CommandRejected event is the answer relayed to the
-// browser. When the core's pure command check becomes available to front
-// ends, it belongs here, after the structural checks and before the write.
+// the right type and every number is finite and representable. The ranges
+// are then judged by the core's own command check for the daemon's profile
+// and limits (gpt::dds::precheck_command in Hub::command); the state is the
+// daemon's to judge: its CommandAccepted / CommandRejected event is the
+// answer relayed to the browser.
 #pragma once
 
 #include <cstddef>

@@ -49,21 +49,14 @@ bool trial_csv_name(const std::string& path) {
 }  // namespace
 
 std::vector<std::string> fault_words(std::uint32_t bits) {
-  // gpt::core::FaultBit (gpt/core/types.hpp), bit by bit.
-  static const char* const words[] = {
-      "motor runaway (motion in the reel direction)",  // kFaultMotorRunaway
-      "non-finite value reached the outputs",          // kFaultNonFinite
-      "foot-switch radio data stale",                  // kFaultRadioStale
-      "encoder data stale",                            // kFaultEncoderStale
-      "foot-switch pattern implausible",               // kFaultSwitchImplausible
-      "reeling did not finish in time",                // kFaultReelTimeout
-      "device backend error",                          // kFaultBackend
-      "sonar data stale",                              // kFaultSonarStale
-  };
+  // The core's fault table (gpt/core/types.hpp), bit by bit.
   std::vector<std::string> v;
   for (unsigned b = 0; b < 32; ++b) {
     if ((bits & (1u << b)) == 0) continue;
-    v.push_back(b < std::size(words) ? words[b] : "fault bit " + std::to_string(b));
+    const char* words = nullptr;
+    for (const core::FaultInfo& f : core::kFaults)
+      if (f.bit == (1u << b)) words = f.words;
+    v.push_back(words != nullptr ? words : "fault bit " + std::to_string(b));
   }
   return v;
 }
@@ -329,6 +322,14 @@ CommandOutcome Hub::command(const gpt_dds_Command& c, double timeout_s) {
     std::lock_guard lk(mu_);
     if (!daemon_alive_) {
       out.reason = "no daemon on DDS domain " + std::to_string(domain_);
+      return out;
+    }
+    // The core's own command rules for this daemon's profile and limits
+    // (gpt/core/command_check.hpp): what they refuse is not sent.
+    const dds::Reason why = dds::precheck_command(c, &status_);
+    if (why != dds::Reason::kNone) {
+      out.result = CommandOutcome::kRejected;
+      out.reason = dds::reason_name(static_cast<std::uint8_t>(why));
       return out;
     }
   }

@@ -358,6 +358,9 @@ int Server::on_request(mg_connection* conn) {
       case CommandOutcome::kNoDaemon: j = {{"result", "no_daemon"}, {"reason", o.reason}}; break;
     }
     j["event"] = o.event;
+    // A rejection without the daemon's event came from the core's command
+    // check made here before sending (gpt::dds::precheck_command).
+    if (o.result == CommandOutcome::kRejected && o.event.is_null()) j["checked_by"] = "console";
     const bool timed_out = o.result == CommandOutcome::kNoDaemon && !o.reason.empty() &&
                            o.reason.rfind("no acknowledgement", 0) == 0;
     return respond_json(conn, o.result == CommandOutcome::kNoDaemon ? (timed_out ? 504 : 503) : 200, j);

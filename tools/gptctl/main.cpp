@@ -24,6 +24,7 @@
 
 #include "gpt/core/command_check.hpp"
 #include "gpt/core/operator_params.hpp"
+#include "gpt/dds/bridge.hpp"
 #include "gpt/dds/client.hpp"
 #include "gpt/dds/names.hpp"
 
@@ -162,6 +163,18 @@ int no_daemon(const Options& o) {
   return kNoDaemon;
 }
 
+/// A command the pre-check refused, reported as the daemon reports a rejection.
+int rejected_locally(const Options& o, gpt::dds::Reason why) {
+  const auto r = static_cast<std::uint8_t>(why);
+  if (o.json) {
+    std::printf("{\"result\":\"rejected\",\"reason\":\"%s\",\"checked_by\":\"gptctl\"}\n",
+                gpt::dds::reason_name(r));
+  } else {
+    std::printf("rejected: %s (checked before sending)\n", gpt::dds::reason_name(r));
+  }
+  return kRejected;
+}
+
 int run_command(const Options& o, const gpt_dds_Command& cmd) {
   gpt::dds::Client cl(o.domain, gpt::dds::kClientEvents | gpt::dds::kClientCommands | gpt::dds::kClientStatus,
                       gpt::dds::make_sender_id("gptctl"));
@@ -173,6 +186,9 @@ int run_command(const Options& o, const gpt_dds_Command& cmd) {
   if (!cl.wait_status(o.timeout_s, st) || !cl.wait_command_reader(left())) {
     return no_daemon(o);
   }
+  // The core's rules for the daemon's profile and limits, before anything is sent.
+  if (const auto why = gpt::dds::precheck_command(cmd, &st); why != gpt::dds::Reason::kNone)
+    return rejected_locally(o, why);
   const std::uint32_t seq = cl.send(cmd);
   if (seq == 0) {
     std::fprintf(stderr, "gptctl: could not write the command\n");
@@ -287,36 +303,6 @@ std::string set_keys_help() {
   return h + " | telemetry_rate_Hz (Hz, 1..the control rate)";
 }
 
-/// The command check this console can make without the daemon (the core's
-/// rules, gpt/core/command_check.hpp; limits that only the daemon's
-/// configuration knows, such as max_force_N, are left to it).
-gpt::core::RejectReason precheck(const gpt_dds_Command& c) {
-  if (c.kind == 6 && c.param == gpt::dds::kParamTelemetryRate_Hz) return gpt::core::RejectReason::kNone;
-  gpt::core::Params local = gpt::core::force_display_defaults();  // so the haptic fields are checked too
-  local.supervisor.max_force_N = std::numeric_limits<double>::max();
-  gpt::core::OperatorCommand oc;
-  oc.kind = static_cast<gpt::core::CommandKind>(c.kind);
-  oc.subject = c.subject;
-  oc.force_N = c.force_N;
-  oc.param = static_cast<gpt::core::ParamId>(c.param);
-  oc.value = c.value;
-  oc.haptic = static_cast<gpt::core::HapticKind>(c.haptic);
-  oc.stiffness_N_m = c.stiffness_N_m;
-  oc.damping_Ns_m = c.damping_Ns_m;
-  return gpt::core::check_command_fields(oc, local);
-}
-
-/// A command the pre-check refused, reported as the daemon reports a rejection.
-int rejected_locally(const Options& o, gpt::core::RejectReason why) {
-  const auto r = static_cast<std::uint8_t>(why);
-  if (o.json) {
-    std::printf("{\"result\":\"rejected\",\"reason\":\"%s\",\"checked_by\":\"gptctl\"}\n",
-                gpt::dds::reason_name(r));
-  } else {
-    std::printf("rejected: %s (checked before sending)\n", gpt::dds::reason_name(r));
-  }
-  return kRejected;
-}
 
 int main(int argc, char** argv) {
   CLI::App app{"gptctl — operator console for gptd (DDS). Exit: 0 accepted, 1 rejected, 2 usage, 3 no daemon/timeout"};
@@ -426,7 +412,6 @@ int main(int argc, char** argv) {
       c.param = *id;
       c.value = value;
     }
-    if (const auto why = precheck(c); why != gpt::core::RejectReason::kNone) return rejected_locally(o, why);
     return run_command(o, c);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gptctl: %s\n", e.what());

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <random>
 
@@ -84,6 +85,22 @@ core::OperatorCommand to_core(const gpt_dds_Command& c, core::DeviceProfile prof
 }
 
 CommandValidator::CommandValidator(const core::Params& params) noexcept : params_(params) {}
+
+Reason precheck_command(const gpt_dds_Command& c, const gpt_dds_Status* status) noexcept {
+  using core::CommandKind;
+  if (c.kind < static_cast<std::uint8_t>(CommandKind::kStart) || c.kind > static_cast<std::uint8_t>(CommandKind::kSetParam))
+    return Reason::kUnknownCommand;
+  const bool display = status == nullptr || std::strncmp(status->device_profile, "force_display", 13) == 0;
+  core::Params p = display ? core::force_display_defaults() : core::Params{};
+  p.supervisor.max_force_N = status != nullptr ? status->max_force_N : std::numeric_limits<double>::max();
+  p.control_rate_Hz = status != nullptr ? status->control_rate_Hz : std::numeric_limits<double>::max();
+  if (c.kind == static_cast<std::uint8_t>(CommandKind::kSetParam) && c.param == kParamTelemetryRate_Hz) {
+    if (!std::isfinite(c.value)) return Reason::kNotFinite;
+    return (c.value >= 1.0 && c.value <= p.control_rate_Hz) ? Reason::kNone : Reason::kOutOfRange;
+  }
+  if (!finite_all(c)) return Reason::kNotFinite;
+  return static_cast<Reason>(core::check_command_fields(to_core(c, p.profile), p));
+}
 
 Reason CommandValidator::check_fields(const gpt_dds_Command& c, core::State state) const noexcept {
   using core::CommandKind;

@@ -44,13 +44,11 @@ std::string sci(double v) {
 }
 
 std::string fault_names(std::uint32_t m) {
-  static const char* names[] = {"motor_runaway", "non_finite",  "radio_stale",  "encoder_stale",
-                                "switch_implausible", "reel_timeout", "backend", "sonar_stale"};
   std::string s;
-  for (int b = 0; b < 8; ++b) {
-    if (m & (1u << b)) {
+  for (const core::FaultInfo& f : core::kFaults) {
+    if ((m & f.bit) != 0) {
       if (!s.empty()) s += ",";
-      s += names[b];
+      s += f.name;
     }
   }
   return s.empty() ? "none" : s;

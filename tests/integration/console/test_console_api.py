@@ -21,11 +21,15 @@ def accepted(console, body):
     return j
 
 
-def rejected(console, body, reason):
+def rejected(console, body, reason, checked_by_console=False):
     s, j = console.command(body)
     assert s == 200 and j["result"] == "rejected", (body, s, j)
     assert j["reason"] == reason, (body, j)
-    assert j["event"]["kind"] == "CommandRejected" and j["event"]["own"], j
+    if checked_by_console:
+        # The core's command check, made before sending: nothing reached the daemon.
+        assert j["event"] is None and j["checked_by"] == "console", j
+    else:
+        assert j["event"]["kind"] == "CommandRejected" and j["event"]["own"], j
     return j
 
 
@@ -54,11 +58,13 @@ def test_every_command_accepted_and_rejected_with_the_daemons_reason(console, da
     j = rejected(console, {"kind": "stop"}, not_allowed)
     assert "Stop rejected" in j["event"]["text"] and "(Idle)" in j["event"]["text"]
     rejected(console, {"kind": "manual_reel_stop"}, not_allowed)
-    # Ranges are the daemon's (core::ParamBounds, supervisor.max_force_N).
-    rejected(console, {"kind": "start", "subject": 1, "force_N": 1000}, out_of_range)
-    rejected(console, {"kind": "start", "subject": -1, "force_N": 28}, out_of_range)
-    rejected(console, {"kind": "set", "param": "ramp_time_s", "value": 5}, out_of_range)
-    rejected(console, {"kind": "set", "param": "telemetry_rate_Hz", "value": 0}, out_of_range)
+    # Ranges: the core's command check with the daemon's limits (supervisor.max_force_N,
+    # docs/parameters.md), made by the console before anything is sent.
+    rejected(console, {"kind": "start", "subject": 1, "force_N": 1000}, out_of_range, checked_by_console=True)
+    rejected(console, {"kind": "start", "subject": -1, "force_N": 28}, out_of_range, checked_by_console=True)
+    rejected(console, {"kind": "set", "param": "ramp_time_s", "value": 5}, out_of_range, checked_by_console=True)
+    rejected(console, {"kind": "set", "param": "telemetry_rate_Hz", "value": 0}, out_of_range,
+             checked_by_console=True)
     accepted(console, {"kind": "set", "param": "ramp_time_s", "value": 0.06})
     accepted(console, {"kind": "set", "param": "telemetry_rate_Hz", "value": 100})
 
@@ -119,8 +125,10 @@ def test_every_command_accepted_and_rejected_with_the_daemons_reason(console, da
     own = [e for e in ev["events"] if e.get("own")]
     assert {e["command"] for e in own if e["kind"] == "CommandAccepted"} >= {
         "Start", "Stop", "Reel", "ManualReelStart", "ManualReelStop", "SetParam"}
+    # SetParam is taken in every state but Motor Error, so only its bounds can refuse it,
+    # and those the console's own check (the core's) answers before sending.
     assert {e["command"] for e in own if e["kind"] == "CommandRejected"} >= {
-        "Start", "Stop", "Reel", "ManualReelStart", "ManualReelStop", "SetParam"}
+        "Start", "Stop", "Reel", "ManualReelStart", "ManualReelStop"}
 
 
 # ------------------------------------------------------------------ bad input

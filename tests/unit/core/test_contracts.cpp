@@ -223,3 +223,16 @@ TEST(VelocityEstimator, DecaysToExactZeroNeverThroughSubnormals) {
   EXPECT_EQ(v.omega_rad_s(), 0.0);
   EXPECT_EQ(v.accel_rad_s2(), 0.0);
 }
+
+TEST(FaultTable, OneEntryPerBitInOrderWithUniqueNames) {
+  std::set<std::string> names;
+  std::uint32_t prev = 0;
+  for (const FaultInfo& f : kFaults) {
+    EXPECT_EQ(f.bit & (f.bit - 1), 0u) << f.name << ": one bit";
+    EXPECT_GT(f.bit, prev) << f.name << ": bit order";
+    prev = f.bit;
+    EXPECT_TRUE(names.insert(f.name).second) << f.name;
+    EXPECT_NE(std::string(f.words), "");
+  }
+  EXPECT_EQ(prev, static_cast<std::uint32_t>(kFaultLoopStall)) << "the newest fault bit is in the table";
+}

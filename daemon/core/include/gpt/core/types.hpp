@@ -93,6 +93,25 @@ enum FaultBit : std::uint32_t {
   kFaultLoopStall = 1u << 8,        ///< a control period exceeded supervisor.max_tick_gap_s (until the next Start)
 };
 
+/// Every fault bit with its name (recordings, logs: snake_case) and its
+/// meaning in words (consoles). One entry per FaultBit, in bit order.
+struct FaultInfo {
+  std::uint32_t bit;
+  const char* name;
+  const char* words;
+};
+inline constexpr FaultInfo kFaults[] = {
+    {kFaultMotorRunaway, "motor_runaway", "motor runaway (motion in the reel direction)"},
+    {kFaultNonFinite, "non_finite", "non-finite value reached the outputs"},
+    {kFaultRadioStale, "radio_stale", "foot-switch radio data stale"},
+    {kFaultEncoderStale, "encoder_stale", "encoder data stale"},
+    {kFaultSwitchImplausible, "switch_implausible", "foot-switch pattern implausible"},
+    {kFaultReelTimeout, "reel_timeout", "reeling did not finish in time"},
+    {kFaultBackend, "backend", "a device is not delivering"},
+    {kFaultSonarStale, "sonar_stale", "sonar data stale"},
+    {kFaultLoopStall, "loop_stall", "the control loop stalled (outputs were switched off)"},
+};
+
 /// Which limit of the safety stage acted this tick (ControlOutput::limits).
 enum LimitBit : std::uint32_t {
   kLimitNone = 0,

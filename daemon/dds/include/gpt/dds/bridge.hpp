@@ -37,6 +37,7 @@
 #include "gpt/runtime/telemetry.hpp"
 
 struct gpt_dds_Command;  // generated from idl/gpt.idl
+struct gpt_dds_Status;
 
 namespace gpt::dds {
 
@@ -58,6 +59,13 @@ struct BridgeOptions {
   std::string daemon_id;               ///< "" = random 16 hex digits
   double poll_period_s = 0.0005;       ///< publisher thread sleep when the ring is empty
 };
+
+/// The core's command check (gpt/core/command_check.hpp) as a console can
+/// make it before sending: the daemon's profile, force limit and control rate
+/// from its Status (null: unknown — only the limits of the core's tables);
+/// the state is left to the daemon, which may change it before the command
+/// arrives. Reason::kNone: send it; the daemon's acknowledgement decides.
+Reason precheck_command(const ::gpt_dds_Command& c, const ::gpt_dds_Status* status) noexcept;
 
 /// Pure command validation (no DDS, no clocks): what the command thread
 /// checks before a command may reach the control thread — the wire's own
