@@ -1,6 +1,7 @@
 add_subdirectory(yamlcheck)
 add_subdirectory(core)
 add_subdirectory(config)
+add_subdirectory(panel)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/CMakeLists.txt)
   add_subdirectory(runtime)
 endif()

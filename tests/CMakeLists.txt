@@ -20,3 +20,5 @@ foreach(dir unit/core unit/config unit/plant integration/plant integration/daemo
     add_subdirectory(${dir})
   endif()
 endforeach()
+add_subdirectory(unit/panel)
+add_subdirectory(integration/panel)

@@ -6,11 +6,12 @@ add_library(gpt_runtime STATIC
   src/notify.cpp
   src/recorder.cpp
   src/rt.cpp
+  src/run_summary.cpp
   src/script.cpp
   src/status_line.cpp)
 target_include_directories(gpt_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gpt_runtime
-  PUBLIC gpt_core gpt_backend gpt_plant Threads::Threads
+  PUBLIC gpt_core gpt_backend gpt_plant gpt_panel Threads::Threads
   PRIVATE spdlog::spdlog yaml-cpp PkgConfig::SYSTEMD gpt_warnings)
 add_library(gpt::runtime ALIAS gpt_runtime)
 

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,6 +31,7 @@
 #include "gpt/runtime/control_loop.hpp"
 #include "gpt/runtime/notify.hpp"
 #include "gpt/runtime/recorder.hpp"
+#include "gpt/runtime/run_summary.hpp"
 #include "gpt/runtime/script.hpp"
 #include "gpt/runtime/status_line.hpp"
 #include "gpt/yamlcheck/reader.hpp"
@@ -114,7 +116,8 @@ int main(int argc, char** argv) {
   bool no_dds = false;
   app.add_option("--dds-domain", dds_domain, "DDS domain id (0..230, default 0)")->check(CLI::Range(0u, 230u));
   app.add_flag("--no-dds", no_dds, "run without DDS");
-  app.add_flag("--status", status, "show one refreshing status line on stderr (~10 Hz)");
+  app.add_flag("--status", status,
+               "live panel on stderr: redrawn in place on a terminal, one plain line per second otherwise");
   app.add_option("--test-stall-after", stall_after_s,
                  "TEST ONLY: the control thread stops ticking at this time (watchdog test)")
       ->group("");  // hidden
@@ -126,7 +129,9 @@ int main(int argc, char** argv) {
     return rc == 0 ? kExitOk : kExitUsage;
   }
 
-  auto logger = spdlog::stderr_color_mt("gptd");
+  const char* no_color = std::getenv("NO_COLOR");  // no-color.org: set and not empty
+  auto logger = spdlog::stderr_color_mt("gptd", no_color && *no_color ? spdlog::color_mode::never
+                                                                     : spdlog::color_mode::automatic);
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   spdlog::set_level(spdlog::level::from_str(log_level));
@@ -290,6 +295,8 @@ int main(int argc, char** argv) {
       else b->trial_started(trial, file, t_s);
     };
   }
+  gpt::runtime::RunSummary summary;
+  summary.attach(meta);
   std::unique_ptr<gpt::runtime::Recorder> recorder;
   try {
     recorder = std::make_unique<gpt::runtime::Recorder>(rec_ring, meta);
@@ -330,9 +337,10 @@ int main(int argc, char** argv) {
 
   const auto wall0 = std::chrono::steady_clock::now();
   std::atomic<bool> producer_done{false};
-  std::thread rec_thread([&] { recorder->run(producer_done); });
   std::unique_ptr<gpt::runtime::StatusLine> status_line;
-  if (status) status_line = std::make_unique<gpt::runtime::StatusLine>(status_ring, true);
+  if (status) status_line = std::make_unique<gpt::runtime::StatusLine>(
+                  status_ring, true, gpt::runtime::StatusLine::Options{&summary, cfg.params.spool.radius_m, true});
+  std::thread rec_thread([&] { recorder->run(producer_done); });
   if (bridge) bridge->start();
   std::thread ctl_thread([&] { loop.run(); });
 
@@ -377,6 +385,7 @@ int main(int argc, char** argv) {
                record_dir.empty() ? "" : ", files in " + record_dir);
   if (loop.stalled()) spdlog::warn("control loop was stalled on purpose (--test-stall-after)");
   spdlog::info("gptd stopped ({})", gpt::runtime::to_string(loop.end_reason()));
+  std::fputs(summary.text().c_str(), stdout);
   if (!recorder->error().empty()) return kExitOther;
   return kExitOk;
 }

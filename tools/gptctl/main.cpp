@@ -23,6 +23,7 @@
 
 #include "gpt/dds/client.hpp"
 #include "gpt/dds/names.hpp"
+#include "monitor_panel.hpp"
 
 namespace {
 
@@ -203,10 +204,15 @@ int run_status(const Options& o) {
 }
 
 int run_monitor(const Options& o, long count, double duration_s) {
-  gpt::dds::Client cl(o.domain, gpt::dds::kClientTelemetry | gpt::dds::kClientStatus);
+  gpt::dds::Client cl(o.domain, gpt::dds::kClientTelemetry | gpt::dds::kClientStatus | gpt::dds::kClientEvents);
   gpt_dds_Status st;
   if (!cl.wait_status(o.timeout_s, st)) {
     return no_daemon(o);
+  }
+  if (!o.json) {  // the live panel of gptd --status (gpt/panel)
+    if (gptctl::monitor_panel(cl, o.timeout_s, count, duration_s, g_interrupted)) return 0;
+    std::fprintf(stderr, "gptctl: no telemetry for %g s\n", o.timeout_s);
+    return kNoDaemon;
   }
   const bool tty = !o.json && isatty(STDOUT_FILENO) != 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -309,7 +315,7 @@ int main(int argc, char** argv) {
       ->required();
   set->add_option("value", value, "new value (SI units of the key)")->required();
 
-  auto* monitor = app.add_subcommand("monitor", "a refreshing line of live telemetry");
+  auto* monitor = app.add_subcommand("monitor", "live panel of the daemon's telemetry (--json: one object per sample)");
   long count = 0;
   double duration_s = 0;
   monitor->add_option("--count", count, "stop after N samples");

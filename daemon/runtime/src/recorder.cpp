@@ -217,6 +217,7 @@ void Recorder::run(const std::atomic<bool>& producer_done) {
 
 void Recorder::consume(const TelemetrySample& s) {
   ++samples_;
+  if (meta_.on_sample) meta_.on_sample(s);
   log_events(s);
   if ((s.flags & kSampleTrialBegin) != 0 && trial_ == nullptr) begin_trial(s);
   if (trial_ != nullptr && s.in_trial()) {

@@ -441,6 +441,7 @@ TEST(StatusLine, ShowsStatePhaseForcesLatencyAndDegraded) {
   s.t_s = 12.5;
   s.state = gpt::core::State::kResisting;
   s.r_on = true;
+  s.link_ok = true;
   s.force_des_N = 56.0;
   s.truth.valid = true;
   s.truth.tension_N = 54.3;
@@ -449,8 +450,8 @@ TEST(StatusLine, ShowsStatePhaseForcesLatencyAndDegraded) {
   s.loop.overruns = 4;
   s.trial = 2;
   std::string l = format_status_line(s);
-  for (const char* k : {"12.50 s", "Resisting", "R-stance", "56.0 N", "54.3 N", "1.05 m/s", "123.0 us", "overruns 4",
-                        "trial 2"}) {
+  for (const char* k : {"time 12.5 s", "Resisting", "R stance / UR swing", "asked 56.0 N", "made 54.3 N",
+                        "speed 1.05 m/s", "p99 123 us", "overruns 4", "trial 2"}) {
     EXPECT_NE(l.find(k), std::string::npos) << k << " in: " << l;
   }
   EXPECT_EQ(l.find("DEGRADED"), std::string::npos);
@@ -458,7 +459,7 @@ TEST(StatusLine, ShowsStatePhaseForcesLatencyAndDegraded) {
   s.ur_on = true;
   l = format_status_line(s);
   EXPECT_NE(l.find("DEGRADED"), std::string::npos) << l;
-  EXPECT_NE(l.find("double"), std::string::npos) << l;
+  EXPECT_NE(l.find("R stance / UR stance"), std::string::npos) << l;
 }
 
 TEST(RtSetup, DescribesWhatWasRefused) {

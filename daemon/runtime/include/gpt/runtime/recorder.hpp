@@ -39,6 +39,8 @@ struct RecorderMeta {
   /// Called on the recorder thread when a trial file is created (saved=false)
   /// and when it is complete (saved=true).
   std::function<void(bool saved, std::uint32_t trial, const std::string& file, double t_s)> on_trial;
+  /// Called on the recorder thread with every sample, before it is recorded.
+  std::function<void(const TelemetrySample&)> on_sample;
 };
 
 /// CSV header (without the truth columns unless `sim`), no trailing newline.
