@@ -330,6 +330,9 @@ int main(int argc, char** argv) {
   sigaddset(&sigs, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
+  std::unique_ptr<gpt::runtime::StatusLine> status_line;
+  if (status) status_line = std::make_unique<gpt::runtime::StatusLine>(
+                  status_ring, true, gpt::runtime::StatusLine::Options{&summary, cfg.params.spool.radius_m, true});
   spdlog::info("gptd {} starting: backend {}, {} Hz, {} time, scenario '{}' ({}), config {} (digest {}){}",
                GPT_VERSION_STRING, backend->name(), cfg.params.control_rate_Hz, fast ? "virtual" : "real",
                scenario->name, scenario->source, cfg.source, meta.config_digest,
@@ -337,9 +340,6 @@ int main(int argc, char** argv) {
 
   const auto wall0 = std::chrono::steady_clock::now();
   std::atomic<bool> producer_done{false};
-  std::unique_ptr<gpt::runtime::StatusLine> status_line;
-  if (status) status_line = std::make_unique<gpt::runtime::StatusLine>(
-                  status_ring, true, gpt::runtime::StatusLine::Options{&summary, cfg.params.spool.radius_m, true});
   std::thread rec_thread([&] { recorder->run(producer_done); });
   if (bridge) bridge->start();
   std::thread ctl_thread([&] { loop.run(); });

@@ -11,7 +11,7 @@ namespace gptctl {
 namespace {
 constexpr std::uint32_t kFlagInTrial = 1u << 1;   // gpt::runtime::kSampleInTrial
 constexpr std::uint32_t kFlagFastMode = 1u << 5;  // gpt::runtime::kSampleFastMode
-constexpr std::uint8_t kStateIdle = 0, kStateResisting = 2, kStateResistingTimer = 3;
+constexpr std::uint8_t kStateIdle = 0, kStateNonResisting = 1, kStateResisting = 2, kStateResistingTimer = 3;
 
 double mono_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -21,15 +21,16 @@ double mono_s() {
 void MonitorState::on_event(const gpt_dds_Event& e) {
   using gpt::dds::EventKind;
   switch (static_cast<EventKind>(e.kind)) {
-    case EventKind::kTrialStarted:
-      trial_ = e.trial;
-      trial_start_t_s_ = e.t_s;
-      steps_ = 0;
-      break;
     case EventKind::kStateChanged:
-      // A resisted step begins on entering Resisting from anything but the
-      // Resisting Timer (which returns to Resisting within the same step).
-      if (e.b == kStateResisting && e.a != kStateResistingTimer && steps_ >= 0 && e.trial == trial_) ++steps_;
+      if (e.a == kStateIdle && e.b == kStateNonResisting) {  // Start (Fig. 3.6): a trial begins
+        trial_ = e.trial;
+        trial_start_t_s_ = e.t_s;
+        steps_ = 0;
+      } else if (e.b == kStateResisting && e.a != kStateResistingTimer && steps_ >= 0 && e.trial == trial_) {
+        // A resisted step begins on entering Resisting from anything but the
+        // Resisting Timer (which returns to Resisting within the same step).
+        ++steps_;
+      }
       break;
     case EventKind::kCommandRejected:
       notice_ = gpt::panel::rejection_notice(e.a, e.b);

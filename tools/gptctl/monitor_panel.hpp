@@ -12,8 +12,10 @@
 namespace gptctl {
 
 /// What the monitor learns from the event topic between telemetry samples:
-/// the trial's start, resisted steps (StateChanged into Resisting, Fig. 3.6),
-/// the last fault or rejection.
+/// the trial's start (StateChanged Idle -> NonResisting), resisted steps
+/// (StateChanged into Resisting, Fig. 3.6; events carry the daemon's trial
+/// count), the last fault or rejection. A monitor that joins after the
+/// start's event left the history shows no step count.
 class MonitorState {
  public:
   void on_event(const gpt_dds_Event& e);
@@ -21,7 +23,7 @@ class MonitorState {
   gpt::panel::PanelValues values(const gpt_dds_Telemetry& t);
 
  private:
-  std::uint32_t trial_ = 0;        ///< trial of the last TrialStarted event
+  std::uint32_t trial_ = 0;        ///< trial of the last start seen
   double trial_start_t_s_ = -1.0;  ///< its time; < 0: not seen (joined late)
   int steps_ = -1;                 ///< resisted steps since that event; -1: unknown
   std::string notice_;

@@ -139,16 +139,23 @@ void LivePanel::log_line(std::string_view text) {
   std::lock_guard<std::mutex> lk(mu_);
   std::string line(text);
   while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-  if (!tty_ || finished_ || lines_.empty()) {
-    if (!tty_) line = sanitize(line);
-    write_all(line + "\n");
+  if (!tty_) {
+    write_all(sanitize(line) + "\n");
     return;
   }
-  std::string out;
+  // On a terminal nothing wraps: long log lines are broken at spaces.
   const int width = opt_.force_width > 0 ? opt_.force_width : terminal_width(opt_.fd);
-  erase_locked(out, width);
-  out += line;
-  out += "\x1b[K\r\n";
+  std::string out;
+  const bool panel_up = !finished_ && !lines_.empty();
+  if (panel_up) erase_locked(out, width);
+  for (const auto& piece : wrap_to_width(line, std::max(1, width - 1), 4)) {
+    out += piece;
+    out += "\x1b[K\r\n";
+  }
+  if (!panel_up) {
+    write_all(out);
+    return;
+  }
   const std::vector<std::string> keep = lines_;
   draw_locked(out, keep);
   write_all(out);

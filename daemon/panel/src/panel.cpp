@@ -255,6 +255,69 @@ std::string truncate_to_width(std::string_view s, int cols) {
   return o;
 }
 
+namespace {
+/// Byte offset in `s` after `cols` display columns (escape sequences skipped).
+std::size_t byte_at_width(std::string_view s, int cols) {
+  int w = 0;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c == 0x1b) {
+      ++i;
+      if (i < s.size() && s[i] == '[') {
+        ++i;
+        while (i < s.size() && !(s[i] >= 0x40 && s[i] <= 0x7e)) ++i;
+      }
+      ++i;
+      continue;
+    }
+    if ((c & 0xC0) != 0x80) {
+      if (w == cols) return i;
+      ++w;
+    }
+    ++i;
+  }
+  return s.size();
+}
+}  // namespace
+
+std::vector<std::string> wrap_to_width(std::string_view s, int cols, int indent) {
+  cols = std::max(1, cols);
+  indent = std::clamp(indent, 0, cols / 2);
+  std::vector<std::string> out;
+  std::string cur;
+  int cur_w = 0;
+  auto line_start = [&] { return cur_w == (out.empty() ? 0 : indent); };
+  auto flush = [&] {
+    out.push_back(cur);
+    cur.assign(static_cast<std::size_t>(indent), ' ');
+    cur_w = indent;
+  };
+  std::size_t i = 0;
+  while (i <= s.size()) {
+    const std::size_t j = std::min(s.find(' ', i), s.size());
+    std::string_view word = s.substr(i, j - i);
+    i = j + 1;
+    int w = display_width(word);
+    if (!line_start() && cur_w + 1 + w > cols) flush();
+    if (!line_start()) {
+      cur += ' ';
+      ++cur_w;
+    }
+    while (cur_w + w > cols) {  // longer than a whole line: cut it
+      const std::size_t cut = byte_at_width(word, cols - cur_w);
+      cur.append(word.substr(0, cut));
+      word.remove_prefix(cut);
+      w = display_width(word);
+      flush();
+    }
+    cur.append(word);
+    cur_w += w;
+  }
+  out.push_back(cur);
+  return out;
+}
+
 std::string sanitize(std::string_view s) {
   std::string o(s);
   for (char& c : o) {

@@ -295,3 +295,28 @@ TEST(LivePanelTerminal, RedrawsInPlaceAndPrintsLogLinesAbove) {
     }
   }
 }
+
+TEST(PanelWrap, LogLinesBreakAtSpacesAndNeverExceedTheWidth) {
+  const std::string log =
+      "[04:24:40.079] [\x1b[32minfo\x1b[0m] gptd 0.1.0 starting: backend sim, 1000 Hz, real time, scenario "
+      "'default' (<embedded default scenario>), config <embedded defaults> (digest c212b5972cd6c19b)";
+  for (int cols : {20, 39, 79, 199}) {
+    const auto pieces = wrap_to_width(log, cols, 4);
+    std::string joined;
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      EXPECT_LE(display_width(pieces[i]), cols) << pieces[i];
+      if (i > 0) {
+        EXPECT_EQ(pieces[i].rfind("    ", 0), 0u) << "continuation lines are indented: " << pieces[i];
+        joined += " " + pieces[i].substr(4);
+      } else {
+        joined = pieces[i];
+      }
+    }
+    if (cols > 21) {  // no word is cut at these widths
+      EXPECT_EQ(joined, log) << "no text lost at width " << cols;
+    }
+  }
+  EXPECT_EQ(wrap_to_width("short", 80, 4), std::vector<std::string>{"short"});
+  const auto cut = wrap_to_width("abcdefghij", 4, 0);
+  EXPECT_EQ(cut, (std::vector<std::string>{"abcd", "efgh", "ij"}));
+}

@@ -97,6 +97,10 @@ int display_width(std::string_view s);
 /// `s` cut to at most `cols` display columns (escape sequences kept, a reset
 /// appended if any were cut).
 std::string truncate_to_width(std::string_view s, int cols);
+/// `s` broken at spaces into lines of at most `cols` display columns; the
+/// continuation lines start with `indent` spaces; a word longer than a line
+/// is cut. No line is empty unless `s` is.
+std::vector<std::string> wrap_to_width(std::string_view s, int cols, int indent = 2);
 /// Any control character (and DEL) replaced by '?', so outside text (event
 /// texts over DDS) cannot move the cursor.
 std::string sanitize(std::string_view s);
