@@ -109,17 +109,19 @@ StatusLine::StatusLine(TelemetryRing& ring, bool enabled, Options o) : ring_(rin
   th_ = std::thread([this] { run(); });
 }
 
-StatusLine::~StatusLine() { stop(); }
-
-void StatusLine::stop() {
-  stop_.store(true);
-  if (th_.joinable()) th_.join();
+StatusLine::~StatusLine() {
+  stop();
   if (sinks_swapped_) {
     auto logger = spdlog::default_logger();
     logger->sinks().clear();
     for (const auto& k : saved_sinks_) logger->sinks().push_back(std::static_pointer_cast<spdlog::sinks::sink>(k));
     sinks_swapped_ = false;
   }
+}
+
+void StatusLine::stop() {
+  stop_.store(true);
+  if (th_.joinable()) th_.join();
 }
 
 panel::PanelValues StatusLine::values(const TelemetrySample& s) {

@@ -488,6 +488,22 @@ TEST(RunSummaryAgainstRecording, VerificationScenario40BLAgreesWithTheCsv) {
   const std::string out = slurp(d.out);
   const auto printed = parse_summary(out);
   ASSERT_EQ(printed.size(), 5u) << "five trials (§3.4.1)\n" << out;
+  // README's Quick start excerpt of the summary uses the words printed here.
+  {
+    std::ifstream f(kSource / "README.md");
+    bool in = false;
+    int checked = 0;
+    for (std::string l; std::getline(f, l);) {
+      if (l.rfind("Run summary:", 0) == 0) in = true;
+      if (!in) continue;
+      if (l.empty() || l == "```") break;
+      // The label: up to the first number or path, at most the 24-column label field.
+      const std::string label = l.substr(0, std::min<std::size_t>(24, l.find_first_of("0123456789/")));
+      EXPECT_NE(("\n" + out).find("\n" + label), std::string::npos) << "README.md summary line '" << l << "'\n" << out;
+      ++checked;
+    }
+    EXPECT_GE(checked, 10) << "README.md: the summary excerpt";
+  }
   for (std::size_t i = 0; i < printed.size(); ++i) {
     const PrintedTrial& p = printed[i];
     SCOPED_TRACE("trial " + std::to_string(i + 1) + ": " + p.csv);

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <regex>
 #include <string>
 #include <vector>
@@ -319,4 +321,59 @@ TEST(PanelWrap, LogLinesBreakAtSpacesAndNeverExceedTheWidth) {
   EXPECT_EQ(wrap_to_width("short", 80, 4), std::vector<std::string>{"short"});
   const auto cut = wrap_to_width("abcdefghij", 4, 0);
   EXPECT_EQ(cut, (std::vector<std::string>{"abcd", "efgh", "ij"}));
+}
+
+namespace {
+
+std::vector<std::string> file_lines(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::string> v;
+  for (std::string l; std::getline(f, l);) v.push_back(l);
+  return v;
+}
+
+/// The words of a line: numbers become '#', runs of spaces one space.
+std::string shape(const std::string& line) {
+  static const std::regex num("[+-]?[0-9]+(\\.[0-9]+)?");
+  static const std::regex spaces(" +");
+  return std::regex_replace(std::regex_replace(line, num, "#"), spaces, " ");
+}
+
+}  // namespace
+
+TEST(PanelReadme, TheQuickStartExcerptUsesTheWordsThePanelPrints) {
+  const auto readme = file_lines(std::string(GPT_SOURCE_DIR) + "/README.md");
+  std::size_t at = 0;
+  while (at < readme.size() && readme[at].rfind("Resisting          trial", 0) != 0) ++at;
+  ASSERT_LT(at + 3, readme.size()) << "README.md: the panel excerpt";
+  PanelValues v = walking_sample();
+  v.last_notice.clear();
+  const auto lines = render(v, Layout{80, false, true});
+  ASSERT_EQ(lines.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(shape(readme[at + i]), shape(lines[i])) << "README.md line " << at + i + 1;
+    EXPECT_LT(display_width(readme[at + i]), 80);
+  }
+}
+
+TEST(PanelReadme, TheWhatToTryNextExcerptIsWhatToolsSimPrints) {
+  const auto readme = file_lines(std::string(GPT_SOURCE_DIR) + "/README.md");
+  const auto sim = file_lines(std::string(GPT_SOURCE_DIR) + "/tools/sim");
+  std::size_t at = 0;
+  while (at < readme.size() && readme[at] != "What to try next:") ++at;
+  ASSERT_LT(at, readme.size()) << "README.md: the what-to-try-next excerpt";
+  int checked = 0;
+  for (std::size_t i = at; i < readme.size() && readme[i] != "  ..." && readme[i] != "```"; ++i) {
+    std::string want = readme[i];
+    if (want.find("CYCLONEDDS_URI=") != std::string::npos) want = "      export CYCLONEDDS_URI=$CYCLONEDDS_URI";
+    for (const char* from : {"build/bin/", "config/"}) {
+      const std::size_t p = want.find(from);
+      if (p != std::string::npos) want.replace(p, std::string(from).size() - 1, from[0] == 'b' ? "$bin" : "$cfg");
+    }
+    bool found = false;
+    for (const auto& l : sim) found = found || l == want;
+    EXPECT_TRUE(found) << "README.md line " << i + 1 << " not printed by tools/sim: '" << want << "'";
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);
 }

@@ -8,7 +8,9 @@
 // fault or rejection come from the RunSummary (it sees every sample; the
 // status ring only every n-th). On a terminal, spdlog's default logger
 // writes through the panel while it is shown, so log lines appear above it
-// instead of breaking it; stop() restores the logger's sinks.
+// instead of breaking it, and after stop() they still go through it (broken
+// at spaces to the terminal's width); the destructor restores the logger's
+// sinks.
 #pragma once
 
 #include <atomic>
@@ -43,11 +45,11 @@ class StatusLine {
     bool route_logs = true;               ///< on a terminal, print spdlog lines above the panel
   };
   /// Must be constructed before other threads log (it may swap the default
-  /// logger's sinks), and stopped after they have finished.
+  /// logger's sinks) and destroyed after they have finished.
   StatusLine(TelemetryRing& ring, bool enabled);
   StatusLine(TelemetryRing& ring, bool enabled, Options o);
-  ~StatusLine();  // stops, joins, leaves the last frame on screen
-  void stop();
+  ~StatusLine();  // stop(), then gives the default logger its sinks back
+  void stop();    // joins the thread; the last frame stays on screen
 
  private:
   void run();
