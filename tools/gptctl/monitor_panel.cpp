@@ -1,7 +1,9 @@
 #include "monitor_panel.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include "gpt/dds/names.hpp"
 #include "gpt/panel/live_panel.hpp"
@@ -95,14 +97,23 @@ bool monitor_panel(gpt::dds::Client& cl, double timeout_s, long count, double du
   double last_rx = t0;
   long seen = 0;
   bool ok = true;
+  constexpr double kFrame_s = 0.1;  // about 10 frames a second, as gptd --status
+  double next_frame = t0;
   while (!stop.load()) {
+    // Wait for the next frame (a resize redraws at once), then show the newest sample.
+    while (!stop.load() && mono_s() < next_frame) {
+      if (gpt::panel::LivePanel::take_resize() && last.have_sample) panel.show(last, mono_s());
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     for (const auto& e : cl.take_events(0.0)) ms.on_event(e);
-    const auto v = cl.take_telemetry(4096, 0.1);
+    const auto v = cl.take_telemetry(4096, kFrame_s);
+    for (const auto& e : cl.take_events(0.0)) ms.on_event(e);
     const double now = mono_s();
+    next_frame = std::max(next_frame + kFrame_s, now);
     if (!v.empty()) {
       last_rx = now;
       seen += static_cast<long>(v.size());
-      last = ms.values(v.back());  // the newest sample
+      last = ms.values(v.back());
       panel.show(last, now);
     } else if (now - last_rx > timeout_s) {
       ok = false;
@@ -110,7 +121,6 @@ bool monitor_panel(gpt::dds::Client& cl, double timeout_s, long count, double du
     }
     if (count > 0 && seen >= count) break;
     if (duration_s > 0 && now - t0 >= duration_s) break;
-    if (gpt::panel::LivePanel::take_resize()) panel.show(last, now);
   }
   if (last.have_sample) panel.finish(last);
   return ok;

@@ -138,17 +138,17 @@ int wait_for(pid_t pid, double timeout_s) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
-/// A scenario like the default one with Start at 3 s (a clear Idle phase for
-/// a monitor that first has to discover the daemon).
+/// A scenario like the default one with Start at 6 s (a clear Idle phase for
+/// a monitor that first has to discover the daemon, on a loaded machine too).
 fs::path late_start_scenario(const fs::path& dir) {
   const fs::path p = dir / "late-start.yaml";
   std::ofstream f(p);
   f << "name: late-start\n"
-       "description: \"The default trial with Start at 3 s\"\n"
+       "description: \"The default trial with Start at 6 s\"\n"
        "seed: 1\n"
        "end_time_s: 60\n"
        "script:\n"
-       "  - {t_s: 3.0,  command: start, subject: 0, percent_bl: 40, baseline_N: 140}\n"
+       "  - {t_s: 6.0,  command: start, subject: 0, percent_bl: 40, baseline_N: 140}\n"
        "  - {t_s: 21.0, command: stop}\n"
        "  - {t_s: 24.0, command: reel}\n";
   return p;
@@ -273,21 +273,21 @@ TEST_P(PanelInTmux, GptctlMonitorUsesTheSamePanel) {
   Tmux tm;
   ASSERT_TRUE(tm.start(w, h,
                        "exec env LANG=C.UTF-8 LC_ALL=C.UTF-8 CYCLONEDDS_URI=" + quote(kDdsUri) + " " + quote(kGptctl) +
-                           " --domain " + std::to_string(domain) + " --timeout 15 monitor --duration 30"));
+                           " --domain " + std::to_string(domain) + " --timeout 20 monitor --duration 40"));
   std::this_thread::sleep_for(std::chrono::milliseconds(800));  // the monitor waits for a daemon
   Proc d = spawn(kGptd,
-                 {"--sim", "--dds-domain", std::to_string(domain), "--duration", "20", "--scenario",
+                 {"--sim", "--dds-domain", std::to_string(domain), "--duration", "30", "--scenario",
                   late_start_scenario(dir).string()},
                  dir);
   ASSERT_GT(d.pid, 0);
-  const Watch wt = watch_panel(tm, w, 11.0);
+  const Watch wt = watch_panel(tm, w, 14.0);
   kill(d.pid, SIGTERM);
   EXPECT_EQ(wait_for(d.pid, 20.0), 0) << slurp(d.err);
   EXPECT_GT(wt.captures, 20) << wt.last_screen;
   EXPECT_TRUE(wt.saw_idle) << wt.last_screen;
   EXPECT_TRUE(wt.saw_resisting_after_idle) << wt.last_screen;
-  EXPECT_GT(wt.resisting_t_s, 3.0) << "Resisting only after Start (3 s)";
-  EXPECT_LT(wt.resisting_t_s, 8.0) << "the first resisted step within the scenario's first seconds";
+  EXPECT_GT(wt.resisting_t_s, 6.0) << "Resisting only after Start (6 s)";
+  EXPECT_LT(wt.resisting_t_s, 11.0) << "the first resisted step within the scenario's first seconds";
   EXPECT_NE(wt.last_screen.find("steps resisted"), std::string::npos) << wt.last_screen;
   fs::remove_all(dir);
 }
