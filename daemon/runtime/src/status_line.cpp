@@ -1,5 +1,7 @@
 #include "gpt/runtime/status_line.hpp"
 
+#include <pthread.h>
+#include <signal.h>
 #include <spdlog/sinks/base_sink.h>
 #include <spdlog/spdlog.h>
 
@@ -106,7 +108,17 @@ StatusLine::StatusLine(TelemetryRing& ring, bool enabled, Options o) : ring_(rin
     logger->sinks().push_back(sink);
     sinks_swapped_ = true;
   }
-  th_ = std::thread([this] { run(); });
+  // SIGWINCH (terminal resized) goes to the status thread only: the calling
+  // thread blocks it before it starts the others (the control thread among
+  // them), and the status thread unblocks it.
+  sigset_t winch;
+  sigemptyset(&winch);
+  sigaddset(&winch, SIGWINCH);
+  if (enabled_ && panel_->interactive()) pthread_sigmask(SIG_BLOCK, &winch, nullptr);
+  th_ = std::thread([this, winch] {
+    pthread_sigmask(SIG_UNBLOCK, &winch, nullptr);
+    run();
+  });
 }
 
 StatusLine::~StatusLine() {

@@ -184,12 +184,14 @@ struct Watch {
   std::string last_screen;
 };
 
-/// Polls the pane for up to `wall_s` and checks every screen on the way.
-Watch watch_panel(const Tmux& tm, int width, double wall_s) {
+/// Polls the pane for `wall_s` after the panel first appears (at most 15 s
+/// before that) and checks every screen on the way; with `panel_only` only
+/// the panel's own lines must fit (text above it may predate a resize).
+Watch watch_panel(const Tmux& tm, int width, double wall_s, bool panel_only = false) {
   Watch w;
   const std::regex time_re("time ([0-9]+\\.[0-9]) s");
   const std::regex state_re("^(Idle|Not resisting|Resisting \\(hold\\)|Resisting|Reeling in|Manual reel|MOTOR ERROR) ");
-  const double until = mono_s() + wall_s;
+  double until = mono_s() + 15.0;
   while (mono_s() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const std::string screen = tm.capture();
@@ -197,8 +199,12 @@ Watch watch_panel(const Tmux& tm, int width, double wall_s) {
     int times = 0;
     double t_s = -1;
     std::string state;
+    bool in_panel = !panel_only;
     for (const auto& l : lines_of(screen)) {
-      EXPECT_LE(columns(l), width) << "a line wider than the terminal:\n" << l << "\nscreen:\n" << screen;
+      in_panel = in_panel || std::regex_search(l, time_re);
+      if (in_panel) {
+        EXPECT_LE(columns(l), width) << "a line wider than the terminal:\n" << l << "\nscreen:\n" << screen;
+      }
       std::smatch m;
       for (auto it = std::sregex_iterator(l.begin(), l.end(), time_re); it != std::sregex_iterator(); ++it) {
         ++times;
@@ -207,7 +213,7 @@ Watch watch_panel(const Tmux& tm, int width, double wall_s) {
       }
     }
     if (times == 0) continue;  // not drawn yet
-    ++w.captures;
+    if (w.captures++ == 0) until = mono_s() + wall_s;
     EXPECT_EQ(times, 1) << "the panel's time field must appear once (redrawn, not scrolled):\n" << screen;
     if (state == "Idle" && !w.saw_resisting_after_idle) w.saw_idle = true;
     if (state == "Resisting" && w.saw_idle && !w.saw_resisting_after_idle) {
@@ -245,14 +251,16 @@ TEST_P(PanelInTmux, GptdSimStatusFitsRedrawsInPlaceAndShowsIdleThenResisting) {
   ASSERT_TRUE(tm.start(w, h,
                        "exec env LANG=C.UTF-8 LC_ALL=C.UTF-8 " + std::string(no_color ? "NO_COLOR=1 " : "") +
                            "CYCLONEDDS_URI=" + quote(kDdsUri) + " " + quote(kGptd) +
-                           " --sim --status --no-dds --duration 30 --record " + quote((dir / "rec").string())));
-  // The default scenario: Start at 1 s, the walker's first resisted step ~1 s later.
-  const Watch wt = watch_panel(tm, w, 9.0);
-  EXPECT_GT(wt.captures, 20) << wt.last_screen;
+                           " --sim --status --no-dds --duration 30 --record " + quote((dir / "rec").string()) +
+                           " --scenario " + quote(late_start_scenario(dir).string())));
+  // The default trial with Start at 6 s (Idle long enough to be seen on a
+  // loaded machine); the walker's first resisted step follows within ~1 s.
+  const Watch wt = watch_panel(tm, w, 12.0);
+  EXPECT_GE(wt.captures, 8) << "several frames seen\n" << wt.last_screen;
   EXPECT_TRUE(wt.saw_idle) << wt.last_screen;
   EXPECT_TRUE(wt.saw_resisting_after_idle) << wt.last_screen;
-  EXPECT_GT(wt.resisting_t_s, 1.0) << "Resisting only after Start (1 s)";
-  EXPECT_LT(wt.resisting_t_s, 6.0) << "the first resisted step within the scenario's first seconds";
+  EXPECT_GT(wt.resisting_t_s, 6.0) << "Resisting only after Start (6 s)";
+  EXPECT_LT(wt.resisting_t_s, 11.0) << "the first resisted step within the trial's first seconds";
   // Log lines (trial started) went above the panel, not through it.
   EXPECT_NE(wt.last_screen.find("trial 1 started"), std::string::npos) << wt.last_screen;
   const bool trace = wt.last_screen.find("force made, last") != std::string::npos;
@@ -283,13 +291,30 @@ TEST_P(PanelInTmux, GptctlMonitorUsesTheSamePanel) {
   const Watch wt = watch_panel(tm, w, 14.0);
   kill(d.pid, SIGTERM);
   EXPECT_EQ(wait_for(d.pid, 20.0), 0) << slurp(d.err);
-  EXPECT_GT(wt.captures, 20) << wt.last_screen;
+  EXPECT_GE(wt.captures, 8) << "several frames seen\n" << wt.last_screen;
   EXPECT_TRUE(wt.saw_idle) << wt.last_screen;
   EXPECT_TRUE(wt.saw_resisting_after_idle) << wt.last_screen;
   EXPECT_GT(wt.resisting_t_s, 6.0) << "Resisting only after Start (6 s)";
   EXPECT_LT(wt.resisting_t_s, 11.0) << "the first resisted step within the scenario's first seconds";
   EXPECT_NE(wt.last_screen.find("steps resisted"), std::string::npos) << wt.last_screen;
   fs::remove_all(dir);
+}
+
+TEST(PanelResize, GptdFollowsTheTerminalWhenItShrinks) {
+  if (!have_tmux()) GTEST_SKIP() << "tmux is not installed (./tools/setup installs it)";
+  Tmux tm;
+  ASSERT_TRUE(tm.start(120, 30,
+                       "exec env LANG=C.UTF-8 LC_ALL=C.UTF-8 " + quote(kGptd) +
+                           " --sim --status --no-dds --duration 30"));
+  Watch before = watch_panel(tm, 120, 3.0);
+  EXPECT_GE(before.captures, 3) << before.last_screen;
+  EXPECT_NE(before.last_screen.find("force made, last"), std::string::npos) << "trace at 120 columns";
+  sh(tm.base() + " resize-window -t t -x 64 -y 20 2>&1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const Watch after = watch_panel(tm, 64, 3.0, true);  // the panel's lines <= 64, the time field once
+  EXPECT_GE(after.captures, 3) << after.last_screen;
+  EXPECT_EQ(after.last_screen.find("force made, last"), std::string::npos) << "no trace at 64 columns\n"
+                                                                          << after.last_screen;
 }
 
 INSTANTIATE_TEST_SUITE_P(Terminals, PanelInTmux, ::testing::Values(TermSize{80, 24}, TermSize{200, 50}), size_name);

@@ -45,7 +45,9 @@ class StatusLine {
     bool route_logs = true;               ///< on a terminal, print spdlog lines above the panel
   };
   /// Must be constructed before other threads log (it may swap the default
-  /// logger's sinks) and destroyed after they have finished.
+  /// logger's sinks) and destroyed after they have finished. On a terminal it
+  /// blocks SIGWINCH in the calling thread (so threads started afterwards,
+  /// the control thread among them, never take it); its own thread takes it.
   StatusLine(TelemetryRing& ring, bool enabled);
   StatusLine(TelemetryRing& ring, bool enabled, Options o);
   ~StatusLine();  // stop(), then gives the default logger its sinks back
