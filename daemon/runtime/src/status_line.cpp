@@ -150,14 +150,17 @@ void StatusLine::run() {
   TelemetrySample latest;
   bool have = false;
   while (!stop_.load()) {
-    while (ring_.try_pop(s)) {
-      latest = s;
-      have = true;
-    }
     if (enabled_ && have) panel_->show(values(latest), mono_s());
-    // About 10 frames a second; a resize redraws at once.
-    for (int i = 0; i < 5 && !stop_.load() && !panel::LivePanel::take_resize(); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // About 10 frames a second; a resize redraws at once. The ring is drained
+    // every 5 ms so that in virtual time (--fast, far faster than real time)
+    // it does not fill up and the frames show the newest samples.
+    for (int i = 0; i < 20 && !stop_.load() && !panel::LivePanel::take_resize(); ++i) {
+      while (ring_.try_pop(s)) {
+        latest = s;
+        have = true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
   }
   while (ring_.try_pop(s)) {
     latest = s;
