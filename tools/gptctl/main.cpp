@@ -204,7 +204,8 @@ int run_status(const Options& o) {
 }
 
 int run_monitor(const Options& o, long count, double duration_s) {
-  gpt::dds::Client cl(o.domain, gpt::dds::kClientTelemetry | gpt::dds::kClientStatus | gpt::dds::kClientEvents);
+  gpt::dds::Client cl(o.domain, gpt::dds::kClientTelemetry | gpt::dds::kClientStatus |
+                                    (o.json ? 0u : unsigned{gpt::dds::kClientEvents}));
   gpt_dds_Status st;
   if (!cl.wait_status(o.timeout_s, st)) {
     return no_daemon(o);

@@ -125,7 +125,7 @@ TEST_P(PanelLayout, NoLineWiderThanTheTerminalAndTheKeyFieldsStay) {
 
 INSTANTIATE_TEST_SUITE_P(Widths, PanelLayout, ::testing::Values(20, 40, 60, 80, 100, 132, 200));
 
-TEST(PanelLayoutAt80, ShowsWhatTheIssueListsAndNothingWraps) {
+TEST(PanelLayoutAt80, ShowsEveryFieldAndNothingWraps) {
   const auto lines = render(walking_sample(), Layout{80, false, true});
   const std::string s = all(lines);
   for (const char* k : {"Resisting", "trial 1 +12.3 s", "steps resisted 7", "time 13.3 s", "R stance / UR swing",
