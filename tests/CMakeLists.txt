@@ -21,3 +21,5 @@ foreach(dir unit/core unit/config unit/plant unit/gptd unit/recording integratio
   endif()
 endforeach()
 add_subdirectory(integration/console)
+add_subdirectory(unit/panel)
+add_subdirectory(integration/panel)

@@ -6,11 +6,12 @@ add_library(gpt_runtime STATIC
   src/loop_stats.cpp
   src/notify.cpp
   src/recorder.cpp
+  src/run_summary.cpp
   src/session.cpp
   src/status_line.cpp)
 target_include_directories(gpt_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gpt_runtime
-  PUBLIC gpt_core gpt_backend gpt_rt gpt_recording Threads::Threads
+  PUBLIC gpt_core gpt_backend gpt_rt gpt_recording gpt_panel Threads::Threads
   PRIVATE spdlog::spdlog yaml-cpp PkgConfig::SYSTEMD gpt_warnings)
 add_library(gpt::runtime ALIAS gpt_runtime)
 
