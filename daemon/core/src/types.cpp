@@ -37,6 +37,23 @@ const char* to_string(ParamId p) noexcept {
   return info != nullptr ? info->name : "unknown";
 }
 
+const char* reject_words(std::uint8_t r) noexcept {
+  switch (r) {
+    case 0: return "none";
+    case 1: return "not allowed in the current state";
+    case 2: return "out of range";
+    case 3: return "not finite";
+    case 4: return "unknown command or parameter";
+    case 5: return "Motor Error latched (restart the daemon)";
+    case 6: return "a device is down (wait until it is back)";
+    case 16: return "duplicate sequence number";
+    case 17: return "stale sequence number";
+    case 18: return "malformed command (sender or seq)";
+    case 19: return "busy (command ring full)";
+    default: return "unknown reason";
+  }
+}
+
 const char* to_string(RejectReason r) noexcept {
   switch (r) {
     case RejectReason::kNone: return "None";

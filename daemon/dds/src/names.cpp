@@ -7,22 +7,7 @@
 
 namespace gpt::dds {
 
-const char* reason_name(std::uint8_t r) noexcept {
-  switch (static_cast<Reason>(r)) {
-    case Reason::kNone: return "none";
-    case Reason::kNotAllowedInState: return "not allowed in the current state";
-    case Reason::kOutOfRange: return "out of range";
-    case Reason::kNotFinite: return "not finite";
-    case Reason::kUnknownCommand: return "unknown command or parameter";
-    case Reason::kMotorErrorLatched: return "Motor Error latched (restart the daemon)";
-    case Reason::kDeviceFault: return "a device is down (wait until it is back)";
-    case Reason::kDuplicateSeq: return "duplicate sequence number";
-    case Reason::kStaleSeq: return "stale sequence number";
-    case Reason::kMalformed: return "malformed command (sender or seq)";
-    case Reason::kBusy: return "busy (command ring full)";
-  }
-  return "unknown reason";
-}
+const char* reason_name(std::uint8_t r) noexcept { return core::reject_words(r); }
 
 const char* event_kind_name(std::uint8_t k) noexcept {
   switch (static_cast<EventKind>(k)) {

@@ -1,5 +1,7 @@
 #include "gpt/panel/panel.hpp"
 
+#include "gpt/core/types.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -157,17 +159,16 @@ std::string feet_words(bool r_stance, bool ur_stance) {
 }
 
 std::string fault_words(std::uint32_t mask) {
-  // gpt::core::FaultBit, bit 0 upwards.
-  static const char* const names[] = {"motor runaway",          "non-finite value",      "foot-switch radio stale",
-                                      "encoder stale",          "implausible switches",  "reel timeout",
-                                      "backend error",          "sonar stale"};
+  // The core's fault table (gpt/core/types.hpp), its words for a panel.
   std::string s;
-  for (int b = 0; b < 8; ++b) {
-    if ((mask & (1u << b)) == 0) continue;
+  std::uint32_t known = 0;
+  for (const core::FaultInfo& f : core::kFaults) {
+    known |= f.bit;
+    if ((mask & f.bit) == 0) continue;
     if (!s.empty()) s += ", ";
-    s += names[b];
+    s += f.brief;
   }
-  if ((mask & ~0xFFu) != 0) s += s.empty() ? "unknown fault" : ", unknown fault";
+  if ((mask & ~known) != 0) s += s.empty() ? "unknown fault" : ", unknown fault";
   return s;
 }
 
@@ -184,18 +185,7 @@ const char* command_words(int kind) {
 }
 
 const char* reason_words(int reason) {
-  switch (reason) {
-    case 1: return "not allowed in the current state";
-    case 2: return "out of range";
-    case 3: return "not finite";
-    case 4: return "unknown command or parameter";
-    case 5: return "Motor Error latched (restart the daemon)";
-    case 16: return "duplicate sequence number";
-    case 17: return "stale sequence number";
-    case 18: return "malformed command";
-    case 19: return "busy (command ring full)";
-    default: return "rejected";
-  }
+  return reason > 0 && reason < 256 ? core::reject_words(static_cast<std::uint8_t>(reason)) : "rejected";
 }
 
 std::string rejection_notice(int command_kind, int reason) {

@@ -78,6 +78,10 @@ enum class RejectReason : std::uint8_t {
   kDeviceFault = 6,        ///< a device is down: nothing may drive the outputs until it is back
 };
 const char* to_string(RejectReason r) noexcept;
+/// A rejection in words for operators ("out of range"). Also names the DDS
+/// bridge's own wire reasons 16..19 (duplicate / stale sequence number,
+/// malformed, busy; gpt/dds/names.hpp), so every console says the same.
+const char* reject_words(std::uint8_t reason) noexcept;
 
 /// Fault bits (ControlOutput::faults). Latched bits stay set.
 enum FaultBit : std::uint32_t {
@@ -93,23 +97,25 @@ enum FaultBit : std::uint32_t {
   kFaultLoopStall = 1u << 8,        ///< a control period exceeded supervisor.max_tick_gap_s (until the next Start)
 };
 
-/// Every fault bit with its name (recordings, logs: snake_case) and its
-/// meaning in words (consoles). One entry per FaultBit, in bit order.
+/// Every fault bit with its name (recordings, logs: snake_case), a few words
+/// for a status panel, and its meaning in a sentence (consoles). One entry
+/// per FaultBit, in bit order.
 struct FaultInfo {
   std::uint32_t bit;
   const char* name;
+  const char* brief;
   const char* words;
 };
 inline constexpr FaultInfo kFaults[] = {
-    {kFaultMotorRunaway, "motor_runaway", "motor runaway (motion in the reel direction)"},
-    {kFaultNonFinite, "non_finite", "non-finite value reached the outputs"},
-    {kFaultRadioStale, "radio_stale", "foot-switch radio data stale"},
-    {kFaultEncoderStale, "encoder_stale", "encoder data stale"},
-    {kFaultSwitchImplausible, "switch_implausible", "foot-switch pattern implausible"},
-    {kFaultReelTimeout, "reel_timeout", "reeling did not finish in time"},
-    {kFaultBackend, "backend", "a device is not delivering"},
-    {kFaultSonarStale, "sonar_stale", "sonar data stale"},
-    {kFaultLoopStall, "loop_stall", "the control loop stalled (outputs were switched off)"},
+    {kFaultMotorRunaway, "motor_runaway", "motor runaway", "motor runaway (motion in the reel direction)"},
+    {kFaultNonFinite, "non_finite", "non-finite value", "non-finite value reached the outputs"},
+    {kFaultRadioStale, "radio_stale", "foot-switch radio stale", "foot-switch radio data stale"},
+    {kFaultEncoderStale, "encoder_stale", "encoder stale", "encoder data stale"},
+    {kFaultSwitchImplausible, "switch_implausible", "implausible switches", "foot-switch pattern implausible"},
+    {kFaultReelTimeout, "reel_timeout", "reel timeout", "reeling did not finish in time"},
+    {kFaultBackend, "backend", "device down", "a device is not delivering"},
+    {kFaultSonarStale, "sonar_stale", "sonar stale", "sonar data stale"},
+    {kFaultLoopStall, "loop_stall", "loop stalled", "the control loop stalled (outputs were switched off)"},
 };
 
 /// Which limit of the safety stage acted this tick (ControlOutput::limits).
