@@ -8,6 +8,9 @@
 
 #include "gpt/backend/device.hpp"
 #include "gpt/backend/sim_link.hpp"
+#include "gpt/runtime/control_loop.hpp"
+
+#include <thread>
 
 namespace gpt::test {
 
@@ -89,5 +92,27 @@ struct FakeRig {
   }
   BackendStatus start() { return set->start(); }
 };
+
+/// Runs the loop on this thread while another drains its ring; every sample.
+inline std::vector<runtime::TelemetrySample> run_and_drain(runtime::ControlLoop& loop, runtime::TelemetryRing& ring) {
+  std::vector<runtime::TelemetrySample> out;
+  std::atomic<bool> done{false};
+  std::thread consumer([&] {
+    runtime::TelemetrySample s;
+    for (;;) {
+      if (ring.try_pop(s)) {
+        out.push_back(s);
+      } else if (done.load()) {
+        if (ring.empty()) break;
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  });
+  loop.run();
+  done = true;
+  consumer.join();
+  return out;
+}
 
 }  // namespace gpt::test

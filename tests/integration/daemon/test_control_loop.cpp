@@ -48,22 +48,7 @@ void run_fast(LoopRun& r, double end_s, std::size_t ring_capacity) {
   o.end_time_s = end_s;
   Session session(*r.rig.set, ctl, start_stop_script(), &r.rig.sim, nullptr);
   ControlLoop loop(session, o, ring, nullptr);
-  std::atomic<bool> done{false};
-  std::thread consumer([&] {
-    TelemetrySample s;
-    for (;;) {
-      if (ring.try_pop(s)) {
-        r.samples.push_back(s);
-      } else if (done.load()) {
-        if (ring.empty()) break;
-      } else {
-        std::this_thread::yield();
-      }
-    }
-  });
-  loop.run();
-  done = true;
-  consumer.join();
+  r.samples = run_and_drain(loop, ring);
   EXPECT_EQ(loop.end_reason(), LoopEnd::kEndTime);
   EXPECT_EQ(ring.dropped(), 0u);
 }

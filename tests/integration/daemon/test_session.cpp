@@ -36,24 +36,7 @@ std::vector<TelemetrySample> run_loop(FakeRig& rig, const LoopOptions& o, std::v
   Session session(*rig.set, ctl, std::move(script), &rig.sim, nullptr);
   TelemetryRing ring(1024);
   ControlLoop loop(session, o, ring, nullptr);
-  std::vector<TelemetrySample> out;
-  std::atomic<bool> done{false};
-  std::thread consumer([&] {
-    TelemetrySample s;
-    for (;;) {
-      if (ring.try_pop(s)) {
-        out.push_back(s);
-      } else if (done.load()) {
-        if (ring.empty()) break;
-      } else {
-        std::this_thread::yield();
-      }
-    }
-  });
-  loop.run();
-  done = true;
-  consumer.join();
-  return out;
+  return run_and_drain(loop, ring);
 }
 
 struct Timing {
