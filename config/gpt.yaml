@@ -75,3 +75,4 @@ daemon:
   stats_window_s: 1.0           # loop statistics window
   backend: sim                  # sim (hardware backends arrive with the drivers issue)
   record_dir: ""                # default recording directory ("" = only with --record)
+  record_min_free_min: 10.0     # start-up refuses a recording directory without room for this many minutes

@@ -359,6 +359,7 @@ int main(int argc, char** argv) {
   meta.fast = fast;
   meta.sim = use_sim;
   meta.period_s = period_s;
+  meta.min_free_s = cfg.daemon.record_min_free_min * 60.0;
   meta.software_version = GPT_VERSION_STRING;
   meta.backend = devices.name();
   meta.config_source = cfg.source;
@@ -375,6 +376,8 @@ int main(int argc, char** argv) {
       if (saved) b->trial_saved(trial, file, t_s);
       else b->trial_started(trial, file, t_s);
     };
+    meta.on_trial_failed = [b = bridge.get()](std::uint32_t trial, const std::string&, const std::string& reason,
+                                              double t_s) { b->trial_failed(trial, reason, t_s); };
   }
   std::unique_ptr<gpt::runtime::Recorder> recorder;
   try {
@@ -477,9 +480,10 @@ int main(int argc, char** argv) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   print_stats(loop, session, fast, wall_s);
-  spdlog::info("recorder: {} samples, {} trials completed, {} recorder drops{}", recorder->samples_seen(),
-               recorder->trials_completed(), rec_ring.dropped(),
+  spdlog::info("recorder: {} samples, {} trials completed, {} failed, {} recorder drops{}", recorder->samples_seen(),
+               recorder->trials_completed(), recorder->trials_failed(), rec_ring.dropped(),
                record_dir.empty() ? "" : ", files in " + record_dir);
+  if (!recorder->error().empty()) spdlog::error("recording failed: {} (exit code {})", recorder->error(), kExitOther);
   if (loop.stalled()) spdlog::warn("control loop was stalled on purpose (--test-stall-after)");
   spdlog::info("gptd stopped ({})", gpt::runtime::to_string(loop.end_reason()));
   if (!recorder->error().empty()) return kExitOther;

@@ -3,6 +3,7 @@
 # driver: devices arrive through the DeviceSet, simulation through SimLink.
 add_library(gpt_runtime STATIC
   src/control_loop.cpp
+  src/durable_file.cpp
   src/loop_stats.cpp
   src/notify.cpp
   src/recorder.cpp

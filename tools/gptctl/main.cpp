@@ -88,20 +88,25 @@ void print_status(const gpt_dds_Status& s, bool json) {
         "{\"daemon_id\":%s,\"software_version\":%s,\"dds_version\":%s,\"device_profile\":%s,\"backend\":%s,"
         "\"config_digest\":%s,\"rt_status\":%s,\"degraded\":%s,\"state\":%s,\"state_id\":%u,\"faults\":%u,"
         "\"trial\":%u,\"in_trial\":%s,\"running\":%s,\"control_rate_Hz\":%s,\"telemetry_rate_Hz\":%s,"
-        "\"max_force_N\":%s,\"last_trial_file\":%s,\"commands_accepted\":%llu,\"commands_rejected\":%llu}\n",
+        "\"max_force_N\":%s,\"last_trial_file\":%s,\"commands_accepted\":%llu,\"commands_rejected\":%llu,"
+        "\"recording_error\":%s}\n",
         json_str(s.daemon_id).c_str(), json_str(s.software_version).c_str(), json_str(s.dds_version).c_str(),
         json_str(s.device_profile).c_str(), json_str(s.backend).c_str(), json_str(s.config_digest).c_str(),
         json_str(s.rt_status).c_str(), s.degraded ? "true" : "false", json_str(gpt::dds::state_name(s.state)).c_str(),
         s.state, s.faults, s.trial, s.in_trial ? "true" : "false", s.running ? "true" : "false",
         json_num(s.control_rate_Hz).c_str(), json_num(s.telemetry_rate_Hz).c_str(), json_num(s.max_force_N).c_str(),
         json_str(s.last_trial_file).c_str(), static_cast<unsigned long long>(s.commands_accepted),
-        static_cast<unsigned long long>(s.commands_rejected));
+        static_cast<unsigned long long>(s.commands_rejected), json_str(s.recording_error).c_str());
   } else {
     std::printf("daemon          %s (%s)\n", s.daemon_id, s.running ? "running" : "stopping");
     std::printf("state           %s\n", gpt::dds::state_name(s.state));
     std::printf("faults          0x%x\n", s.faults);
-    std::printf("trial           %u%s\n", s.trial, s.in_trial ? " (recording)" : "");
+    std::printf("trial           %u%s\n", s.trial,
+                s.recording_error[0] ? (s.in_trial ? " (in trial, RECORDING FAILED)" : " (RECORDING FAILED)")
+                : s.in_trial         ? " (in trial)"
+                                     : "");
     std::printf("last trial file %s\n", s.last_trial_file[0] ? s.last_trial_file : "-");
+    if (s.recording_error[0]) std::printf("RECORDING FAILED %s\n", s.recording_error);
     std::printf("device profile  %s\n", s.device_profile);
     std::printf("backend         %s\n", s.backend);
     std::printf("config digest   %s\n", s.config_digest);

@@ -78,6 +78,7 @@ Config read(const YAML::Node& root, const std::string& file, ErrorList& errs) {
     int backend = 0;
     if (r.opt_enum("backend", backend, kBackends)) d.backend = kBackends[static_cast<std::size_t>(backend)];
     r.opt("record_dir", d.record_dir);
+    r.opt("record_min_free_min", d.record_min_free_min, between(0, 10080));
     if (d.telemetry_rate_Hz > p.control_rate_Hz) {
       r.error("must not exceed control_rate_Hz", "telemetry_rate_Hz");
     }
@@ -161,7 +162,7 @@ std::string to_yaml(const Config& c) {
   os << "daemon:\n  rt_priority: " << d.rt_priority << "\n  lock_memory: " << (d.lock_memory ? "true" : "false")
      << "\n  cpu: " << d.cpu << "\n  telemetry_rate_Hz: " << num(d.telemetry_rate_Hz)
      << "\n  stats_window_s: " << num(d.stats_window_s) << "\n  backend: " << d.backend
-     << "\n  record_dir: " << dir.c_str() << "\n";
+     << "\n  record_dir: " << dir.c_str() << "\n  record_min_free_min: " << num(d.record_min_free_min) << "\n";
   if (!c.devices.empty()) {
     YAML::Emitter e;
     e << YAML::BeginMap << YAML::Key << "devices" << YAML::Value << YAML::BeginSeq;

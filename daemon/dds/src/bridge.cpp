@@ -567,7 +567,24 @@ void Bridge::trial_event(std::uint8_t kind, std::uint32_t trial, const std::stri
 }
 
 void Bridge::trial_started(std::uint32_t trial, const std::string& file, double t_s) {
+  {
+    std::lock_guard<std::mutex> lk(impl_->st_mu);
+    set_string(impl_->status.recording_error, "");
+  }
   trial_event(static_cast<std::uint8_t>(EventKind::kTrialStarted), trial, file, t_s);
+}
+
+void Bridge::trial_failed(std::uint32_t trial, const std::string& reason, double t_s) {
+  Impl& m = *impl_;
+  gpt_dds_Event ev{};
+  ev.t_s = t_s;
+  ev.kind = static_cast<std::uint8_t>(EventKind::kRecordingFailed);
+  ev.trial = trial;
+  set_string(ev.text, reason);
+  m.write_event(ev);
+  std::lock_guard<std::mutex> lk(m.st_mu);
+  set_string(m.status.recording_error, reason.empty() ? std::string("recording failed") : reason);
+  m.write_status_locked();
 }
 
 void Bridge::trial_saved(std::uint32_t trial, const std::string& file, double t_s) {

@@ -36,6 +36,7 @@ const char* event_kind_name(std::uint8_t k) noexcept {
     case EventKind::kTrialStarted: return "TrialStarted";
     case EventKind::kTrialSaved: return "TrialSaved";
     case EventKind::kEventsDropped: return "EventsDropped";
+    case EventKind::kRecordingFailed: return "RecordingFailed";
   }
   return "?";
 }

@@ -1,17 +1,24 @@
 #include "gpt/runtime/recorder.hpp"
 
 #include "gpt/recording/schema.hpp"
+#include "gpt/runtime/durable_file.hpp"
+
+#include <fcntl.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cinttypes>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -147,7 +154,12 @@ unsigned highest_trial_number(const std::string& dir) {
 struct Recorder::Trial {
   unsigned number = 0;
   std::string csv_path, yaml_path;
-  std::FILE* csv = nullptr;
+  LineFile csv;                       ///< open while the trial records
+  std::unique_ptr<ReplaceFile> yaml;  ///< holds the reservation for the final yaml
+  bool failed = false;
+  std::string fail_reason;
+  double fail_t_s = 0.0;
+  std::uint64_t rows_on_file() const noexcept { return csv.lines_written() > 0 ? csv.lines_written() - 1 : 0; }
   TelemetrySample first{};
   TelemetrySample last{};
   std::string start_utc, end_utc;
@@ -162,6 +174,73 @@ struct Recorder::Trial {
   bool dirty = false;
 };
 
+std::size_t row_bytes_estimate(bool sim) noexcept {
+  // A t_s of up to 99999 s and reals of a few digits before the point take
+  // 9..12 characters with the comma ("%.6f"); 16 per column leaves room.
+  std::size_t n = 0;
+  for (const recording::Column& c : recording::columns())
+    if (!c.sim_only || sim) ++n;
+  return 16 * n;
+}
+
+namespace {
+
+/// Start-up check: the directory takes a file that is written, synced and
+/// removed. Root bypasses permission bits, so access(2) would not tell.
+void probe_writable(const std::string& dir) {
+  const std::string probe = (fs::path(dir) / (".gptd-write-probe-" + std::to_string(::getpid()))).string();
+  const int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    throw std::runtime_error("recording directory '" + dir + "' is not writable: " + std::strerror(errno));
+  }
+  const char byte = '\n';
+  int err = 0;
+  if (::write(fd, &byte, 1) != 1) err = errno != 0 ? errno : ENOSPC;
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  ::unlink(probe.c_str());
+  if (err != 0) {
+    throw std::runtime_error("recording directory '" + dir + "' is not writable: " + std::strerror(err));
+  }
+}
+
+void check_free_space(const std::string& dir, double min_free_s, double period_s, bool sim) {
+  if (!(min_free_s > 0.0)) return;
+  struct statvfs v {};
+  if (::statvfs(dir.c_str(), &v) != 0) {
+    throw std::runtime_error("recording directory '" + dir + "': cannot read its free space: " +
+                             std::strerror(errno));
+  }
+  const double free_B = static_cast<double>(v.f_bavail) * static_cast<double>(v.f_frsize);
+  const double need_B = min_free_s / period_s * static_cast<double>(row_bytes_estimate(sim));
+  if (free_B < need_B) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "recording directory '%s' has %.1f MiB free, less than the %.1f MiB that %.0f s of recording "
+                  "need (%.0f Hz, about %zu bytes a row; daemon.record_min_free_min)",
+                  dir.c_str(), free_B / 1048576.0, need_B / 1048576.0, min_free_s, 1.0 / period_s,
+                  row_bytes_estimate(sim));
+    throw std::runtime_error(buf);
+  }
+}
+
+/// trial-NNNN.yaml.tmp: a final yaml's reservation, left only by a process
+/// that was killed during a trial (never data: the trial's yaml says
+/// `status: recording`).
+void remove_stale_temporaries(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& ent : fs::directory_iterator(dir, ec)) {
+    const std::string name = ent.path().filename().string();
+    if (name.rfind("trial-", 0) == 0 && name.size() > 9 && name.ends_with(".yaml.tmp") && ent.is_regular_file(ec)) {
+      std::error_code rm;
+      fs::remove(ent.path(), rm);
+      if (!rm) spdlog::warn("recorder: removed {} left by an earlier run", ent.path().string());
+    }
+  }
+}
+
+}  // namespace
+
 Recorder::Recorder(TelemetryRing& ring, RecorderMeta meta) : ring_(ring), meta_(std::move(meta)) {
   if (!meta_.dir.empty()) {
     std::error_code ec;
@@ -169,16 +248,14 @@ Recorder::Recorder(TelemetryRing& ring, RecorderMeta meta) : ring_(ring), meta_(
     if (!fs::is_directory(meta_.dir)) {
       throw std::runtime_error("cannot create recording directory '" + meta_.dir + "': " + ec.message());
     }
+    probe_writable(meta_.dir);
+    check_free_space(meta_.dir, meta_.min_free_s, meta_.period_s, meta_.sim);
+    remove_stale_temporaries(meta_.dir);
     next_number_ = highest_trial_number(meta_.dir) + 1;
   }
 }
 
-Recorder::~Recorder() {
-  if (trial_ != nullptr) {
-    if (trial_->csv != nullptr) std::fclose(trial_->csv);
-    delete trial_;
-  }
-}
+Recorder::~Recorder() { delete trial_; }
 
 void Recorder::run(const std::atomic<bool>& producer_done) {
   TelemetrySample s;
@@ -192,7 +269,7 @@ void Recorder::run(const std::atomic<bool>& producer_done) {
     if (trial_ != nullptr && trial_->dirty) {
       const auto now = std::chrono::steady_clock::now();
       if (!any || now - trial_->last_flush >= std::chrono::duration<double>(meta_.flush_interval_s)) {
-        std::fflush(trial_->csv);
+        if (!trial_->failed && !trial_->csv.flush()) fail_trial(trial_->csv.error(), last_.t_s);
         trial_->last_flush = now;
         trial_->dirty = false;
       }
@@ -211,13 +288,10 @@ void Recorder::consume(const TelemetrySample& s) {
   if ((s.flags & kSampleTrialBegin) != 0 && trial_ == nullptr) begin_trial(s);
   if (trial_ != nullptr && s.in_trial()) {
     Trial& t = *trial_;
-    if (t.csv != nullptr) {
+    if (t.csv.is_open() && !t.failed) {
       char row[recording::kMaxRowBytes];
       const int n = format_csv_row(s, meta_.sim, row, sizeof row);
-      if (std::fwrite(row, 1, static_cast<std::size_t>(n), t.csv) != static_cast<std::size_t>(n) && error_.empty()) {
-        error_ = "write failed: " + t.csv_path;
-        spdlog::error("recorder: {}", error_);
-      }
+      if (!t.csv.append(row, static_cast<std::size_t>(n))) fail_trial(t.csv.error(), s.t_s);
       t.dirty = true;
     }
     ++t.rows;
@@ -291,22 +365,36 @@ void Recorder::begin_trial(const TelemetrySample& s) {
     std::snprintf(name, sizeof name, "trial-%04u", t.number);
     t.csv_path = (fs::path(meta_.dir) / (std::string(name) + ".csv")).string();
     t.yaml_path = (fs::path(meta_.dir) / (std::string(name) + ".yaml")).string();
-    t.csv = std::fopen(t.csv_path.c_str(), "wx");  // never overwrite an existing trial
-    if (t.csv == nullptr) {
-      error_ = "cannot create " + t.csv_path;
-      spdlog::error("recorder: {}", error_);
+    t.yaml = std::make_unique<ReplaceFile>(t.yaml_path);
+    const std::string h = csv_header(meta_.sim) + "\n";
+    if (!t.csv.create(t.csv_path) || !t.csv.append(h.data(), h.size()) || !t.csv.flush()) {
+      fail_trial(t.csv.error(), s.t_s);
     } else {
-      const std::string h = csv_header(meta_.sim) + "\n";
-      std::fwrite(h.data(), 1, h.size(), t.csv);
-      std::fflush(t.csv);
-      files_.push_back(t.csv_path);
-      files_.push_back(t.yaml_path);
-      write_yaml(false, "");
-      if (meta_.on_trial) meta_.on_trial(false, t.number, t.csv_path, s.t_s);
+      const std::string y = trial_yaml("recording", "");
+      // The final yaml is written into space taken now, so that a disk that
+      // fills up during the trial cannot keep it from saying what happened.
+      if (!t.yaml->commit(y) || !t.yaml->reserve(std::max<std::size_t>(std::size_t{64} << 10, 4 * y.size()))) {
+        fail_trial(t.yaml->error(), s.t_s);
+      } else if (meta_.on_trial) {
+        meta_.on_trial(false, t.number, t.csv_path, s.t_s);
+      }
     }
   }
   spdlog::info("t={:.3f} s trial {} started (subject {}, force {:.1f} N){}{}", s.t_s, t.number, s.op.subject,
-               s.op.force_N, t.csv ? ": recording to " : "", t.csv ? t.csv_path : "");
+               s.op.force_N, t.csv.is_open() && !t.failed ? ": recording to " : "",
+               t.csv.is_open() && !t.failed ? t.csv_path : "");
+}
+
+void Recorder::fail_trial(const std::string& reason, double t_s) {
+  Trial& t = *trial_;
+  if (t.failed) return;
+  t.failed = true;
+  t.fail_reason = reason;
+  t.fail_t_s = t_s;
+  if (error_.empty()) error_ = reason;
+  spdlog::error("t={:.3f} s trial {}: RECORDING FAILED: {} ({} rows on file; the rest of this trial is not recorded)",
+                t_s, t.number, reason, t.rows_on_file());
+  if (meta_.on_trial_failed) meta_.on_trial_failed(t.number, t.csv_path, reason, t_s);
 }
 
 void Recorder::end_trial(const TelemetrySample& s) {
@@ -317,26 +405,41 @@ void Recorder::end_trial(const TelemetrySample& s) {
                        : (s.flags & kSampleFinal)  ? "end-of-run"
                        : (s.flags & kSampleTrialEnd) ? "stop"
                                                       : "recorder-end";
-  if (t.csv != nullptr) {
-    std::fflush(t.csv);
-    std::fclose(t.csv);
-    t.csv = nullptr;
-    write_yaml(true, reason);
-    if (meta_.on_trial) meta_.on_trial(true, t.number, t.csv_path, s.t_s);
+  bool saved = false;
+  if (!meta_.dir.empty()) {
+    if (!t.failed && !t.csv.close()) fail_trial(t.csv.error(), s.t_s);
+    if (t.failed) (void)t.csv.close();
+    // An unreserved yaml (creation failed at Start) is still attempted: the
+    // disk may have room again.
+    if (t.yaml->commit(trial_yaml(t.failed ? "failed" : "complete", reason))) {
+      saved = !t.failed;
+    } else {
+      const std::string why = "cannot write the final trial metadata: " + t.yaml->error();
+      if (!t.failed) fail_trial(why, s.t_s);
+      else spdlog::error("t={:.3f} s trial {}: {}", s.t_s, t.number, why);
+    }
+    if (saved && meta_.on_trial) meta_.on_trial(true, t.number, t.csv_path, s.t_s);
   }
-  ++trials_completed_;
-  spdlog::info("t={:.3f} s trial {} ended ({}): {} rows, {:.3f} s, max force_des {:.1f} N", s.t_s, t.number, reason,
-               t.rows, s.t_s - t.first.t_s, t.force_max_N);
+  if (t.failed) {
+    ++trials_failed_;
+    spdlog::error("t={:.3f} s trial {} ended ({}) but its recording FAILED: {} of {} rows on file ({})", s.t_s,
+                  t.number, reason, t.rows_on_file(), t.rows, t.fail_reason);
+  } else {
+    ++trials_completed_;
+    spdlog::info("t={:.3f} s trial {} ended ({}): {} rows, {:.3f} s, max force_des {:.1f} N{}", s.t_s, t.number,
+                 reason, t.rows, s.t_s - t.first.t_s, t.force_max_N, saved ? ", saved" : "");
+  }
   delete trial_;
   trial_ = nullptr;
 }
 
-void Recorder::write_yaml(bool complete, const char* end_reason) {
+std::string Recorder::trial_yaml(const char* status, const char* end_reason) const {
   const Trial& t = *trial_;
+  const bool complete = std::strcmp(status, "recording") != 0;  // complete or failed: the trial has ended
   YAML::Emitter y;
   y << YAML::BeginMap;
   y << YAML::Key << "format" << YAML::Value << "gptd-trial/1";
-  y << YAML::Key << "status" << YAML::Value << (complete ? "complete" : "recording");
+  y << YAML::Key << "status" << YAML::Value << status;
   y << YAML::Key << "trial" << YAML::Value << t.number;
   y << YAML::Key << "daemon_trial" << YAML::Value << t.first.trial;
   y << YAML::Key << "csv" << YAML::Value << fs::path(t.csv_path).filename().string();
@@ -364,10 +467,18 @@ void Recorder::write_yaml(bool complete, const char* end_reason) {
     if (!meta_.fast) y << YAML::Key << "utc" << YAML::Value << t.end_utc;
     y << YAML::Key << "reason" << YAML::Value << end_reason;
     y << YAML::EndMap;
+    if (t.failed) {
+      y << YAML::Key << "failure" << YAML::Value << YAML::BeginMap;
+      y << YAML::Key << "reason" << YAML::Value << YAML::DoubleQuoted << t.fail_reason;
+      y << YAML::Key << "t_s" << YAML::Value << num(t.fail_t_s);
+      y << YAML::Key << "rows_on_file" << YAML::Value << t.rows_on_file();
+      y << YAML::EndMap;
+    }
 
     y << YAML::Key << "summary" << YAML::Value << YAML::BeginMap;
     y << YAML::Key << "duration_s" << YAML::Value << num(t.last.t_s - t.first.t_s);
-    y << YAML::Key << "rows" << YAML::Value << t.rows;
+    y << YAML::Key << "rows" << YAML::Value << t.rows_on_file();
+    y << YAML::Key << "rows_lost" << YAML::Value << (t.rows - std::min(t.rows, t.rows_on_file()));
     y << YAML::Key << "ticks" << YAML::Value << (t.last.tick - t.first.tick + 1);
     y << YAML::Key << "force_des_max_N" << YAML::Value << num(t.force_max_N);
     y << YAML::Key << "force_des_mean_N" << YAML::Value
@@ -418,23 +529,7 @@ void Recorder::write_yaml(bool complete, const char* end_reason) {
   if (!meta_.scenario_yaml.empty()) emit_embedded(y, "scenario", meta_.scenario_yaml);
   y << YAML::EndMap;
 
-  const std::string tmp = t.yaml_path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << y.c_str() << "\n";
-    f.flush();
-    if (!f) {
-      error_ = "cannot write " + tmp;
-      spdlog::error("recorder: {}", error_);
-      return;
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, t.yaml_path, ec);  // atomic replace (same directory)
-  if (ec) {
-    error_ = "cannot rename " + tmp + ": " + ec.message();
-    spdlog::error("recorder: {}", error_);
-  }
+  return std::string(y.c_str()) + "\n";
 }
 
 }  // namespace gpt::runtime

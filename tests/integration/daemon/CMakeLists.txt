@@ -12,3 +12,15 @@ target_compile_definitions(gptd_integration_test PRIVATE
   GPTD_BIN="$<TARGET_FILE:gptd>"
   GPT_SOURCE_DIR="${gptd_SOURCE_DIR}")
 add_dependencies(gptd_integration_test gptd)
+#  * gpt_recording_integrity_test: checked recorder files, full disks (label unit;
+#    the full-disk cases need a private tmpfs, i.e. root, and skip without)
+gpt_add_gtest(NAME gpt_recording_integrity_test SOURCES test_recording_integrity.cpp
+  LIBS gpt_runtime gpt_recording LABELS unit TIMEOUT 60)
+#  * gptd_recording_test: gptd's start-up checks of the recording directory and a
+#    disk filling up during a real-time trial (label integration; DDS domain 229;
+#    needs a private mount namespace, i.e. root, and skips without)
+gpt_add_gtest(NAME gptd_recording_test SOURCES test_gptd_recording.cpp
+  LIBS Threads::Threads LABELS integration TIMEOUT 300)
+target_compile_definitions(gptd_recording_test PRIVATE
+  GPTD_BIN="$<TARGET_FILE:gptd>" GPTCTL_BIN="$<TARGET_FILE:gptctl>")
+add_dependencies(gptd_recording_test gptd gptctl)

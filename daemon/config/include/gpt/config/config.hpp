@@ -29,6 +29,7 @@ struct DaemonConfig {
   double stats_window_s = 1.0;     ///< loop statistics window
   std::string backend = "sim";     ///< sim (the virtual plant) or rig (the `devices:` section)
   std::string record_dir;          ///< default recording directory ("" = no recording)
+  double record_min_free_min = 10; ///< minutes of recording the directory must have room for at start-up (0 = no check)
 };
 
 struct Config {

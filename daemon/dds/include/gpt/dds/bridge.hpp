@@ -123,6 +123,9 @@ class Bridge {
   /// TrialSaved events naming the file, and update the status.
   void trial_started(std::uint32_t trial, const std::string& file, double t_s);
   void trial_saved(std::uint32_t trial, const std::string& file, double t_s);
+  /// A RecordingFailed event (text = reason) and the status's recording_error;
+  /// the next trial_started() clears that field.
+  void trial_failed(std::uint32_t trial, const std::string& reason, double t_s);
   /// The real-time result is known only once the control thread runs.
   void set_rt_status(const std::string& text, bool degraded);
 

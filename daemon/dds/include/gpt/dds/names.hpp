@@ -36,6 +36,7 @@ enum class EventKind : std::uint8_t {
   kTrialStarted = 7,   ///< text = file being written
   kTrialSaved = 8,     ///< text = file written
   kEventsDropped = 9,  ///< bits = events the daemon lost (per-tick overflow)
+  kRecordingFailed = 10,  ///< text = what failed (file, operation, errno text)
 };
 
 /// Bridge-local SetParam parameter (Command::param), beside gpt::core::ParamId 1..6.
