@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <string>
@@ -149,6 +150,17 @@ gpt::plant::ScriptCheck script_check(const gpt::core::Params& params) {
   };
 }
 
+/// CLI11's range checks compare, and every comparison with NaN is false:
+/// numbers given on the command line must be finite first.
+const CLI::Validator kFinite(
+    [](std::string& s) {
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return "must be a finite number, not '" + s + "'";
+      return std::string();
+    },
+    "FINITE");
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,10 +175,12 @@ int main(int argc, char** argv) {
   app.add_flag("--sim", sim, "drive the in-process virtual plant (otherwise the devices of daemon.backend: rig)");
   app.add_option("--scenario", scenario_file, "simulation scenario (YAML); default: the embedded default scenario");
   app.add_flag("--fast", fast, "virtual time: run as fast as possible, exit at the scenario's end_time_s");
-  app.add_option("--duration", duration_s, "stop after S seconds of (virtual or real) time")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--duration", duration_s, "stop after S seconds of (virtual or real) time (at most 1e6 s)")
+      ->check(kFinite)
+      ->check(CLI::Range(1e-6, 1e6));  // the bound of a scenario's end_time_s
   app.add_option("--record", record_dir, "write DIR/trial-NNNN.csv and .yaml for every trial");
   app.add_option("--rate", rate_Hz, "control rate in Hz (default: config control_rate_Hz, 1000)")
+      ->check(kFinite)
       ->check(CLI::Range(10.0, 10000.0));  // same bounds as control_rate_Hz in the config
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|critical|off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -183,11 +197,14 @@ int main(int argc, char** argv) {
                "print the operator settings and configuration keys with units and bounds (docs/parameters.md)");
   app.add_option("--test-stall-after", stall_after_s,
                  "TEST ONLY: the control thread stops ticking at this time (watchdog test)")
+      ->check(kFinite)
       ->group("");  // hidden
   double pause_at_s = -1.0, pause_s = 0.0;
   unsigned skip_every = 0, skip_cycles = 0;
-  app.add_option("--test-pause-at", pause_at_s, "TEST ONLY: hold the control thread once at this time")->group("");
-  app.add_option("--test-pause-s", pause_s, "TEST ONLY: for this long")->group("");
+  app.add_option("--test-pause-at", pause_at_s, "TEST ONLY: hold the control thread once at this time")
+      ->check(kFinite)
+      ->group("");
+  app.add_option("--test-pause-s", pause_s, "TEST ONLY: for this long")->check(kFinite)->group("");
   app.add_option("--test-skip-every", skip_every, "TEST ONLY: --fast: after every N ticks ...")->group("");
   app.add_option("--test-skip-cycles", skip_cycles, "TEST ONLY: ... skip this many cycles")->group("");
 

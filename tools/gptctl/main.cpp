@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -264,6 +265,42 @@ int run_events(const Options& o, bool follow, double duration_s) {
   return 0;
 }
 
+/// CLI11's range checks compare, and every comparison with NaN is false:
+/// a number from the command line must be finite first.
+const CLI::Validator kFinite(
+    [](std::string& s) {
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return "must be a finite number, not '" + s + "'";
+      return std::string();
+    },
+    "FINITE");
+
+/// "-inf", "-nan", "+infinity" ...: CLI11 would read the leading '-' as an
+/// option and answer something unrelated; such a value is never valid here.
+bool non_finite_word(const char* a) {
+  std::string s(a);
+  if (!s.empty() && (s[0] == '-' || s[0] == '+')) s.erase(0, 1);
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s == "inf" || s == "infinity" || s == "nan";
+}
+
+/// The first word that is neither an option nor the value of a global
+/// option: the subcommand the user meant (CLI11 would only say that one is
+/// required).
+const char* subcommand_word(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--domain" || a == "--timeout") {
+      ++i;
+      continue;
+    }
+    if (!a.empty() && a[0] == '-') continue;
+    return argv[i];
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -274,6 +311,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id (default $GPT_DDS_DOMAIN or 0)")->check(CLI::Range(0u, 230u));
   app.add_flag("--json", o.json, "machine-readable output (one JSON object per line)");
   app.add_option("--timeout", o.timeout_s, "seconds to wait for the daemon and its acknowledgement")
+      ->check(kFinite)
       ->check(CLI::PositiveNumber);
 
   auto* status = app.add_subcommand("status", "print the daemon's status");
@@ -282,9 +320,9 @@ int main(int argc, char** argv) {
   int subject = 0;
   double force_N = NAN, percent = NAN, baseline_N = NAN;
   start->add_option("--subject", subject, "subject number")->required()->check(CLI::NonNegativeNumber);
-  auto* f_opt = start->add_option("--force-N", force_N, "resistance force, N");
-  auto* p_opt = start->add_option("--percent-bl", percent, "resistance in % of the baseline force");
-  auto* b_opt = start->add_option("--baseline-N", baseline_N, "baseline force for --percent-bl, N");
+  auto* f_opt = start->add_option("--force-N", force_N, "resistance force, N")->check(kFinite);
+  auto* p_opt = start->add_option("--percent-bl", percent, "resistance in % of the baseline force")->check(kFinite);
+  auto* b_opt = start->add_option("--baseline-N", baseline_N, "baseline force for --percent-bl, N")->check(kFinite);
   f_opt->excludes(p_opt)->excludes(b_opt);
   p_opt->needs(b_opt);
   b_opt->needs(p_opt);
@@ -296,8 +334,10 @@ int main(int argc, char** argv) {
   start->add_option("--haptic", haptic, "force display: haptic element (default free-space)")
       ->check(CLI::IsMember({"free-space", "constant-force", "spring", "damper"}));
   start->add_option("--stiffness-N-m", stiffness_N_m, "force display: spring stiffness k, N/m (0..1e5)")
+      ->check(kFinite)
       ->check(CLI::Range(0.0, 1e5));
   start->add_option("--damping-Ns-m", damping_Ns_m, "force display: damper coefficient c, N*s/m (0..1e4)")
+      ->check(kFinite)
       ->check(CLI::Range(0.0, 1e4));
 
   auto* stop = app.add_subcommand("stop", "stop the trial / reel (-> Idle; the trial is saved)");
@@ -312,19 +352,38 @@ int main(int argc, char** argv) {
   set->add_option("key", key, "ramp_time_s | reel_speed_rad_s | reel_tau0_Nm | friction_comp_Nm | force_N | "
                               "walking_angle_rad | telemetry_rate_Hz")
       ->required();
-  set->add_option("value", value, "new value (SI units of the key)")->required();
+  set->add_option("value", value, "new value (SI units of the key)")->required()->check(kFinite);
 
   auto* monitor = app.add_subcommand("monitor", "a refreshing line of live telemetry");
   long count = 0;
   double duration_s = 0;
   monitor->add_option("--count", count, "stop after N samples");
-  monitor->add_option("--duration", duration_s, "stop after S seconds");
+  monitor->add_option("--duration", duration_s, "stop after S seconds")->check(kFinite);
 
   auto* events = app.add_subcommand("events", "print recent events (transient-local history)");
   bool follow = false;
   double ev_duration_s = 0;
   events->add_flag("--follow,-f", follow, "keep printing new events");
-  events->add_option("--duration", ev_duration_s, "stop after S seconds");
+  events->add_option("--duration", ev_duration_s, "stop after S seconds")->check(kFinite);
+
+  for (int i = 1; i < argc; ++i) {
+    if (non_finite_word(argv[i])) {
+      std::fprintf(stderr, "gptctl: '%s': not a finite number\n", argv[i]);
+      return kUsage;
+    }
+  }
+  if (const char* word = subcommand_word(argc, argv)) {
+    bool known = false;
+    std::string names;
+    for (const CLI::App* s : app.get_subcommands({})) {
+      known = known || s->get_name() == word;
+      names += (names.empty() ? "" : ", ") + s->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "gptctl: unknown subcommand '%s' (one of: %s; --help)\n", word, names.c_str());
+      return kUsage;
+    }
+  }
 
   try {
     app.parse(argc, argv);

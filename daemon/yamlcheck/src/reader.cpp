@@ -1,6 +1,10 @@
 #include "gpt/yamlcheck/reader.hpp"
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -25,7 +29,47 @@ std::string ErrorList::str() const {
 LoadError::LoadError(ErrorList errors)
     : std::runtime_error(errors.str()), errors_(std::move(errors)) {}
 
-static YAML::Node parse_impl(std::istream& in, const std::string& name, ErrorList& errs) {
+namespace {
+
+constexpr int kMaxDepth = 64;  ///< deeper nesting is refused (no loader needs more than a few levels)
+
+std::string key_path(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+/// yaml-cpp keeps every pair of a mapping, but a lookup finds only the
+/// first: a repeated key would silently lose its later value. Each repeat is
+/// an error at the repeat, naming the first occurrence's line.
+void check_keys(const YAML::Node& n, const std::string& name, const std::string& path, int depth, ErrorList& errs) {
+  if (depth > kMaxDepth) {
+    errs.add({name, n.Mark().line + 1, n.Mark().column + 1, path,
+              "nested deeper than " + std::to_string(kMaxDepth) + " levels"});
+    return;
+  }
+  if (n.IsMap()) {
+    std::vector<std::pair<std::string, YAML::Mark>> seen;
+    for (const auto& kv : n) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+      if (kv.first.IsScalar()) {
+        for (const auto& [k, mark] : seen) {
+          if (k == key) {
+            errs.add({name, kv.first.Mark().line + 1, kv.first.Mark().column + 1, key_path(path, key),
+                      "duplicate key (first at line " + std::to_string(mark.line + 1) + ", column " +
+                          std::to_string(mark.column + 1) + ")"});
+            break;
+          }
+        }
+        seen.emplace_back(key, kv.first.Mark());
+      }
+      check_keys(kv.second, name, key_path(path, key), depth + 1, errs);
+    }
+  } else if (n.IsSequence()) {
+    std::size_t i = 0;
+    for (const auto& item : n) check_keys(item, name, path + "[" + std::to_string(i++) + "]", depth + 1, errs);
+  }
+}
+
+YAML::Node parse_impl(std::istream& in, const std::string& name, ErrorList& errs) {
   try {
     YAML::Node n = YAML::Load(in);
     if (!n.IsDefined() || n.IsNull()) return YAML::Node(YAML::NodeType::Map);
@@ -33,6 +77,9 @@ static YAML::Node parse_impl(std::istream& in, const std::string& name, ErrorLis
       errs.add({name, n.Mark().line + 1, n.Mark().column + 1, "", "top level must be a mapping of keys"});
       return YAML::Node();
     }
+    const std::size_t before = errs.issues().size();
+    check_keys(n, name, "", 0, errs);
+    if (errs.issues().size() != before) return YAML::Node();
     return n;
   } catch (const YAML::Exception& e) {
     errs.add({name, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg});
@@ -40,10 +87,24 @@ static YAML::Node parse_impl(std::istream& in, const std::string& name, ErrorLis
   }
 }
 
+}  // namespace
+
 YAML::Node parse_file(const std::string& file, ErrorList& errs) {
+  // Only a regular file: a directory would be read as garbage, a FIFO or a
+  // device could block forever.
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) {
+    errs.add({file, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)});
+    return YAML::Node();
+  }
+  if (!S_ISREG(st.st_mode)) {
+    errs.add({file, 0, 0, "",
+              S_ISDIR(st.st_mode) ? "is a directory, not a YAML file" : "is not a regular file (FIFO, socket or device)"});
+    return YAML::Node();
+  }
   std::ifstream in(file);
   if (!in) {
-    errs.add({file, 0, 0, "", "cannot open file"});
+    errs.add({file, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)});
     return YAML::Node();
   }
   return parse_impl(in, file, errs);

@@ -19,8 +19,15 @@ gpt_add_gtest(NAME gpt_recording_integrity_test SOURCES test_recording_integrity
 #  * gptd_recording_test: gptd's start-up checks of the recording directory and a
 #    disk filling up during a real-time trial (label integration; DDS domain 229;
 #    needs a private mount namespace, i.e. root, and skips without)
+#  * gptd_strict_input_test: gptd and gptctl refuse non-finite numbers, unknown
+#    subcommands, repeated keys, FIFOs and directories as files (label integration; no DDS)
 gpt_add_gtest(NAME gptd_recording_test SOURCES test_gptd_recording.cpp
   LIBS Threads::Threads LABELS integration TIMEOUT 300)
 target_compile_definitions(gptd_recording_test PRIVATE
   GPTD_BIN="$<TARGET_FILE:gptd>" GPTCTL_BIN="$<TARGET_FILE:gptctl>")
+gpt_add_gtest(NAME gptd_strict_input_test SOURCES test_gptd_strict_input.cpp
+  LIBS Threads::Threads LABELS integration TIMEOUT 120)
+target_compile_definitions(gptd_strict_input_test PRIVATE
+  GPTD_BIN="$<TARGET_FILE:gptd>" GPTCTL_BIN="$<TARGET_FILE:gptctl>" GPT_SOURCE_DIR="${gptd_SOURCE_DIR}")
+add_dependencies(gptd_strict_input_test gptd gptctl)
 add_dependencies(gptd_recording_test gptd gptctl)

@@ -33,6 +33,16 @@ constexpr Bound above_upto(double lo, double hi) { return Bound{lo, hi, true, fa
 constexpr Bound at_least(double lo) { return Bound{lo, kInf, false, false}; }
 }  // namespace bounds
 
+// Upper bounds of the PD and adaptation gains of eqs. 2.3.4 and 2.3.5, so
+// that no finite configuration overflows the laws: K_p ≤ 1e6 1/s² keeps the
+// natural frequency √K_p ≤ 1000 rad/s, below the 1 kHz loop's Nyquist
+// frequency (π·1000 rad/s); K_d ≤ 2000 1/s keeps K_d·T ≤ 2 at 1 kHz, where
+// an explicit rate term stops being stable; γ ≤ 1 is 1e8 times the
+// default adaptation gains.
+inline constexpr Bound kPdStiffnessBound{0, 1e6, false, false};
+inline constexpr Bound kPdDampingBound{0, 2000, false, false};
+inline constexpr Bound kAdaptationGainBound{0, 1, false, false};
+
 template <class P, class V>
 void visit_power_model(P& m, V& v, const char* source) {
   using namespace bounds;
@@ -91,8 +101,8 @@ void visit_params(P& p, V& v) {
     v.real("reel_threshold_rad", f.reel_threshold_rad, closed(0, 100), "rad", "eq. 2.4.1");
     v.real("free_space_comp_Nm", f.free_space_comp_Nm, closed(0, 0.15), "N·m", "§2.5.1");
     v.real("sonar_timeout_s", f.sonar_timeout_s, closed(0.01, 5), "s", "§2.2.2 (25 Hz)");
-    v.real("reel_kp_1_s2", f.reel_kp_1_s2, at_least(0), "1/s²", "eq. 2.3.4");
-    v.real("reel_kd_1_s", f.reel_kd_1_s, at_least(0), "1/s", "eq. 2.3.4");
+    v.real("reel_kp_1_s2", f.reel_kp_1_s2, kPdStiffnessBound, "1/s²", "eq. 2.3.4");
+    v.real("reel_kd_1_s", f.reel_kd_1_s, kPdDampingBound, "1/s", "eq. 2.3.4");
     v.real("inertia_kgm2", f.inertia_kgm2, above_upto(0, 1), "kg·m²", "Table 2.1");
     v.real("damping_Nms", f.damping_Nms, closed(0, 1), "N·m·s", "Table 2.1");
     v.real("friction_Nm", f.friction_Nm, closed(0, 1), "N·m", "Table 2.1");
@@ -100,11 +110,11 @@ void visit_params(P& p, V& v) {
   v.section("ident", [&] {
     auto& i = p.ident;
     v.real("amplitude_rad", i.amplitude_rad, above_upto(0, 1000), "rad", "eq. 2.3.6");
-    v.real("kp_1_s2", i.kp_1_s2, at_least(0), "1/s²", "eq. 2.3.4");
-    v.real("kd_1_s", i.kd_1_s, at_least(0), "1/s", "eq. 2.3.4");
+    v.real("kp_1_s2", i.kp_1_s2, kPdStiffnessBound, "1/s²", "eq. 2.3.4");
+    v.real("kd_1_s", i.kd_1_s, kPdDampingBound, "1/s", "eq. 2.3.4");
     v.real("friction_Nm", i.friction_Nm, closed(0, 1), "N·m", "§2.3.2");
-    v.real("gamma_J", i.gamma_J, at_least(0), "—", "eq. 2.3.5");
-    v.real("gamma_b", i.gamma_b, at_least(0), "—", "eq. 2.3.5");
+    v.real("gamma_J", i.gamma_J, kAdaptationGainBound, "—", "eq. 2.3.5");
+    v.real("gamma_b", i.gamma_b, kAdaptationGainBound, "—", "eq. 2.3.5");
     v.real("J0_kgm2", i.J0_kgm2, above_upto(0, 1), "kg·m²", "eq. 2.3.5");
     v.real("b0_Nms", i.b0_Nms, closed(0, 1), "N·m·s", "eq. 2.3.5");
   });

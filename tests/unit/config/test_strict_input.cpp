@@ -1,0 +1,104 @@
+// Strict input shared by every loader (gpt/yamlcheck): repeated keys, files
+// that are not regular files, unreadable files, deep nesting.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "gpt/config/config.hpp"
+#include "gpt/yamlcheck/reader.hpp"
+
+namespace fs = std::filesystem;
+using gpt::yamlcheck::ErrorList;
+using gpt::yamlcheck::LoadError;
+
+namespace {
+
+std::string config_errors(const std::string& text) {
+  try {
+    (void)gpt::config::load_string(text, "site.yaml");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string parse_errors(const std::string& path) {
+  ErrorList errs;
+  (void)gpt::yamlcheck::parse_file(path, errs);
+  return errs.str();
+}
+
+}  // namespace
+
+TEST(StrictInput, ARepeatedSectionIsAnErrorNamingBothLines) {
+  // A site appends a section that is already there: the later value must
+  // not be silently dropped (the first 140 N limit would stay in force).
+  const std::string text = "supervisor:\n  max_force_N: 140\ndaemon:\n  cpu: -1\nsupervisor: {max_force_N: 70}\n";
+  const std::string e = config_errors(text);
+  EXPECT_NE(e.find("site.yaml:5:1: supervisor: duplicate key (first at line 1, column 1)"), std::string::npos) << e;
+}
+
+TEST(StrictInput, ARepeatedKeyInsideASectionIsAnError) {
+  const std::string e = config_errors("supervisor:\n  max_force_N: 140\n  max_force_N: 70\n");
+  EXPECT_NE(e.find("site.yaml:3:3: supervisor.max_force_N: duplicate key (first at line 2, column 3)"),
+            std::string::npos)
+      << e;
+}
+
+TEST(StrictInput, RepeatedKeysInsideSequencesAreFound) {
+  ErrorList errs;
+  (void)gpt::yamlcheck::parse_string("script:\n  - {at_s: 1, command: start}\n  - {at_s: 2, at_s: 3}\n", "s.yaml",
+                                     errs);
+  EXPECT_NE(errs.str().find("s.yaml:3:15: script[1].at_s: duplicate key (first at line 3, column 6)"),
+            std::string::npos)
+      << errs.str();
+}
+
+TEST(StrictInput, DistinctKeysStillLoad) { EXPECT_EQ(config_errors("supervisor:\n  max_force_N: 100\n"), ""); }
+
+TEST(StrictInput, ADirectoryIsNotReadAsAFile) {
+  const std::string e = parse_errors(fs::temp_directory_path().string());
+  EXPECT_NE(e.find("is a directory"), std::string::npos) << e;
+}
+
+TEST(StrictInput, AFifoIsRefusedInsteadOfBlocking) {
+  const fs::path p = fs::temp_directory_path() / ("gpt-fifo-" + std::to_string(::getpid()));
+  fs::remove(p);
+  ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0) << std::strerror(errno);
+  const std::string e = parse_errors(p.string());  // would block forever on open() without the check
+  fs::remove(p);
+  EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
+}
+
+TEST(StrictInput, AMissingFileSaysWhy) {
+  const std::string e = parse_errors("/nonexistent/gpt.yaml");
+  EXPECT_NE(e.find(std::string("cannot open file: ") + std::strerror(ENOENT)), std::string::npos) << e;
+}
+
+TEST(StrictInput, DeepNestingIsNamed) {
+  std::string text = "a: ";
+  for (int i = 0; i < 100; ++i) text += "[";
+  for (int i = 0; i < 100; ++i) text += "]";
+  text += "\n";
+  ErrorList errs;
+  (void)gpt::yamlcheck::parse_string(text, "deep.yaml", errs);
+  EXPECT_NE(errs.str().find("nested deeper than"), std::string::npos) << errs.str();
+}
+
+TEST(StrictInput, GainsHaveUpperBounds) {
+  // eqs. 2.3.4 and 2.3.5: a finite configuration must not overflow the laws.
+  for (const std::string& key :
+       {"force_display:\n  reel_kp_1_s2: 1e308\n", "force_display:\n  reel_kd_1_s: 1e308\n", "ident:\n  kp_1_s2: 1e308\n",
+        "ident:\n  kd_1_s: 1e308\n", "ident:\n  gamma_J: 1e308\n", "ident:\n  gamma_b: 1e308\n"}) {
+    const std::string e = config_errors(key);
+    EXPECT_NE(e.find("site.yaml:2:"), std::string::npos) << key << ": " << e;
+  }
+  EXPECT_EQ(config_errors("force_display:\n  reel_kp_1_s2: 400\n  reel_kd_1_s: 40\n"), "");
+}
