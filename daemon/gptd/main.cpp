@@ -363,7 +363,11 @@ int main(int argc, char** argv) {
     bo.config_digest = gpt::config::digest(cfg);
     bo.rt_status = "starting";
     try {
-      bridge = std::make_unique<gpt::dds::Bridge>(bo, dds_ring, mailbox.add_producer());
+      // Two producer rings: the second is the Stop / ManualReelStop lane, so a
+      // flood of other commands never delays a Stop by more than one tick.
+      gpt::runtime::CommandRing& commands = mailbox.add_producer();
+      gpt::runtime::CommandRing& stops = mailbox.add_producer();
+      bridge = std::make_unique<gpt::dds::Bridge>(bo, dds_ring, commands, &stops);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gptd: DDS: %s\n", e.what());
       devices.stop();

@@ -102,12 +102,12 @@ Reason CommandValidator::check_fields(const gpt_dds_Command& c, core::State stat
   return static_cast<Reason>(why);
 }
 
-Reason CommandValidator::check_seq(const gpt_dds_Command& c) noexcept {
+Reason CommandValidator::check_seq(const gpt_dds_Command& c, std::uint64_t writer) noexcept {
   ++clock_;
   SenderSeq* slot = nullptr;
   SenderSeq* lru = &senders_[0];
   for (auto& s : senders_) {
-    if (s.used != 0 && std::strncmp(s.name, c.sender, sizeof s.name) == 0) {
+    if (s.used != 0 && s.writer == writer && std::strncmp(s.name, c.sender, sizeof s.name) == 0) {
       slot = &s;
       break;
     }
@@ -123,16 +123,48 @@ Reason CommandValidator::check_seq(const gpt_dds_Command& c) noexcept {
   // New sender: take a free slot or forget the least recently used one.
   std::memset(lru->name, 0, sizeof lru->name);
   std::memcpy(lru->name, c.sender, sizeof lru->name - 1);
+  lru->writer = writer;
   lru->last_seq = c.seq;
   lru->used = clock_;
   return Reason::kNone;
 }
 
-Reason CommandValidator::check(const gpt_dds_Command& c, core::State state) noexcept {
+bool CommandValidator::take_token(std::uint64_t writer, double now_s) noexcept {
+  Bucket* b = nullptr;
+  Bucket* lru = &buckets_[0];
+  for (auto& k : buckets_) {
+    if (k.used != 0 && k.writer == writer) {
+      b = &k;
+      break;
+    }
+    if (k.used < lru->used) lru = &k;
+  }
+  if (b == nullptr) {  // a new writer starts with a full bucket
+    b = lru;
+    b->writer = writer;
+    b->tokens = kBurst;
+    b->t_s = now_s;
+  }
+  b->used = clock_;
+  b->tokens = std::min(kBurst, b->tokens + std::max(0.0, now_s - b->t_s) * kRate_Hz);
+  b->t_s = now_s;
+  if (b->tokens < 1.0) return false;
+  b->tokens -= 1.0;
+  return true;
+}
+
+Reason CommandValidator::check(const gpt_dds_Command& c, core::State state, std::uint64_t writer,
+                               double now_s) noexcept {
   if (!sender_ok(c.sender) || c.seq == 0) return Reason::kMalformed;
-  const Reason s = check_seq(c);
+  const Reason s = check_seq(c, writer);
   if (s != Reason::kNone) return s;
-  return check_fields(c, state);
+  const bool stop_lane = c.kind == static_cast<std::uint8_t>(core::CommandKind::kStop) ||
+                         c.kind == static_cast<std::uint8_t>(core::CommandKind::kManualReelStop);
+  const Reason f = check_fields(c, state);
+  // Only commands that would reach the control thread spend the writer's
+  // tokens: invalid ones are answered here and go no further.
+  if (f == Reason::kNone && now_s >= 0.0 && !stop_lane && !take_token(writer, now_s)) return Reason::kRateLimited;
+  return f;
 }
 
 // -------------------------------------------------------------------- bridge
@@ -143,6 +175,8 @@ struct Bridge::Impl {
     std::uint32_t seq = 0;
     std::uint8_t kind = 0;
     char sender[49] = {};
+    std::uint64_t writer = 0;  ///< DDS publication handle of the sender's writer
+    bool in_stop_lane = false;
     bool used = false;
   };
   static constexpr std::size_t kPending = 128;
@@ -151,7 +185,9 @@ struct Bridge::Impl {
   BridgeOptions opt;
   runtime::TelemetryRing& tel_in;
   runtime::CommandRing& cmd_out;
+  runtime::CommandRing* stop_out;  ///< Stop/ManualReelStop lane, or nullptr
   CommandValidator validator;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
 
   Entity participant;
   dds_entity_t tel_writer = 0, ev_writer = 0, st_writer = 0, cmd_reader = 0;
@@ -176,6 +212,8 @@ struct Bridge::Impl {
   Pending pending[kPending];
   std::size_t pend_next = 0;
   std::uint32_t internal_counter = 0;  // command thread only
+  std::chrono::steady_clock::time_point last_reject_status{};  // command thread only
+  bool reject_status_due = false;                              // command thread only
 
   // publisher-thread state
   bool have_published = false;
@@ -186,8 +224,8 @@ struct Bridge::Impl {
   std::atomic<std::uint64_t> c_tel_in{0}, c_tel_pub{0}, c_ev_pub{0}, c_cmd_rx{0}, c_cmd_posted{0}, c_rej_bridge{0},
       c_acks{0}, c_write_err{0}, c_accepted{0}, c_rejected{0};
 
-  Impl(const BridgeOptions& o, runtime::TelemetryRing& t, runtime::CommandRing& c)
-      : opt(o), tel_in(t), cmd_out(c), validator(o.params) {}
+  Impl(const BridgeOptions& o, runtime::TelemetryRing& t, runtime::CommandRing& c, runtime::CommandRing* s)
+      : opt(o), tel_in(t), cmd_out(c), stop_out(s), validator(o.params) {}
 
   // ---- writing helpers (non-real-time threads) ----
   void write_event(gpt_dds_Event& ev) {
@@ -246,7 +284,15 @@ struct Bridge::Impl {
     return false;
   }
 
-  void add_pending(std::uint32_t internal_seq, const gpt_dds_Command& c) {
+  /// Does `writer` have a command in the ordinary ring that the core has not answered yet?
+  bool writer_has_queued(std::uint64_t writer) {
+    std::lock_guard<std::mutex> lk(pend_mu);
+    for (const auto& p : pending)
+      if (p.used && p.writer == writer && !p.in_stop_lane) return true;
+    return false;
+  }
+
+  void add_pending(std::uint32_t internal_seq, const gpt_dds_Command& c, std::uint64_t writer, bool in_stop_lane) {
     std::lock_guard<std::mutex> lk(pend_mu);
     Pending* slot = nullptr;
     for (auto& p : pending)
@@ -263,6 +309,8 @@ struct Bridge::Impl {
     slot->kind = c.kind;
     std::memcpy(slot->sender, c.sender, sizeof slot->sender);
     slot->sender[sizeof slot->sender - 1] = '\0';
+    slot->writer = writer;
+    slot->in_stop_lane = in_stop_lane;
     slot->used = true;
   }
 
@@ -431,10 +479,11 @@ struct Bridge::Impl {
   }
 
   // ---- command thread ----
-  void handle_command(const gpt_dds_Command& c) {
+  void handle_command(const gpt_dds_Command& c, std::uint64_t writer) {
     c_cmd_rx.fetch_add(1, std::memory_order_relaxed);
     const auto st = static_cast<core::State>(state.load(std::memory_order_acquire));
-    Reason r = validator.check(c, st);
+    const double now_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Reason r = validator.check(c, st, writer, now_s);
     char sender[49];
     sanitize_sender(c.sender, sender);
     char detail[64] = "";
@@ -455,8 +504,17 @@ struct Bridge::Impl {
       internal_counter = (internal_counter + 1) & kInternalSeqMask;
       if (internal_counter == 0) internal_counter = 1;
       oc.seq = kInternalSeqTag | internal_counter;
-      add_pending(oc.seq, c);  // before the push: the core may answer at once
-      if (cmd_out.try_push(oc)) {
+      // Stop and ManualReelStop take their own lane, unless this writer still
+      // has commands queued in the ordinary ring: a writer's commands reach
+      // the core in the order it sent them (a Start then a Stop must not
+      // become a Stop then a Start). The ordinary ring keeps its last
+      // kStopHeadroom slots for them, so a Stop is never refused as busy.
+      const bool stop_kind = oc.kind == core::CommandKind::kStop || oc.kind == core::CommandKind::kManualReelStop;
+      const bool lane = stop_kind && stop_out != nullptr && !writer_has_queued(writer);
+      runtime::CommandRing& ring = lane ? *stop_out : cmd_out;
+      const bool room = stop_kind || cmd_out.size() + kStopHeadroom < cmd_out.capacity();
+      add_pending(oc.seq, c, writer, lane);  // before the push: the core may answer at once
+      if (room && ring.try_push(oc)) {
         c_cmd_posted.fetch_add(1, std::memory_order_relaxed);
         return;
       }
@@ -465,7 +523,17 @@ struct Bridge::Impl {
     }
     c_rej_bridge.fetch_add(1, std::memory_order_relaxed);
     ack_event(false, sender, c.seq, c.kind, static_cast<std::uint8_t>(r), last_t_s.load(std::memory_order_relaxed), detail);
-    publish_status();
+    // The status carries the rejection count: at most 10 Hz from here, so
+    // a flood of rejected commands does not become a flood of status
+    // samples that slows this thread down; the last one follows the burst.
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_reject_status >= std::chrono::milliseconds(100)) {
+      last_reject_status = now;
+      reject_status_due = false;
+      publish_status();
+    } else {
+      reject_status_due = true;
+    }
   }
 
   void command_loop() {
@@ -479,14 +547,20 @@ struct Bridge::Impl {
         const dds_return_t n = dds_take(cmd_reader, ptrs, info, kTakeBatch, kTakeBatch);
         if (n <= 0) break;
         for (dds_return_t i = 0; i < n; ++i)
-          if (info[i].valid_data) handle_command(buf[i]);
+          if (info[i].valid_data) handle_command(buf[i], info[i].publication_handle);
+      }
+      if (reject_status_due) {
+        reject_status_due = false;
+        last_reject_status = std::chrono::steady_clock::now();
+        publish_status();
       }
     }
   }
 };
 
-Bridge::Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, runtime::CommandRing& commands_out)
-    : impl_(std::make_unique<Impl>(opt, telemetry_in, commands_out)) {
+Bridge::Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, runtime::CommandRing& commands_out,
+               runtime::CommandRing* stop_out)
+    : impl_(std::make_unique<Impl>(opt, telemetry_in, commands_out, stop_out)) {
   Impl& m = *impl_;
   if (!(opt.params.control_rate_Hz > 0.0) || !(opt.telemetry_rate_Hz >= 1.0) || opt.telemetry_rate_Hz > opt.params.control_rate_Hz)
     throw std::runtime_error("dds bridge: telemetry_rate_Hz must be within [1, control_rate_Hz]");

@@ -20,6 +20,7 @@ const char* reason_name(std::uint8_t r) noexcept {
     case Reason::kStaleSeq: return "stale sequence number";
     case Reason::kMalformed: return "malformed command (sender or seq)";
     case Reason::kBusy: return "busy (command ring full)";
+    case Reason::kRateLimited: return "rate limited (too many commands from this writer)";
   }
   return "unknown reason";
 }

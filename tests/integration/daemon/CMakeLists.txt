@@ -31,3 +31,9 @@ target_compile_definitions(gptd_strict_input_test PRIVATE
   GPTD_BIN="$<TARGET_FILE:gptd>" GPTCTL_BIN="$<TARGET_FILE:gptctl>" GPT_SOURCE_DIR="${gptd_SOURCE_DIR}")
 add_dependencies(gptd_strict_input_test gptd gptctl)
 add_dependencies(gptd_recording_test gptd gptctl)
+#  * gptd_command_flood_test: a 30 000-command flood from one participant and
+#    another console's Stop (label integration; DDS domain 230)
+gpt_add_gtest(NAME gptd_command_flood_test SOURCES test_gptd_command_flood.cpp
+  LIBS gpt_dds Threads::Threads LABELS integration TIMEOUT 180)
+target_compile_definitions(gptd_command_flood_test PRIVATE GPTD_BIN="$<TARGET_FILE:gptd>")
+add_dependencies(gptd_command_flood_test gptd)

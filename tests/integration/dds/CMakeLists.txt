@@ -11,3 +11,6 @@ if(TARGET gptd)
 endif()
 gpt_add_gtest(NAME gpt_dds_core_agreement_test SOURCES test_core_agreement.cpp LIBS gpt_dds gpt_core
   LABELS integration TIMEOUT 60)
+# Fair and bounded commands: the validator's per-writer sequence numbers and
+# rate limit (pure, no DDS traffic).
+gpt_add_gtest(NAME gpt_command_fairness_test SOURCES test_command_fairness.cpp LIBS gpt_dds LABELS unit TIMEOUT 60)

@@ -448,9 +448,11 @@ TEST_F(DdsTest, GptctlAcceptedCommandReachesTheRingExactlyOnce) {
   r = run(gptctl(187, "set ramp_time_s 0.6"));
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find("out of range"), std::string::npos) << r.out;
+  // gptctl refuses a non-finite number itself (usage error); the bridge's
+  // own rejection of one is checked with raw samples above.
   r = run(gptctl(187, "--json set reel_speed_rad_s nan"));
-  EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_NE(r.out.find("\"reason\":\"not finite\""), std::string::npos) << r.out;
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("not a finite number"), std::string::npos) << r.out;
   r = run(gptctl(187, "stop"));
   EXPECT_EQ(r.rc, 0) << r.out;
   ASSERT_TRUE(wait_bridge_sees(State::kIdle));

@@ -67,25 +67,44 @@ struct BridgeOptions {
 class CommandValidator {
  public:
   static constexpr std::size_t kMaxSenders = 64;  ///< least recently used sender is forgotten beyond
+  static constexpr std::size_t kMaxWriters = 64;  ///< rate-limit buckets, least recently used forgotten beyond
+  static constexpr double kBurst = 32.0;          ///< commands a writer may send at once
+  static constexpr double kRate_Hz = 20.0;        ///< ... and then per second
 
   explicit CommandValidator(const core::Params& params) noexcept;
 
   /// Reason::kNone if `c` may be posted, given the latest known state.
   /// Records the sender's sequence number (also for rejected commands, so a
   /// resend of the same seq is a duplicate).
-  Reason check(const gpt_dds_Command& c, core::State state) noexcept;
+  Reason check(const gpt_dds_Command& c, core::State state) noexcept { return check(c, state, 0, -1.0); }
+  /// The same for a sample of DDS writer `writer` (its publication handle)
+  /// received at `now_s` (a monotonic clock; < 0: no rate limit). Sequence
+  /// numbers are kept per (writer, sender name), so another writer that
+  /// forges a console's name cannot make that console's commands stale.
+  /// Each writer has a token bucket (kBurst, kRate_Hz): beyond it a command
+  /// is kRateLimited, except Stop and ManualReelStop, which are never held
+  /// back.
+  Reason check(const gpt_dds_Command& c, core::State state, std::uint64_t writer, double now_s) noexcept;
   /// Same checks without touching the sequence-number table.
   Reason check_fields(const gpt_dds_Command& c, core::State state) const noexcept;
 
  private:
   struct SenderSeq {
     char name[49] = {};
+    std::uint64_t writer = 0;
     std::uint32_t last_seq = 0;
     std::uint64_t used = 0;  ///< LRU stamp; 0 = free slot
   };
-  Reason check_seq(const gpt_dds_Command& c) noexcept;
+  struct Bucket {
+    std::uint64_t writer = 0;
+    double tokens = 0.0, t_s = 0.0;
+    std::uint64_t used = 0;  ///< LRU stamp; 0 = free slot
+  };
+  Reason check_seq(const gpt_dds_Command& c, std::uint64_t writer) noexcept;
+  bool take_token(std::uint64_t writer, double now_s) noexcept;
   core::Params params_;
   SenderSeq senders_[kMaxSenders];
+  Bucket buckets_[kMaxWriters];
   std::uint64_t clock_ = 0;
 };
 
@@ -108,7 +127,13 @@ class Bridge {
   /// Creates the participant, topics, readers and writers and publishes the
   /// first status. Throws std::runtime_error (setup time). The rings must
   /// outlive the Bridge; the Bridge is their only consumer / producer.
-  Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, runtime::CommandRing& commands_out);
+  /// `stop_out` (optional, a second producer ring of the same mailbox) is
+  /// the lane of Stop and ManualReelStop, so that they never wait behind
+  /// other commands; without it they share `commands_out`, where the last
+  /// kStopHeadroom slots are kept for them.
+  Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, runtime::CommandRing& commands_out,
+         runtime::CommandRing* stop_out = nullptr);
+  static constexpr std::size_t kStopHeadroom = 16;
   ~Bridge();  ///< stop()s
   Bridge(const Bridge&) = delete;
   Bridge& operator=(const Bridge&) = delete;
