@@ -83,3 +83,4 @@ daemon:
   stats_window_s: 1.0           # loop statistics window
   backend: sim                  # sim: the virtual plant (with --sim); rig: the devices: section (docs/devices.md)
   record_dir: ""                # default recording directory ("" = only with --record)
+  record_min_free_min: 10.0     # start-up refuses a recording directory without room for this many minutes

@@ -144,6 +144,17 @@ gpt::plant::ScriptCheck script_check(const gpt::core::Params& params) {
   };
 }
 
+/// CLI11's range checks compare, and every comparison with NaN is false:
+/// numbers given on the command line must be finite first.
+const CLI::Validator kFinite(
+    [](std::string& s) {
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return "must be a finite number, not '" + s + "'";
+      return std::string();
+    },
+    "FINITE");
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,10 +169,12 @@ int main(int argc, char** argv) {
   app.add_flag("--sim", sim, "drive the in-process virtual plant (otherwise the devices of daemon.backend: rig)");
   app.add_option("--scenario", scenario_file, "simulation scenario (YAML); default: the embedded default scenario");
   app.add_flag("--fast", fast, "virtual time: run as fast as possible, exit at the scenario's end_time_s");
-  app.add_option("--duration", duration_s, "stop after S seconds of (virtual or real) time")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--duration", duration_s, "stop after S seconds of (virtual or real) time (at most 1e6 s)")
+      ->check(kFinite)
+      ->check(CLI::Range(1e-6, 1e6));  // the bound of a scenario's end_time_s
   app.add_option("--record", record_dir, "write DIR/trial-NNNN.csv and .yaml for every trial");
   app.add_option("--rate", rate_Hz, "control rate in Hz (default: config control_rate_Hz, 1000)")
+      ->check(kFinite)
       ->check(CLI::Range(10.0, 10000.0));  // same bounds as control_rate_Hz in the config
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|critical|off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -179,11 +192,14 @@ int main(int argc, char** argv) {
                "print the operator settings and configuration keys with units and bounds (docs/parameters.md)");
   app.add_option("--test-stall-after", stall_after_s,
                  "TEST ONLY: the control thread stops ticking at this time (watchdog test)")
+      ->check(kFinite)
       ->group("");  // hidden
   double pause_at_s = -1.0, pause_s = 0.0;
   unsigned skip_every = 0, skip_cycles = 0;
-  app.add_option("--test-pause-at", pause_at_s, "TEST ONLY: hold the control thread once at this time")->group("");
-  app.add_option("--test-pause-s", pause_s, "TEST ONLY: for this long")->group("");
+  app.add_option("--test-pause-at", pause_at_s, "TEST ONLY: hold the control thread once at this time")
+      ->check(kFinite)
+      ->group("");
+  app.add_option("--test-pause-s", pause_s, "TEST ONLY: for this long")->check(kFinite)->group("");
   app.add_option("--test-skip-every", skip_every, "TEST ONLY: --fast: after every N ticks ...")->group("");
   app.add_option("--test-skip-cycles", skip_cycles, "TEST ONLY: ... skip this many cycles")->group("");
 
@@ -344,7 +360,11 @@ int main(int argc, char** argv) {
     bo.config_digest = gpt::config::digest(cfg);
     bo.rt_status = "starting";
     try {
-      bridge = std::make_unique<gpt::dds::Bridge>(bo, dds_ring, mailbox.add_producer());
+      // Two producer rings: the second is the Stop / ManualReelStop lane, so a
+      // flood of other commands never delays a Stop by more than one tick.
+      gpt::runtime::CommandRing& commands = mailbox.add_producer();
+      gpt::runtime::CommandRing& stops = mailbox.add_producer();
+      bridge = std::make_unique<gpt::dds::Bridge>(bo, dds_ring, commands, &stops);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gptd: DDS: %s\n", e.what());
       devices.stop();
@@ -357,6 +377,7 @@ int main(int argc, char** argv) {
   meta.fast = fast;
   meta.sim = use_sim;
   meta.period_s = period_s;
+  meta.min_free_s = cfg.daemon.record_min_free_min * 60.0;
   meta.software_version = GPT_VERSION_STRING;
   meta.backend = devices.name();
   meta.config_source = cfg.source;
@@ -373,6 +394,8 @@ int main(int argc, char** argv) {
       if (saved) b->trial_saved(trial, file, t_s);
       else b->trial_started(trial, file, t_s);
     };
+    meta.on_trial_failed = [b = bridge.get()](std::uint32_t trial, const std::string&, const std::string& reason,
+                                              double t_s) { b->trial_failed(trial, reason, t_s); };
   }
   gpt::runtime::RunSummary summary;
   summary.attach(meta);
@@ -478,9 +501,10 @@ int main(int argc, char** argv) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   print_stats(loop, session, fast, wall_s);
-  spdlog::info("recorder: {} samples, {} trials completed, {} recorder drops{}", recorder->samples_seen(),
-               recorder->trials_completed(), rec_ring.dropped(),
+  spdlog::info("recorder: {} samples, {} trials completed, {} failed, {} recorder drops{}", recorder->samples_seen(),
+               recorder->trials_completed(), recorder->trials_failed(), rec_ring.dropped(),
                record_dir.empty() ? "" : ", files in " + record_dir);
+  if (!recorder->error().empty()) spdlog::error("recording failed: {} (exit code {})", recorder->error(), kExitOther);
   if (loop.stalled()) spdlog::warn("control loop was stalled on purpose (--test-stall-after)");
   spdlog::info("gptd stopped ({})", gpt::runtime::to_string(loop.end_reason()));
   std::fputs(summary.text().c_str(), stdout);

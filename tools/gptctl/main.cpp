@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -93,20 +94,25 @@ void print_status(const gpt_dds_Status& s, bool json) {
         "{\"daemon_id\":%s,\"software_version\":%s,\"dds_version\":%s,\"device_profile\":%s,\"backend\":%s,"
         "\"config_digest\":%s,\"rt_status\":%s,\"degraded\":%s,\"state\":%s,\"state_id\":%u,\"faults\":%u,"
         "\"trial\":%u,\"in_trial\":%s,\"running\":%s,\"control_rate_Hz\":%s,\"telemetry_rate_Hz\":%s,"
-        "\"max_force_N\":%s,\"last_trial_file\":%s,\"commands_accepted\":%llu,\"commands_rejected\":%llu}\n",
+        "\"max_force_N\":%s,\"last_trial_file\":%s,\"commands_accepted\":%llu,\"commands_rejected\":%llu,"
+        "\"recording_error\":%s}\n",
         json_str(s.daemon_id).c_str(), json_str(s.software_version).c_str(), json_str(s.dds_version).c_str(),
         json_str(s.device_profile).c_str(), json_str(s.backend).c_str(), json_str(s.config_digest).c_str(),
         json_str(s.rt_status).c_str(), s.degraded ? "true" : "false", json_str(gpt::dds::state_name(s.state)).c_str(),
         s.state, s.faults, s.trial, s.in_trial ? "true" : "false", s.running ? "true" : "false",
         json_num(s.control_rate_Hz).c_str(), json_num(s.telemetry_rate_Hz).c_str(), json_num(s.max_force_N).c_str(),
         json_str(s.last_trial_file).c_str(), static_cast<unsigned long long>(s.commands_accepted),
-        static_cast<unsigned long long>(s.commands_rejected));
+        static_cast<unsigned long long>(s.commands_rejected), json_str(s.recording_error).c_str());
   } else {
     std::printf("daemon          %s (%s)\n", s.daemon_id, s.running ? "running" : "stopping");
     std::printf("state           %s\n", gpt::dds::state_name(s.state));
     std::printf("faults          0x%x\n", s.faults);
-    std::printf("trial           %u%s\n", s.trial, s.in_trial ? " (recording)" : "");
+    std::printf("trial           %u%s\n", s.trial,
+                s.recording_error[0] ? (s.in_trial ? " (in trial, RECORDING FAILED)" : " (RECORDING FAILED)")
+                : s.in_trial         ? " (in trial)"
+                                     : "");
     std::printf("last trial file %s\n", s.last_trial_file[0] ? s.last_trial_file : "-");
+    if (s.recording_error[0]) std::printf("RECORDING FAILED %s\n", s.recording_error);
     std::printf("device profile  %s\n", s.device_profile);
     std::printf("backend         %s\n", s.backend);
     std::printf("config digest   %s\n", s.config_digest);
@@ -285,6 +291,42 @@ int run_events(const Options& o, bool follow, double duration_s) {
   return 0;
 }
 
+/// CLI11's range checks compare, and every comparison with NaN is false:
+/// a number from the command line must be finite first.
+const CLI::Validator kFinite(
+    [](std::string& s) {
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return "must be a finite number, not '" + s + "'";
+      return std::string();
+    },
+    "FINITE");
+
+/// "-inf", "-nan", "+infinity" ...: CLI11 would read the leading '-' as an
+/// option and answer something unrelated; such a value is never valid here.
+bool non_finite_word(const char* a) {
+  std::string s(a);
+  if (!s.empty() && (s[0] == '-' || s[0] == '+')) s.erase(0, 1);
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s == "inf" || s == "infinity" || s == "nan";
+}
+
+/// The first word that is neither an option nor the value of a global
+/// option: the subcommand the user meant (CLI11 would only say that one is
+/// required).
+const char* subcommand_word(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--domain" || a == "--timeout") {
+      ++i;
+      continue;
+    }
+    if (!a.empty() && a[0] == '-') continue;
+    return argv[i];
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 std::string fmt_bound(const char* what, double hi) {
@@ -319,6 +361,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id (default $GPT_DDS_DOMAIN or 0)")->check(CLI::Range(0u, 230u));
   app.add_flag("--json", o.json, "machine-readable output (one JSON object per line)");
   app.add_option("--timeout", o.timeout_s, "seconds to wait for the daemon and its acknowledgement")
+      ->check(kFinite)
       ->check(CLI::PositiveNumber);
 
   auto* status = app.add_subcommand("status", "print the daemon's status");
@@ -327,9 +370,9 @@ int main(int argc, char** argv) {
   int subject = 0;
   double force_N = NAN, percent = NAN, baseline_N = NAN;
   start->add_option("--subject", subject, "subject number")->required()->check(CLI::NonNegativeNumber);
-  auto* f_opt = start->add_option("--force-N", force_N, "resistance force, N");
-  auto* p_opt = start->add_option("--percent-bl", percent, "resistance in % of the baseline force");
-  auto* b_opt = start->add_option("--baseline-N", baseline_N, "baseline force for --percent-bl, N");
+  auto* f_opt = start->add_option("--force-N", force_N, "resistance force, N")->check(kFinite);
+  auto* p_opt = start->add_option("--percent-bl", percent, "resistance in % of the baseline force")->check(kFinite);
+  auto* b_opt = start->add_option("--baseline-N", baseline_N, "baseline force for --percent-bl, N")->check(kFinite);
   f_opt->excludes(p_opt)->excludes(b_opt);
   p_opt->needs(b_opt);
   b_opt->needs(p_opt);
@@ -341,9 +384,11 @@ int main(int argc, char** argv) {
   start->add_option("--haptic", haptic, "force display: haptic element (default free-space)")
       ->check(CLI::IsMember({"free-space", "constant-force", "spring", "damper"}));
   start->add_option("--stiffness-N-m", stiffness_N_m,
-                    fmt_bound("force display: spring stiffness k, N/m", gpt::core::kStiffnessMax_N_m));
+                    fmt_bound("force display: spring stiffness k, N/m", gpt::core::kStiffnessMax_N_m))
+      ->check(kFinite);
   start->add_option("--damping-Ns-m", damping_Ns_m,
-                    fmt_bound("force display: damper coefficient c, N*s/m", gpt::core::kDampingMax_Ns_m));
+                    fmt_bound("force display: damper coefficient c, N*s/m", gpt::core::kDampingMax_Ns_m))
+      ->check(kFinite);
 
   auto* stop = app.add_subcommand("stop", "stop the trial / reel (-> Idle; the trial is saved)");
   auto* reel = app.add_subcommand("reel", "reel the cable in (Idle -> Reeling)");
@@ -355,19 +400,38 @@ int main(int argc, char** argv) {
   std::string key;
   double value = NAN;
   set->add_option("key", key, set_keys_help())->required();
-  set->add_option("value", value, "new value (SI units of the key)")->required();
+  set->add_option("value", value, "new value (SI units of the key)")->required()->check(kFinite);
 
   auto* monitor = app.add_subcommand("monitor", "live panel of the daemon's telemetry (--json: one object per sample)");
   long count = 0;
   double duration_s = 0;
   monitor->add_option("--count", count, "stop after N samples");
-  monitor->add_option("--duration", duration_s, "stop after S seconds");
+  monitor->add_option("--duration", duration_s, "stop after S seconds")->check(kFinite);
 
   auto* events = app.add_subcommand("events", "print recent events (transient-local history)");
   bool follow = false;
   double ev_duration_s = 0;
   events->add_flag("--follow,-f", follow, "keep printing new events");
-  events->add_option("--duration", ev_duration_s, "stop after S seconds");
+  events->add_option("--duration", ev_duration_s, "stop after S seconds")->check(kFinite);
+
+  for (int i = 1; i < argc; ++i) {
+    if (non_finite_word(argv[i])) {
+      std::fprintf(stderr, "gptctl: '%s': not a finite number\n", argv[i]);
+      return kUsage;
+    }
+  }
+  if (const char* word = subcommand_word(argc, argv)) {
+    bool known = false;
+    std::string names;
+    for (const CLI::App* s : app.get_subcommands({})) {
+      known = known || s->get_name() == word;
+      names += (names.empty() ? "" : ", ") + s->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "gptctl: unknown subcommand '%s' (one of: %s; --help)\n", word, names.c_str());
+      return kUsage;
+    }
+  }
 
   try {
     app.parse(argc, argv);

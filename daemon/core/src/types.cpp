@@ -50,6 +50,7 @@ const char* reject_words(std::uint8_t r) noexcept {
     case 17: return "stale sequence number";
     case 18: return "malformed command (sender or seq)";
     case 19: return "busy (command ring full)";
+    case 20: return "rate limited (too many commands from this writer)";
     default: return "unknown reason";
   }
 }

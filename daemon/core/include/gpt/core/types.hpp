@@ -79,8 +79,8 @@ enum class RejectReason : std::uint8_t {
 };
 const char* to_string(RejectReason r) noexcept;
 /// A rejection in words for operators ("out of range"). Also names the DDS
-/// bridge's own wire reasons 16..19 (duplicate / stale sequence number,
-/// malformed, busy; gpt/dds/names.hpp), so every console says the same.
+/// bridge's own wire reasons 16..20 (duplicate / stale sequence number,
+/// malformed, busy, rate limited; gpt/dds/names.hpp), so every console says the same.
 const char* reject_words(std::uint8_t reason) noexcept;
 
 /// Fault bits (ControlOutput::faults). Latched bits stay set.

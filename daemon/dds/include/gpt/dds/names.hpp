@@ -22,6 +22,7 @@ enum class Reason : std::uint8_t {
   kStaleSeq = 17,      ///< lower than the sender's last sequence number
   kMalformed = 18,     ///< empty/unterminated/non-printable sender, or seq 0
   kBusy = 19,          ///< the control thread's command ring is full
+  kRateLimited = 20,   ///< this DDS writer sent more than its share (CommandValidator::kBurst, kRate_Hz)
 };
 
 /// Event::kind. 0..6 are gpt::core::EventKind.
@@ -36,6 +37,7 @@ enum class EventKind : std::uint8_t {
   kTrialStarted = 7,   ///< text = file being written
   kTrialSaved = 8,     ///< text = file written
   kEventsDropped = 9,  ///< bits = events the daemon lost (per-tick overflow)
+  kRecordingFailed = 10,  ///< text = what failed (file, operation, errno text)
 };
 
 /// Bridge-local SetParam parameter (Command::param), beside gpt::core::ParamId 1..6.
