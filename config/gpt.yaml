@@ -24,6 +24,7 @@ brake:
   lock_torque_Nm: 6.78          # §3.3.4 Motor Error: "high magnitude torque" to block the shaft
   rate_limit_A_s: 1000.0        # safety stage slew limit on rising |i| (ours, not the seed's)
   compensate_walking_angle: false  # §3.7: divide the torque by cos α when α is known
+  release_time_s: 0.2           # Stop / fault / stance-bound releases fall to 0 A over this (DESIGN §9.8; 0 = the seed's Stop)
 
 motor:
   kt_Nm_A: 0.08                 # eq. 3.3.1: k_t used by the controller (§2.3.2 measured 0.076)
@@ -36,6 +37,8 @@ motor:
 
 gait:
   link_timeout_s: 0.1           # radio frame older than this = link lost (frames at 100 Hz, §3.3.1)
+  check_plausibility: true      # switch pattern vs gait: stuck/dead switch = fault, no resistance (DESIGN §9.9)
+  plausible_strides: 2          # resisted strides without a violation before resistance resumes
 
 supervisor:
   resisting_timer_s: 0.1        # Fig. 3.6 Resisting Timer delay (not printed in the seed; see params.hpp)
@@ -46,6 +49,12 @@ supervisor:
   reel_done_angle_rad: 0.5      # §3.3.4 Reeling ends when the cable is back (angle since Start)
   reel_timeout_s: 60.0          # Reeling gives up after this long
   max_force_N: 140.0            # cable force command limit (100 % of the 140 N baseline, §3.4.1)
+  max_tick_gap_s: 0.05          # a control period longer than this: outputs off, fault (DESIGN §9.6)
+  gentle_start_steps: 3         # k-th resisted step of a trial gets k/3 of the force (1 = the seed, §3.3.4)
+  stance_bound_factor: 1.5      # Resisting released when a phase lasts 1.5 × the person's median (DESIGN §9.7) ...
+  single_stance_cap_s: 1.0      # ... single stance: never longer than this (and this until 3 are known)
+  double_support_min_s: 0.15    # ... double support: at least this (switches see 0–0.1 s while walking) ...
+  double_support_cap_s: 0.5     # ... and at most this: the person stopped with both feet down
 
 force_display:
   reel_threshold_rad: 3.0       # eq. 2.4.1: δ_th

@@ -77,7 +77,7 @@ double BrakeController::release(double ramp_time_s, double dt_s) noexcept {
   const double step = (ramp_time_s > 0.0 && dt_s > 0.0) ? release_from_A_ * dt_s / ramp_time_s
                                                         : release_from_A_;
   last_A_ = last_A_ - step;
-  if (last_A_ < 0.0) last_A_ = 0.0;
+  if (last_A_ < 0.5 * step) last_A_ = 0.0;  // the last step lands on 0 A exactly, not on rounding residue
   return last_A_;
 }
 

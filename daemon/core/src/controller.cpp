@@ -80,7 +80,7 @@ void validate(const Params& p) {
 struct Controller::Impl {
   explicit Impl(const Params& p)
       : params(p),
-        gait(p.gait.link_timeout_s),
+        gait(p.gait.link_timeout_s, p.gait.plausible_strides, p.gait.check_plausibility),
         velocity(p.gait.link_timeout_s),
         supervisor(p),
         brake(p.brake, p.spool.radius_m),
@@ -230,7 +230,7 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   switch (d.brake) {
     case BrakeMode::kOff: brake_A = m.brake.off(); break;
     case BrakeMode::kLock: brake_A = m.brake.lock(); break;
-    case BrakeMode::kRelease: brake_A = m.brake.release(rt.ramp_time_s, dt_s); break;
+    case BrakeMode::kRelease: brake_A = m.brake.release(d.release_time_s, dt_s); break;
     case BrakeMode::kResist: {
       if (display_reel_out.reeling) {
         brake_A = m.brake.off();  // re-arms the onset ramp for the next pull

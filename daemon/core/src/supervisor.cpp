@@ -10,6 +10,26 @@ namespace gpt::core {
 namespace {
 bool finite(double x) noexcept { return std::isfinite(x); }
 constexpr double kTimeEps_s = 1e-9;
+/// Phases a bound needs before the person's own median replaces the cap.
+constexpr int kMinHistory = 3;
+
+/// Median of n ≤ 8 values (copied; the history itself keeps its order).
+double median(const double* v, int n) noexcept {
+  double a[8];
+  for (int i = 0; i < n; ++i) {
+    double x = v[i];
+    int j = i;
+    for (; j > 0 && a[j - 1] > x; --j) a[j] = a[j - 1];
+    a[j] = x;
+  }
+  return (n % 2) != 0 ? a[n / 2] : 0.5 * (a[n / 2 - 1] + a[n / 2]);
+}
+
+void push(double* hist, int& n, int& next, int cap, double v) noexcept {
+  hist[next] = v;
+  next = (next + 1) % cap;
+  if (n < cap) ++n;
+}
 }  // namespace
 
 Supervisor::Supervisor(const Params& p) noexcept : p_(p) { reset(); }
@@ -39,6 +59,15 @@ void Supervisor::reset() noexcept {
   restart_ramp_ = false;
   force_set_N_ = 0.0;
   force_slew_N_s_ = 0.0;
+  release_time_s_ = 0.0;
+  stop_pending_ = false;
+  release_motor_off_ = false;
+  resisted_steps_ = 0;
+  phase_ = kPhaseNone;
+  phase_since_s_ = 0.0;
+  single_n_ = double_n_ = 0;
+  single_next_ = double_next_ = 0;
+  bound_latch_ = false;
 }
 
 bool Supervisor::is_walking() const noexcept {
@@ -46,10 +75,10 @@ bool Supervisor::is_walking() const noexcept {
          state_ == State::kResistingTimer;
 }
 
-void Supervisor::set_state(State s, double t_s, EventSink& ev) noexcept {
+void Supervisor::set_state(State s, double t_s, EventSink& ev, std::uint32_t reason) noexcept {
   if (s == state_) return;
   ev.push(Event{EventKind::kStateChanged, t_s, Side::kResisted, static_cast<std::uint8_t>(state_),
-                static_cast<std::uint8_t>(s), 0, 0});
+                static_cast<std::uint8_t>(s), 0, reason});
   const State from = state_;
   state_ = s;
   const bool reel_from = from == State::kReeling || from == State::kManualReel;
@@ -60,11 +89,73 @@ void Supervisor::set_state(State s, double t_s, EventSink& ev) noexcept {
     const double reel_speed = last_omega_rad_s_ < 0.0 ? -last_omega_rad_s_ : 0.0;
     coast_limit_rad_s_ = reel_speed + p_.supervisor.motor_error_speed_rad_s;
   }
-  if (s == State::kResisting && from != State::kResistingTimer) restart_ramp_ = true;  // §3.3.3
-  if (s != State::kNonResisting) releasing_ = false;
-  if (s == State::kIdle || s == State::kReeling || s == State::kManualReel || s == State::kMotorError) {
-    releasing_ = false;
+  if (s == State::kResisting && from != State::kResistingTimer) {
+    restart_ramp_ = true;  // §3.3.3
+    ++resisted_steps_;     // gentle start counts resisted steps
   }
+  if (s != State::kNonResisting) {
+    releasing_ = false;
+    stop_pending_ = false;
+    release_motor_off_ = false;
+  }
+}
+
+bool Supervisor::brake_on(double t_s) const noexcept {
+  if (state_ == State::kResisting || state_ == State::kResistingTimer) return true;
+  return state_ == State::kNonResisting && releasing_ && t_s < release_end_s_ + kTimeEps_s;
+}
+
+// [control thread]
+void Supervisor::begin_release(double t_s, std::uint32_t reason, EventSink& ev) noexcept {
+  const bool was_on = brake_on(t_s);
+  const bool running = state_ == State::kNonResisting && releasing_;
+  set_state(State::kNonResisting, t_s, ev, reason);
+  if (!running && was_on && p_.brake.release_time_s > 0.0) {
+    releasing_ = true;  // DESIGN §9.8: never a step; the motor keeps cancelling friction
+    release_time_s_ = p_.brake.release_time_s;
+    release_end_s_ = t_s + release_time_s_;
+  } else if (!running) {
+    releasing_ = false;  // brake.release_time_s = 0: off at once
+    release_end_s_ = t_s;
+  }
+}
+
+// [control thread]
+void Supervisor::track_phase(const GaitStatus& g, double t_s) noexcept {
+  if (state_ != State::kResisting && state_ != State::kResistingTimer) {
+    phase_ = kPhaseNone;
+    return;
+  }
+  const Phase now = !g.link_ok                ? kPhaseNone
+                    : (g.r_on && !g.ur_on)    ? kPhaseSingle
+                    : (g.r_on && g.ur_on)     ? kPhaseDouble
+                                              : kPhaseOther;
+  if (now == phase_) return;
+  // A phase that the gait itself ended teaches the bound: single stance ends
+  // at the unresisted heel strike, double support at the resisted toe-off.
+  const double len = t_s - phase_since_s_;
+  if (phase_ == kPhaseSingle && now == kPhaseDouble) {
+    push(single_hist_s_, single_n_, single_next_, kHistory, len);
+  } else if (phase_ == kPhaseDouble && now == kPhaseOther && g.ur_on) {
+    push(double_hist_s_, double_n_, double_next_, kHistory, len);
+  }
+  phase_ = now;
+  phase_since_s_ = t_s;
+}
+
+double Supervisor::single_stance_bound_s() const noexcept {
+  const SupervisorParams& s = p_.supervisor;
+  if (single_n_ < kMinHistory) return s.single_stance_cap_s;
+  const double b = s.stance_bound_factor * median(single_hist_s_, single_n_);
+  return b < s.single_stance_cap_s ? b : s.single_stance_cap_s;
+}
+
+double Supervisor::double_support_bound_s() const noexcept {
+  const SupervisorParams& s = p_.supervisor;
+  if (double_n_ < kMinHistory) return s.double_support_cap_s;
+  double b = s.stance_bound_factor * median(double_hist_s_, double_n_);
+  if (b < s.double_support_min_s) b = s.double_support_min_s;
+  return b < s.double_support_cap_s ? b : s.double_support_cap_s;
 }
 
 void Supervisor::accept(const OperatorCommand& cmd, double t_s, EventSink& ev) noexcept {
@@ -106,12 +197,25 @@ bool Supervisor::handle_command(const SupervisorInput& in, const OperatorCommand
       rt_.force_N = cmd.force_N;
       force_set_N_ = cmd.force_N;
       force_slew_N_s_ = 0.0;
+      resisted_steps_ = 0;  // gentle start: a new trial fades in again
+      single_n_ = double_n_ = 0;  // the bounds learn this person's strides afresh
+      single_next_ = double_next_ = 0;
+      bound_latch_ = false;
       faults_ &= ~(kFaultReelTimeout | kFaultLoopStall);
       set_state(display ? State::kResisting : State::kNonResisting, t, ev);
       if (display) restart_ramp_ = true;
       break;
     }
     case CommandKind::kStop:
+      // DESIGN §9.8: a person leaning into the resistance is not dropped;
+      // the brake is released over brake.release_time_s, then Idle.
+      if (p_.profile == DeviceProfile::kGpt && brake_on(t) && p_.brake.release_time_s > 0.0) {
+        if (!stop_pending_) begin_release(t, kReasonStopRelease, ev);
+        stop_pending_ = true;
+      } else {
+        set_state(State::kIdle, t, ev);
+      }
+      break;
     case CommandKind::kManualReelStop:
       set_state(State::kIdle, t, ev);
       break;
@@ -189,24 +293,43 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   // 1b. A device that stopped delivering, or a control period far longer
   // than nominal (the loop stalled): nothing measured can be trusted, so the
   // outputs go off on this very tick and the trial ends (DESIGN §9.6).
+  // A device fault while the brake holds the person releases it first
+  // (DESIGN §9.8; the motor is off), unless the loop itself stalled.
   if (in.tick_gap) faults_ |= kFaultLoopStall;
   if (in.device_fault) {
     faults_ |= kFaultBackend;
   } else {
     faults_ &= ~kFaultBackend;
   }
-  if ((in.tick_gap || in.device_fault) && state_ != State::kIdle) set_state(State::kIdle, t, ev);
+  if (in.tick_gap && state_ != State::kIdle) {
+    set_state(State::kIdle, t, ev);
+  } else if (in.device_fault && state_ != State::kIdle) {
+    if (p_.profile == DeviceProfile::kGpt && brake_on(t) && p_.brake.release_time_s > 0.0) {
+      if (!stop_pending_) begin_release(t, kReasonDeviceFault, ev);
+      stop_pending_ = true;
+      release_motor_off_ = true;
+    } else if (!stop_pending_) {
+      set_state(State::kIdle, t, ev);
+    }
+  }
 
   // 2. The operator command.
   const bool changed = handle_command(in, cmd, ev);
 
   // 3. Automatic transitions (skipped when the command changed the state).
+  const GaitStatus& g = in.gait;
+  const bool gpt_profile = p_.profile == DeviceProfile::kGpt;
+  if (gpt_profile) track_phase(g, t);
+  if (bound_latch_ && (!g.r_on || g.ur_on)) bound_latch_ = false;  // the gait moved on
   if (!changed) {
-    const GaitStatus& g = in.gait;
-    const bool gpt = p_.profile == DeviceProfile::kGpt;
+    const bool gpt = gpt_profile;
     switch (state_) {
       case State::kNonResisting:
-        if (gpt && g.link_ok && g.r_on && !g.ur_on) set_state(State::kResisting, t, ev);
+        if (stop_pending_) {
+          if (!releasing_ || t + kTimeEps_s >= release_end_s_) set_state(State::kIdle, t, ev, kReasonReleaseDone);
+        } else if (gpt && g.link_ok && g.r_on && !g.ur_on && !bound_latch_ && !g.pattern_fault) {
+          set_state(State::kResisting, t, ev);
+        }
         break;
       case State::kResisting:
         if (!gpt) break;
@@ -215,18 +338,28 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
           timer_entry_stamp_s_ = in.radio_stamp_s;
           set_state(State::kResistingTimer, t, ev);
         } else if (!g.r_on && g.ur_on) {
-          set_state(State::kNonResisting, t, ev);
+          set_state(State::kNonResisting, t, ev);  // the seed's end of a resisted step (§3.2)
+        } else if (g.pattern_fault) {
+          begin_release(t, kReasonSwitchPattern, ev);  // DESIGN §9.9
+        } else if (phase_ == kPhaseSingle && t - phase_since_s_ + kTimeEps_s >= single_stance_bound_s()) {
+          begin_release(t, kReasonSingleStanceBound, ev);  // DESIGN §9.7
+          bound_latch_ = true;
+        } else if (phase_ == kPhaseDouble && t - phase_since_s_ + kTimeEps_s >= double_support_bound_s()) {
+          begin_release(t, kReasonDoubleSupportBound, ev);  // the person stopped (DESIGN §9.7)
         }
         break;
       case State::kResistingTimer: {
         const bool fresh = g.link_ok && in.radio_stamp_s > timer_entry_stamp_s_;
-        if (fresh && g.r_on) {
+        if (fresh && g.pattern_fault) {
+          begin_release(t, kReasonSwitchPattern, ev);
+        } else if (fresh && g.r_on) {
           set_state(State::kResisting, t, ev);  // brake was held: no ramp restart
         } else if (fresh && g.ur_on) {
           set_state(State::kNonResisting, t, ev);
         } else if (t - timer_entry_s_ + kTimeEps_s >= p_.supervisor.resisting_timer_s) {
           set_state(State::kNonResisting, t, ev);
           releasing_ = true;  // DESIGN §9.4: release smoothly over t_r
+          release_time_s_ = rt_.ramp_time_s;
           release_end_s_ = t + rt_.ramp_time_s;
         }
         break;
@@ -256,10 +389,11 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   std::uint32_t live = 0;
   if (gpt && is_walking() && !in.gait.link_ok) live |= kFaultRadioStale;
   if (gpt && is_walking() && in.gait.link_ok && !in.gait.r_on && !in.gait.ur_on) live |= kFaultSwitchImplausible;
+  if (gpt && is_walking() && in.gait.pattern_fault) live |= kFaultSwitchPattern;
   if (in.encoder_stale) live |= kFaultEncoderStale;
   if (!gpt && state_ == State::kResisting && in.sonar_stale) live |= kFaultSonarStale;
   constexpr std::uint32_t kLive =
-      kFaultRadioStale | kFaultSwitchImplausible | kFaultEncoderStale | kFaultSonarStale;
+      kFaultRadioStale | kFaultSwitchImplausible | kFaultEncoderStale | kFaultSonarStale | kFaultSwitchPattern;
   faults_ = (faults_ & ~kLive) | live;
   return decide(in);
 }
@@ -272,9 +406,10 @@ Decision Supervisor::decide(const SupervisorInput& in) noexcept {
     case State::kIdle:
       break;
     case State::kNonResisting:
-      d.motor = in.encoder_stale ? MotorMode::kOff : MotorMode::kFrictionComp;
+      d.motor = (in.encoder_stale || release_motor_off_) ? MotorMode::kOff : MotorMode::kFrictionComp;
       if (releasing_ && in.t_s < release_end_s_ + kTimeEps_s) {
         d.brake = BrakeMode::kRelease;
+        d.release_time_s = release_time_s_;
       } else {
         releasing_ = false;
       }
@@ -310,6 +445,11 @@ Decision Supervisor::decide(const SupervisorInput& in) noexcept {
     force_set_N_ = rt_.force_N;
   }
   d.force_N = force_set_N_;
+  // Gentle start (DESIGN §9.8): the k-th resisted step gets k/N of the force.
+  const int n_gentle = p_.supervisor.gentle_start_steps;
+  if (gpt && d.brake == BrakeMode::kResist && resisted_steps_ < n_gentle) {
+    d.force_N *= static_cast<double>(resisted_steps_ > 0 ? resisted_steps_ : 1) / static_cast<double>(n_gentle);
+  }
   d.restart_ramp = restart_ramp_ && d.brake == BrakeMode::kResist;
   if (d.brake == BrakeMode::kResist) restart_ramp_ = false;
   return d;

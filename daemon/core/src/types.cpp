@@ -60,4 +60,33 @@ const char* to_string(HapticKind h) noexcept {
   return "Unknown";
 }
 
+const char* fault_name(std::uint32_t bit) noexcept {
+  switch (bit) {
+    case kFaultMotorRunaway: return "motor_runaway";
+    case kFaultNonFinite: return "non_finite";
+    case kFaultRadioStale: return "radio_stale";
+    case kFaultEncoderStale: return "encoder_stale";
+    case kFaultSwitchImplausible: return "switch_implausible";
+    case kFaultReelTimeout: return "reel_timeout";
+    case kFaultBackend: return "backend";
+    case kFaultSonarStale: return "sonar_stale";
+    case kFaultLoopStall: return "loop_stall";
+    case kFaultSwitchPattern: return "switch_pattern";
+    default: return "unknown";
+  }
+}
+
+const char* transition_reason_name(std::uint32_t r) noexcept {
+  switch (r) {
+    case kReasonNone: return "none";
+    case kReasonStopRelease: return "stop_release";
+    case kReasonSingleStanceBound: return "single_stance_bound";
+    case kReasonDoubleSupportBound: return "double_support_bound";
+    case kReasonSwitchPattern: return "switch_pattern";
+    case kReasonDeviceFault: return "device_fault";
+    case kReasonReleaseDone: return "release_done";
+    default: return "unknown";
+  }
+}
+
 }  // namespace gpt::core

@@ -301,7 +301,12 @@ struct Bridge::Impl {
     const char* side = e.side == core::Side::kResisted ? "resisted" : "unresisted";
     switch (e.kind) {
       case core::EventKind::kStateChanged:
-        std::snprintf(ev.text, sizeof ev.text, "%s -> %s", state_name(e.a), state_name(e.b));
+        if (e.bits != core::kReasonNone) {
+          std::snprintf(ev.text, sizeof ev.text, "%s -> %s (%s)", state_name(e.a), state_name(e.b),
+                        core::transition_reason_name(e.bits));
+        } else {
+          std::snprintf(ev.text, sizeof ev.text, "%s -> %s", state_name(e.a), state_name(e.b));
+        }
         break;
       case core::EventKind::kHeelStrike: std::snprintf(ev.text, sizeof ev.text, "heel strike (%s)", side); break;
       case core::EventKind::kToeOff: std::snprintf(ev.text, sizeof ev.text, "toe off (%s)", side); break;

@@ -44,13 +44,11 @@ std::string sci(double v) {
 }
 
 std::string fault_names(std::uint32_t m) {
-  static const char* names[] = {"motor_runaway", "non_finite",  "radio_stale",  "encoder_stale",
-                                "switch_implausible", "reel_timeout", "backend", "sonar_stale"};
   std::string s;
-  for (int b = 0; b < 8; ++b) {
+  for (int b = 0; b < 32; ++b) {
     if (m & (1u << b)) {
       if (!s.empty()) s += ",";
-      s += names[b];
+      s += core::fault_name(1u << b);
     }
   }
   return s.empty() ? "none" : s;
@@ -247,8 +245,13 @@ void Recorder::log_events(const TelemetrySample& s) {
     const core::Event& e = s.events[i];
     switch (e.kind) {
       case core::EventKind::kStateChanged:
-        spdlog::debug("t={:.3f} s state {} -> {}", s.t_s, core::to_string(static_cast<core::State>(e.a)),
-                      core::to_string(static_cast<core::State>(e.b)));
+        if (e.bits != core::kReasonNone) {
+          spdlog::warn("t={:.3f} s state {} -> {} ({})", s.t_s, core::to_string(static_cast<core::State>(e.a)),
+                       core::to_string(static_cast<core::State>(e.b)), core::transition_reason_name(e.bits));
+        } else {
+          spdlog::debug("t={:.3f} s state {} -> {}", s.t_s, core::to_string(static_cast<core::State>(e.a)),
+                        core::to_string(static_cast<core::State>(e.b)));
+        }
         break;
       case core::EventKind::kCommandAccepted:
         spdlog::info("t={:.3f} s command {} (seq {}) accepted", s.t_s,

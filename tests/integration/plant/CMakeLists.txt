@@ -17,3 +17,11 @@ gpt_add_gtest(NAME gpt_plant_no_alloc_test
   LABELS integration
   TIMEOUT 60)
 target_compile_definitions(gpt_plant_no_alloc_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Safety under faults: what the person feels (true tension, pelvis speed)
+# when a switch sticks, the person stops, the operator stops mid-step.
+gpt_add_gtest(NAME gpt_safety_integration_test
+  SOURCES test_safety.cpp
+  LIBS gpt_assembly gpt_plant gpt_core
+  LABELS integration
+  TIMEOUT 300)
+target_compile_definitions(gpt_safety_integration_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

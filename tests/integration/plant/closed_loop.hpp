@@ -28,6 +28,8 @@ struct Sample {
   core::State state;
   WalkerMode mode;
   bool attached;
+  std::uint32_t faults;   ///< core::FaultBit mask of the tick (the recording's `faults` column)
+  double force_des_N;     ///< the core's desired cable force
 };
 
 struct RunResult {
@@ -36,8 +38,22 @@ struct RunResult {
   int trials_started = 0;
 };
 
-/// The seed's controller settings: the core's defaults, unchanged.
-inline core::Params seed_params() { return core::Params{}; }
+/// The seed's controller settings (§3.3, the rig of the §3.4.1 verification):
+/// the core's defaults with the safety additions of DESIGN §9.7–§9.9 set to
+/// the seed's behaviour — full force from the first resisted step, Stop
+/// drops the brake at once, no stance bounds, Ron = any switch on.
+inline core::Params seed_params() {
+  core::Params p;
+  p.supervisor.gentle_start_steps = 1;
+  p.brake.release_time_s = 0.0;
+  p.supervisor.single_stance_cap_s = 3600.0;
+  p.supervisor.double_support_min_s = 3600.0;
+  p.supervisor.double_support_cap_s = 3600.0;
+  p.gait.check_plausibility = false;
+  return p;
+}
+/// The shipped defaults (config/gpt.yaml).
+inline core::Params shipped_params() { return core::Params{}; }
 
 /// Run the scenario to its end (or `end_s` if > 0). `record` every tick.
 inline RunResult run_closed_loop(const Scenario& s, const core::Params& params, double end_s = -1.0,
@@ -60,7 +76,7 @@ inline RunResult run_closed_loop(const Scenario& s, const core::Params& params, 
       rr.samples.push_back(Sample{t, g.r_contact, g.ur_contact, g.wearable_switches, g.tension_N, g.path_force_N,
                                   g.pelvis_v_m_s, g.pelvis_x_m, g.brake_applied_A, g.motor_applied_A,
                                   g.shaft_speed_rad_s, g.shaft_angle_rad, g.grf_r_N, g.grf_ur_N, x.state,
-                                  static_cast<WalkerMode>(g.walker_mode), g.attached});
+                                  static_cast<WalkerMode>(g.walker_mode), g.attached, x.faults, x.force_des_N});
     }
   }
   rr.stats = rig.plant->stats();

@@ -11,6 +11,9 @@
 //        link; with the radio silent for longer than link timeout + Resisting
 //        Timer the state is neither Resisting nor ResistingTimer; in
 //        NonResisting the brake never rises
+//   §9.7 resistance is bounded in time: Resisting never lasts longer than
+//        the larger stance-bound cap with the gait pattern unchanged
+//   §9.9 Resisting is never entered while kFaultSwitchPattern is raised
 //   every command gets exactly one accepted/rejected event carrying its seq
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -81,6 +84,9 @@ void run_random_sequence(const Params& p) {
   State prev_state = State::kIdle;
   double prev_brake = 0.0;
   double radio_silent_since = -1.0;
+  double pattern_since = 0.0;  // time the gait pattern (link, Ron, URon) last changed
+  int prev_pattern = -1;
+  const double max_cap_s = std::fmax(p.supervisor.single_stance_cap_s, p.supervisor.double_support_cap_s);
 
   const int n_actions = *rc::gen::inRange(1, 30);
   for (int a = 0; a < n_actions; ++a) {
@@ -168,6 +174,16 @@ void run_random_sequence(const Params& p) {
       if (!display && radio_silent_since >= 0.0 &&
           r.t - radio_silent_since > p.gait.link_timeout_s + p.supervisor.resisting_timer_s + 2 * r.dt) {
         RC_ASSERT(o.state != State::kResisting && o.state != State::kResistingTimer);
+      }
+      // §9.7 and §9.9
+      const int pattern = (o.gait.link_ok ? 4 : 0) | (o.gait.r_on ? 2 : 0) | (o.gait.ur_on ? 1 : 0);
+      if (pattern != prev_pattern) pattern_since = r.t;
+      prev_pattern = pattern;
+      if (!display && o.state == State::kResisting && o.gait.link_ok) {
+        RC_ASSERT(r.t - pattern_since <= max_cap_s + 2 * r.dt);
+      }
+      if (!display && o.state == State::kResisting && prev_state != State::kResisting) {
+        RC_ASSERT((o.faults & kFaultSwitchPattern) == 0);
       }
       prev_state = o.state;
       prev_brake = o.brake_current_A;

@@ -22,6 +22,14 @@ using test::Rig;
 
 constexpr double kLockA = 0.32348557;  // eq. 3.3.2 at 6.78 N·m
 
+/// Full trial force from the first resisted step (supervisor.gentle_start_steps
+/// = 1, the seed's §3.3.4): for the tests of the ramp and eq. 3.3.2 values.
+Params full_force() {
+  Params p;
+  p.supervisor.gentle_start_steps = 1;
+  return p;
+}
+
 /// Drive a fresh rig into `s` (GPT profile, trial force 56 N).
 void enter(Rig& r, State s) {
   r.theta_true = 0.0;
@@ -121,14 +129,17 @@ Applied apply(Rig& r, State from, Input in) {
 
 // Expected next state for [state][input]. Rows: Idle, NonResisting, Resisting,
 // ResistingTimer, Reeling, ManualReel, MotorError. Columns: the Input enum.
+// Stop with the brake on (Resisting, ResistingTimer) first releases it in
+// NonResisting over brake.release_time_s, then goes Idle (DESIGN §9.8;
+// Release.StopWhileResistingRampsThenIdle in test_safety.cpp).
 constexpr State I = State::kIdle, N = State::kNonResisting, R = State::kResisting, T = State::kResistingTimer,
                 L = State::kReeling, M = State::kManualReel, E = State::kMotorError;
 constexpr State kExpected[kStateCount][kInputCount] = {
     //        none Start Stop Reel MRS MRStop Set  RU   R~U  ~RU  ~R~U Stale Timer Runaway
     /* I */ {I,    N,    I,   L,   M,  I,     I,   I,   I,   I,   I,   I,    I,    E},
     /* N */ {N,    N,    I,   N,   N,  N,     N,   N,   R,   N,   N,   N,    N,    E},
-    /* R */ {R,    R,    I,   R,   R,  R,     R,   R,   R,   N,   T,   T,    R,    E},
-    /* T */ {T,    T,    I,   T,   T,  T,     T,   R,   R,   N,   T,   N,    N,    E},
+    /* R */ {R,    R,    N,   R,   R,  R,     R,   R,   R,   N,   T,   T,    R,    E},
+    /* T */ {T,    T,    N,   T,   T,  T,     T,   R,   R,   N,   T,   N,    N,    E},
     /* L */ {L,    L,    I,   L,   L,  L,     L,   L,   L,   L,   L,   L,    L,    E},
     /* M */ {M,    M,    I,   M,   M,  I,     M,   M,   M,   M,   M,   M,    M,    E},
     /* E */ {E,    E,    E,   E,   E,  E,     E,   E,   E,   E,   E,   E,    E,    E},
@@ -203,7 +214,7 @@ TEST(StateMachineTable, EveryStateTimesEveryInput) {
 }
 
 TEST(StateMachine, ResistingRampsFromZeroAndReachesEq332) {
-  Rig r;
+  Rig r(full_force());
   enter(r, State::kNonResisting);
   r.switches = kR;
   const ControlOutput& o = r.tick();
@@ -448,7 +459,7 @@ TEST(StateMachine, StartZeroesEncoderAndValidatesForce) {
 }
 
 TEST(StateMachine, SetParamTakesEffectNextTickAndForceChangeIsRamped) {
-  Rig r;
+  Rig r(full_force());
   enter(r, State::kResisting);
   r.run(0.1);
   const double i56 = r.tick().brake_current_A;
@@ -502,7 +513,7 @@ TEST(StateMachine, SetParamTakesEffectNextTickAndForceChangeIsRamped) {
 }
 
 TEST(StateMachine, WalkingAngleCompensation) {
-  Params p;
+  Params p = full_force();
   p.brake.compensate_walking_angle = true;
   Rig r(p);
   enter(r, State::kNonResisting);

@@ -364,6 +364,8 @@ TEST(ShippedScenarios, TrialTimingLeavesRoomForWalkDetachReelAndReturn) {
     if (s.walk.kind != gp::SubjectKind::kWalker) continue;
     bool runaway = false;
     for (const auto& f : s.faults) runaway |= f.kind == gp::FaultKind::kMotorRunaway;
+    // A Stop during the walk is itself the fault under test there (DESIGN §9.8).
+    const bool stop_mid_walk = s.name == "fault-stop-at-peak";
     const double walk_s = s.subject.reaction_time_s + 2.0 * s.walk.distance_m / s.subject.speed_m_s;
     const double reel_s = 1.2 * s.walk.distance_m / reel_speed_m_s(s);  // +20 %: spin-up, slow end
     const double back_s = s.walk.distance_m / s.walk.return_speed_m_s;
@@ -381,7 +383,7 @@ TEST(ShippedScenarios, TrialTimingLeavesRoomForWalkDetachReelAndReturn) {
         ++starts;
       } else if (c.kind == gp::ScriptKind::kStop) {
         ASSERT_GE(start, 0.0);
-        EXPECT_GE(c.t_s, start + walk_s) << "stop before the walk ends";
+        if (!stop_mid_walk) EXPECT_GE(c.t_s, start + walk_s) << "stop before the walk ends";
         stop = c.t_s;
       } else if (c.kind == gp::ScriptKind::kReel) {
         ASSERT_GE(stop, 0.0);

@@ -46,8 +46,10 @@ class BrakeController {
   /// [control thread] Resisting: current for force F, through the ramp.
   double resist(double force_N, double ramp_time_s, double dt_s, double walking_angle_rad,
                 BranchHint hint = BranchHint::kByDemand) noexcept;
-  /// [control thread] Linear release from the last output to 0 A over t_r (DESIGN §9.4).
-  double release(double ramp_time_s, double dt_s) noexcept;
+  /// [control thread] Linear release from the current output to 0 A over
+  /// release_time_s: t_r at the end of the Resisting Timer (DESIGN §9.4),
+  /// brake.release_time_s for Stop, faults and the stance bounds (§9.8).
+  double release(double release_time_s, double dt_s) noexcept;
   /// [control thread] Brake off: 0 A, onset ramp re-armed.
   double off() noexcept;
   /// [control thread] Motor Error lock (§3.3.4): inverse model at lock_torque_Nm.

@@ -1,14 +1,39 @@
-// gpt/core/gait_detector.hpp — foot-switch gait phase detection (§3.3.1, §3.3.2).
+// gpt/core/gait_detector.hpp — foot-switch gait phase detection (§3.3.1, §3.3.2)
+// and the plausibility of the switch pattern (DESIGN §9.9).
 //
 // Inputs : SensorFrame::switches (12-bit mask, layout in gpt/backend/frame.hpp),
 //          switches_stamp_s (arrival time of the newest radio frame), t_s.
-// Outputs: GaitStatus — Ron = any resisted-side switch on, Roff = none on;
-//          URon/URoff likewise (Fig. 3.6 caption); link age = t_s − stamp;
-//          link_ok iff a frame was ever received and age ≤ link_timeout_s.
-//          Heel-strike (swing→stance) and toe-off (stance→swing) events per
-//          side (§3.3.2, as defined in [89]) stamped with the frame's arrival
-//          time, emitted only when a NEW radio frame arrives.
-// State  : previous Ron/URon of the last frame seen, last stamp.
+// Outputs: GaitStatus — Ron = the resisted foot is on the ground, Roff = not;
+//          URon/URoff likewise (Fig. 3.6 caption: "any switch on"); link age
+//          = t_s − stamp; link_ok iff a frame was ever received and age ≤
+//          link_timeout_s. Heel-strike (swing→stance) and toe-off
+//          (stance→swing) events per side (§3.3.2, as defined in [89])
+//          stamped with the frame's arrival time, emitted only when a NEW
+//          radio frame arrives. pattern_fault (below).
+// State  : per foot the metatarsal/heel groups of the last frame, the
+//          toe-first latch and the plausibility counters; last stamp.
+//
+// One deviation from "any switch on": a foot whose metatarsal switches
+// (bits 0–3 / 6–9) open while a heel switch (4–5 / 10–11) is still closed
+// has lifted its toes before its heel — the reverse of a step (heel strike,
+// flat foot, heel rise, toe off; §3.3.2). That happens when a heel switch
+// is stuck closed at toe-off, so the foot counts as off from that frame until
+// its metatarsal switches close again (a violation is also recorded). On a
+// healthy foot the heel rises long before the toes leave (heel rise ≈ 31 %
+// of the cycle, toe off ≈ 62 %), so this never changes Ron.
+//
+// Plausibility (violations raise pattern_fault): on consecutive frames (a
+// gap longer than link_timeout_s between frames breaks the chain and resets
+// the counters, since the gait between them is unknown),
+//   kViolationToeFirst   a foot's toes lifted before its heel (above);
+//   kViolationStuckOn    a foot stayed on while the other foot toed off
+//                        twice: it was "in stance" through the other foot's
+//                        whole stance and swing (a stance holds one of them);
+//   kViolationDeadFoot   a foot stayed off while the other foot struck the
+//                        ground twice (in walking the other foot strikes
+//                        while this one is down).
+// pattern_fault stays set until `plausible_strides` resisted-side strides
+// (heel strike to heel strike) have passed with no violation.
 #pragma once
 
 #include <cstdint>
@@ -19,9 +44,19 @@
 
 namespace gpt::core {
 
+/// GaitStatus::violations bits.
+enum PatternViolation : std::uint8_t {
+  kViolationToeFirst = 1u << 0,
+  kViolationStuckOn = 1u << 1,
+  kViolationDeadFoot = 1u << 2,
+};
+
 class GaitDetector {
  public:
-  explicit GaitDetector(double link_timeout_s) noexcept : link_timeout_s_(link_timeout_s) {}
+  /// check = false: the seed's Ron = "any resisted switch on" (Fig. 3.6
+  /// caption), no toe-first rule and no pattern_fault.
+  explicit GaitDetector(double link_timeout_s, int plausible_strides = 2, bool check = true) noexcept
+      : link_timeout_s_(link_timeout_s), plausible_strides_(plausible_strides), check_(check) {}
   void reset() noexcept;
 
   /// [control thread] Evaluate one frame; pushes heel-strike/toe-off events.
@@ -34,8 +69,23 @@ class GaitDetector {
   double last_stamp_s() const noexcept { return last_stamp_s_; }
 
  private:
+  struct Foot {
+    bool meta = false;         ///< a metatarsal switch closed (last frame)
+    bool heel = false;         ///< a heel switch closed (last frame)
+    bool toe_first = false;    ///< toes lifted before the heel: counts as off
+    bool on = false;           ///< the foot is on the ground (Ron / URon)
+    int other_toe_offs = 0;    ///< the other foot's toe-offs while this one stayed on
+    int other_strikes = 0;     ///< the other foot's heel strikes while this one stayed off
+  };
+  /// [control thread] New group bits of one foot; returns the violations.
+  std::uint8_t update_foot(Foot& foot, bool meta, bool heel, bool chained) noexcept;
+
   double link_timeout_s_;
+  int plausible_strides_;
+  bool check_;
   GaitStatus status_{};
+  Foot feet_[2]{};  ///< [0] resisted, [1] unresisted
+  int clean_strikes_ = 0;  ///< resisted heel strikes since the last violation
   bool have_frame_ = false;
   bool new_frame_ = false;
   double last_stamp_s_ = -1.0;

@@ -51,6 +51,15 @@ struct BrakeParams {
   double lock_torque_Nm = 6.78;      ///< §3.3.4 Motor Error: "high magnitude torque"
   double rate_limit_A_s = 1000.0;    ///< safety stage slew limit (not from the seed)
   bool compensate_walking_angle = false;  ///< §3.7: τ ÷ cos α when α is known
+  /// Releases that are not the end of a resisted step (Stop, a device
+  /// fault, the stance bounds, a switch-pattern fault; DESIGN §9.8) bring
+  /// the current linearly to 0 A over this time; the seed drops it at once
+  /// (0 = the seed's Stop). 0.2 s: with the plant's field lag the tension
+  /// then falls at ≤ 1 N/ms from 186 N (tests/integration/plant
+  /// SafetyRelease.*) instead of 5 N/ms, and the spool does not whip.
+  /// The end of the Resisting Timer still releases over t_r (§3.3.3): the
+  /// foot is probably in the air then, so shorter is better.
+  double release_time_s = 0.2;
 };
 
 struct MotorParams {
@@ -74,6 +83,13 @@ struct MotorParams {
 struct GaitParams {
   /// A radio frame older than this counts as lost (§3.3.1: 100 Hz frames).
   double link_timeout_s = 0.1;
+  /// Switch-pattern plausibility (gpt/core/gait_detector.hpp, DESIGN §9.9):
+  /// false gives the seed's Ron = "any resisted switch on" and no
+  /// kFaultSwitchPattern (Fig. 3.6 caption).
+  bool check_plausibility = true;
+  /// After a pattern violation, resistance resumes once this many resisted
+  /// strides (heel strike to heel strike) have passed without one.
+  int plausible_strides = 2;
 };
 
 struct SupervisorParams {
@@ -109,6 +125,28 @@ struct SupervisorParams {
   /// is half the Resisting Timer delay: a stall this long is already longer
   /// than anything the state machine tolerates from its sensors.
   double max_tick_gap_s = 0.05;
+  /// Gentle start: the k-th resisted step of a trial gets k/N of the trial
+  /// force, k = 1..N (N = this; 1 = the seed's full force on the first step,
+  /// §3.3.4). Gait initiation is when balance is poorest; with 140 N on the
+  /// first step the plant's walker is pushed back at 0.12 m/s.
+  int gentle_start_steps = 3;
+  /// Bounded resistance (DESIGN §9.7). Fig. 3.6 leaves Resisting only when
+  /// the resisted foot lifts or data go stale; a person who stops with the
+  /// resisted foot down would be held until Stop. Resisting is released
+  /// (over brake.release_time_s) when the present single stance (Ron·URoff)
+  /// lasts longer than stance_bound_factor × the median of the last five
+  /// resisted single stances (single_stance_cap_s until three are known, and
+  /// never more), or the present double support (Ron·URon) longer than
+  /// stance_bound_factor × the median double support, at least
+  /// double_support_min_s and at most double_support_cap_s.
+  /// On the plant's healthy walker (110 steps/min) the single stance seen
+  /// by the switches is 0.47–0.55 s and the double support 0–0.10 s
+  /// (heel switches close 82 ms late, Table 3.2), so the bounds are
+  /// ≈ 0.77 s and 0.15 s; a stroke survivor's longer phases raise them.
+  double stance_bound_factor = 1.5;
+  double single_stance_cap_s = 1.0;
+  double double_support_min_s = 0.15;
+  double double_support_cap_s = 0.5;
 };
 
 /// Force display (chapter 2) parameters.

@@ -61,6 +61,7 @@ void visit_params(P& p, V& v) {
     v.real("lock_torque_Nm", p.brake.lock_torque_Nm, above_upto(0, 100), "N·m", "§3.3.4 Motor Error");
     v.real("rate_limit_A_s", p.brake.rate_limit_A_s, above_upto(0, 1e6), "A/s", "safety stage (not in the seed)");
     v.flag("compensate_walking_angle", p.brake.compensate_walking_angle, "§3.7");
+    v.real("release_time_s", p.brake.release_time_s, closed(0, 2), "s", "DESIGN §9.8 (0 = the seed's Stop)");
   });
   v.section("motor", [&] {
     v.real("kt_Nm_A", p.motor.kt_Nm_A, above_upto(0, 10), "N·m/A", "eq. 3.3.1");
@@ -73,6 +74,8 @@ void visit_params(P& p, V& v) {
   });
   v.section("gait", [&] {
     v.real("link_timeout_s", p.gait.link_timeout_s, closed(0.005, 5), "s", "§3.3.1 (100 Hz frames)");
+    v.flag("check_plausibility", p.gait.check_plausibility, "DESIGN §9.9 (false = Fig. 3.6 caption)");
+    v.integer("plausible_strides", p.gait.plausible_strides, closed(1, 20), "strides", "DESIGN §9.9");
   });
   v.section("supervisor", [&] {
     auto& s = p.supervisor;
@@ -85,6 +88,11 @@ void visit_params(P& p, V& v) {
     v.real("reel_timeout_s", s.reel_timeout_s, above_upto(0, 3600), "s", "§3.3.4");
     v.real("max_force_N", s.max_force_N, above_upto(0, 1000), "N", "DESIGN §9.3");
     v.real("max_tick_gap_s", s.max_tick_gap_s, closed(0.002, 1), "s", "DESIGN §9.6");
+    v.integer("gentle_start_steps", s.gentle_start_steps, closed(1, 50), "steps", "DESIGN §9.8 (1 = §3.3.4)");
+    v.real("stance_bound_factor", s.stance_bound_factor, closed(1, 10), "—", "DESIGN §9.7");
+    v.real("single_stance_cap_s", s.single_stance_cap_s, above_upto(0, 3600), "s", "DESIGN §9.7");
+    v.real("double_support_min_s", s.double_support_min_s, closed(0, 3600), "s", "DESIGN §9.7");
+    v.real("double_support_cap_s", s.double_support_cap_s, above_upto(0, 3600), "s", "DESIGN §9.7");
   });
   v.section("force_display", [&] {
     auto& f = p.force_display;
@@ -119,6 +127,8 @@ void check_params_consistency(const Params& p, Report&& report) {
     report("supervisor", "reel_overspeed_rad_s", "must exceed motor.reel_speed_rad_s, or every reel would be a runaway");
   if (p.spool.radius_m > 0 && p.supervisor.max_force_N * p.spool.radius_m > p.brake.max_torque_Nm + 1e-12)
     report("supervisor", "max_force_N", "max_force_N x spool.radius_m exceeds brake.max_torque_Nm");
+  if (p.supervisor.double_support_min_s > p.supervisor.double_support_cap_s)
+    report("supervisor", "double_support_min_s", "must not exceed supervisor.double_support_cap_s");
   if (p.supervisor.max_tick_gap_s * p.control_rate_Hz < 2.0)
     report("supervisor", "max_tick_gap_s", "must be at least two control periods (1 / control_rate_Hz)");
 }

@@ -26,9 +26,27 @@
 //   Idle --ManualReelStart--> ManualReel --ManualReelStop/Stop--> Idle
 //   Reeling/ManualReel --encoder stale--> Idle (motor off)
 //   any --runaway--> MotorError (latched; every command rejected kMotorErrorLatched)
-//   walking/reeling --device fault or tick gap--> Idle, outputs off this tick
-//     (kFaultBackend while a device is down: Start and the reels are refused
-//     with kDeviceFault; kFaultLoopStall stays until the next Start)
+//   walking/reeling --tick gap--> Idle, outputs off this tick (kFaultLoopStall
+//     stays until the next Start)
+//   walking/reeling --device fault--> Idle, outputs off this tick; but with the
+//     brake on (GPT) the brake is first released over brake.release_time_s in
+//     NonResisting with the motor off, then Idle (kFaultBackend while a device
+//     is down: Start and the reels are refused with kDeviceFault)
+// Safety additions to Fig. 3.6 (GPT profile; DESIGN §9.7–§9.9; the seed's
+// behaviour is reachable by config, see params.hpp):
+//   Stop with the brake on (Resisting, ResistingTimer, or a release running)
+//     --> NonResisting, brake released over brake.release_time_s, motor
+//     friction compensation on; --release done--> Idle (kReasonStopRelease,
+//     kReasonReleaseDone in the state events' bits)
+//   Resisting --single stance or double support longer than its bound-->
+//     NonResisting, brake released (kReasonSingleStanceBound /
+//     kReasonDoubleSupportBound); Resisting is not entered again until the
+//     gait leaves Ron·URoff
+//   Resisting/ResistingTimer --kFaultSwitchPattern--> NonResisting, brake
+//     released (kReasonSwitchPattern); NonResisting never enters Resisting
+//     while the fault is set
+//   gentle start: the k-th resisted step of a trial gets min(1, k/N) of the
+//     force, N = supervisor.gentle_start_steps
 // Command rules and bounds: gpt/core/command_check.hpp (one checker for every
 // front end); SetParam applies through the operator table
 // (gpt/core/operator_params.hpp).
@@ -68,7 +86,8 @@ struct Decision {
   MotorMode motor = MotorMode::kOff;
   bool restart_ramp = false;
   bool allow_reel = false;
-  double force_N = 0.0;          ///< force setpoint (slewed on changes) for kResist
+  double force_N = 0.0;          ///< force setpoint (slewed on changes, gentle start) for kResist
+  double release_time_s = 0.0;   ///< kRelease: the current falls to 0 A over this time
 };
 
 class Supervisor {
@@ -97,7 +116,16 @@ class Supervisor {
   double damping_Ns_m() const noexcept { return damping_Ns_m_; }
 
  private:
-  void set_state(State s, double t_s, EventSink& ev) noexcept;
+  void set_state(State s, double t_s, EventSink& ev, std::uint32_t reason = kReasonNone) noexcept;
+  /// Leave Resisting/ResistingTimer (or finish Stop/a device fault) through a
+  /// release over brake.release_time_s in NonResisting (DESIGN §9.8).
+  void begin_release(double t_s, std::uint32_t reason, EventSink& ev) noexcept;
+  /// The brake is on now (resisting, held, or a release running).
+  bool brake_on(double t_s) const noexcept;
+  /// Phase of the gait inside a resisting episode, and its bound.
+  void track_phase(const GaitStatus& g, double t_s) noexcept;
+  double single_stance_bound_s() const noexcept;
+  double double_support_bound_s() const noexcept;
   bool handle_command(const SupervisorInput& in, const OperatorCommand& cmd, EventSink& ev) noexcept;
   void accept(const OperatorCommand& cmd, double t_s, EventSink& ev) noexcept;
   Decision decide(const SupervisorInput& in) noexcept;
@@ -131,6 +159,22 @@ class Supervisor {
   // force setpoint slewing (a force change while resisting goes through the ramp)
   double force_set_N_ = 0.0;
   double force_slew_N_s_ = 0.0;
+  // releases (DESIGN §9.8)
+  double release_time_s_ = 0.0;    ///< duration of the release running
+  bool stop_pending_ = false;      ///< Idle follows when the release has finished
+  bool release_motor_off_ = false; ///< a device fault: no motor during the release
+  // gentle start
+  int resisted_steps_ = 0;         ///< resisted steps since Start
+  // bounded resistance (DESIGN §9.7)
+  static constexpr int kHistory = 5;
+  enum Phase : std::uint8_t { kPhaseNone = 0, kPhaseSingle = 1, kPhaseDouble = 2, kPhaseOther = 3 };
+  Phase phase_ = kPhaseNone;
+  double phase_since_s_ = 0.0;
+  double single_hist_s_[kHistory] = {};
+  double double_hist_s_[kHistory] = {};
+  int single_n_ = 0, double_n_ = 0;   ///< samples stored (≤ kHistory)
+  int single_next_ = 0, double_next_ = 0;
+  bool bound_latch_ = false;       ///< released by a bound: wait until the gait leaves Ron·URoff
 };
 
 }  // namespace gpt::core

@@ -91,7 +91,29 @@ enum FaultBit : std::uint32_t {
   kFaultBackend = 1u << 6,          ///< a device reported an error (live: clears when it is back)
   kFaultSonarStale = 1u << 7,       ///< force display: sonar data stale
   kFaultLoopStall = 1u << 8,        ///< a control period exceeded supervisor.max_tick_gap_s (until the next Start)
+  /// A foot-switch pattern that contradicts the gait (a stuck or dead switch,
+  /// heel and toe in an impossible order; gpt/core/gait_detector.hpp): no
+  /// resistance until the pattern has been plausible for gait.plausible_strides strides.
+  kFaultSwitchPattern = 1u << 9,
 };
+inline constexpr int kFaultBitCount = 10;
+/// Name of one fault bit as recordings and logs print it ("motor_runaway",
+/// ..., "switch_pattern"); "unknown" for a bit without a name.
+const char* fault_name(std::uint32_t bit) noexcept;
+
+/// Why a state change happened, when it is not the plain Fig. 3.6 edge:
+/// carried in Event::bits of kStateChanged (0 for the Fig. 3.6 edges).
+enum TransitionReason : std::uint32_t {
+  kReasonNone = 0,
+  kReasonStopRelease = 1,        ///< Stop while the brake was on: release first, then Idle
+  kReasonSingleStanceBound = 2,  ///< resisted single stance longer than its bound (DESIGN §9.7)
+  kReasonDoubleSupportBound = 3, ///< double support in Resisting longer than its bound (the person stopped)
+  kReasonSwitchPattern = 4,      ///< kFaultSwitchPattern raised while resisting (DESIGN §9.9)
+  kReasonDeviceFault = 5,        ///< a device went down while the brake was on: release, then Idle
+  kReasonReleaseDone = 6,        ///< the release that a Stop or a device fault began has finished
+};
+/// "stop_release", "single_stance_bound", ...; "none" for 0.
+const char* transition_reason_name(std::uint32_t r) noexcept;
 
 /// Which limit of the safety stage acted this tick (ControlOutput::limits).
 enum LimitBit : std::uint32_t {
@@ -110,7 +132,7 @@ enum LimitBit : std::uint32_t {
 enum class Side : std::uint8_t { kResisted = 0, kUnresisted = 1 };
 
 enum class EventKind : std::uint8_t {
-  kStateChanged = 0,     ///< a = from (State), b = to (State)
+  kStateChanged = 0,     ///< a = from (State), b = to (State), bits = TransitionReason
   kHeelStrike = 1,       ///< side; t_s = time of the radio frame that showed it
   kToeOff = 2,           ///< side; t_s as above
   kFaultRaised = 3,      ///< bits = newly raised fault bits
@@ -139,6 +161,10 @@ struct GaitStatus {
   double last_r_toe_off_s = -1.0;
   double last_ur_heel_strike_s = -1.0;
   double last_ur_toe_off_s = -1.0;
+  /// A switch pattern contradicted the gait and has not yet been plausible
+  /// for gait.plausible_strides strides (kFaultSwitchPattern).
+  bool pattern_fault = false;
+  std::uint8_t violations = 0;  ///< PatternViolation bits seen since the fault was raised
 };
 
 inline constexpr int kMaxEventsPerStep = 8;
