@@ -9,6 +9,7 @@
 
 #include "gpt/core/types.hpp"
 #include "gpt/plant/scenario.hpp"
+#include "analysis.hpp"
 #include "safety_metrics.hpp"
 
 using namespace gpt::plant;
@@ -171,6 +172,39 @@ TEST(SafetySwitch, StuckToeIsBoundedAndRaised) {
   EXPECT_LT(bt.total_s, 0.5 * at.total_s);
   ASSERT_GT(fault_at, 0.0);
   EXPECT_LE(fault_at, 3.0 + 2 * 1.1) << "raised within two strides";
+}
+
+}  // namespace
+
+namespace {
+
+// The shipped defaults keep Table 3.3 once the gentle start is over: the
+// §3.4.1 40 % BL verification with the shipped core, analysed from the third
+// resisted step of each trial on (the first two get 1/3 and 2/3 of the force).
+TEST(SafetyVerification, ShippedDefaultsKeepTable33AfterTheGentleStart) {
+  const Scenario s = load("verification-40bl.yaml");
+  const RunResult rr = run_closed_loop(s, shipped_params());
+  std::vector<Sample> kept;
+  int trial_episodes = 0;
+  bool in_trial_walk = false;
+  for (std::size_t k = 0; k < rr.samples.size(); ++k) {
+    const Sample& x = rr.samples[k];
+    if (x.mode == WalkerMode::kWaiting) {
+      in_trial_walk = true;
+      trial_episodes = 0;
+    }
+    if (k > 0 && in_trial_walk && brake_on(x) && !brake_on(rr.samples[k - 1])) ++trial_episodes;
+    if (trial_episodes >= 3 || !in_trial_walk || !walking(x)) kept.push_back(x);
+    if (x.mode == WalkerMode::kHold) in_trial_walk = false;
+  }
+  const Verification all = analyse(rr.samples);
+  const Verification v = analyse(kept);
+  print("40bl shipped, all steps", all);
+  print("40bl shipped, from step 3", v);
+  ASSERT_GT(v.episodes, 20);
+  EXPECT_NEAR(v.active_tension_N.mean(), 62.5, 3.8) << "Table 3.3 (40 % BL)";
+  EXPECT_NEAR(v.onset_s.mean(), 0.051, 0.022);
+  EXPECT_NEAR(v.termination_s.mean(), 0.113, 0.020);
 }
 
 }  // namespace
