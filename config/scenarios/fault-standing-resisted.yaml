@@ -6,12 +6,12 @@
 # 2 s of standing before the harness came off, and on until Stop at 81 s. The
 # core must release it within the double-support bound.
 # Timing as verification-20bl.yaml (trial k at 1 + 60 k s; stop +20 s, reel +25 s);
-# end_time_s: last reel at 86 s + 29 s.
+# end_time_s: last reel at 86 s + 34 s (10 m at 0.40 m/s + 20 %, then margin).
 
 name: fault-standing-resisted
 description: "Two trials of the 20 % BL verification walk; in the second the resisted foot is the last one down and the person stands with the brake on"
 seed: 3420              # any fixed value: the run is deterministic
-end_time_s: 115
+end_time_s: 120
 
 rig:
   kind: gpt               # the chapter-3 rig (§3.3.2); every other rig value = RigParams defaults

@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "gpt/dds/client.hpp"
+#include "gpt/core/types.hpp"
 #include "gpt/dds/names.hpp"
 
 namespace {
@@ -70,6 +71,17 @@ std::string event_json(const gpt_dds_Event& e) {
   return o + "}";
 }
 
+/// "radio_stale,switch_pattern" for a core::FaultBit mask; "none" for 0.
+std::string fault_list(std::uint32_t m) {
+  std::string s;
+  for (int b = 0; b < 32; ++b) {
+    if ((m & (1u << b)) == 0) continue;
+    if (!s.empty()) s += ",";
+    s += gpt::core::fault_name(1u << b);
+  }
+  return s.empty() ? "none" : s;
+}
+
 void print_event(const gpt_dds_Event& e, bool json) {
   if (json) {
     std::printf("%s\n", event_json(e).c_str());
@@ -99,7 +111,7 @@ void print_status(const gpt_dds_Status& s, bool json) {
   } else {
     std::printf("daemon          %s (%s)\n", s.daemon_id, s.running ? "running" : "stopping");
     std::printf("state           %s\n", gpt::dds::state_name(s.state));
-    std::printf("faults          0x%x\n", s.faults);
+    std::printf("faults          0x%x (%s)\n", s.faults, fault_list(s.faults).c_str());
     std::printf("trial           %u%s\n", s.trial, s.in_trial ? " (recording)" : "");
     std::printf("last trial file %s\n", s.last_trial_file[0] ? s.last_trial_file : "-");
     std::printf("device profile  %s\n", s.device_profile);

@@ -310,8 +310,20 @@ struct Bridge::Impl {
         break;
       case core::EventKind::kHeelStrike: std::snprintf(ev.text, sizeof ev.text, "heel strike (%s)", side); break;
       case core::EventKind::kToeOff: std::snprintf(ev.text, sizeof ev.text, "toe off (%s)", side); break;
-      case core::EventKind::kFaultRaised: std::snprintf(ev.text, sizeof ev.text, "faults raised 0x%x", e.bits); break;
-      case core::EventKind::kFaultCleared: std::snprintf(ev.text, sizeof ev.text, "faults cleared 0x%x", e.bits); break;
+      case core::EventKind::kFaultRaised:
+      case core::EventKind::kFaultCleared: {
+        int n = std::snprintf(ev.text, sizeof ev.text, "faults %s 0x%x (",
+                              e.kind == core::EventKind::kFaultRaised ? "raised" : "cleared", e.bits);
+        for (int b = 0; b < 32 && n > 0 && static_cast<std::size_t>(n) < sizeof ev.text; ++b) {
+          if ((e.bits & (1u << b)) == 0) continue;
+          const bool first = (e.bits & ((1u << b) - 1u)) == 0;
+          n += std::snprintf(ev.text + n, sizeof ev.text - static_cast<std::size_t>(n), "%s%s", first ? "" : ",",
+                             core::fault_name(1u << b));
+        }
+        if (n > 0 && static_cast<std::size_t>(n) < sizeof ev.text)
+          std::snprintf(ev.text + n, sizeof ev.text - static_cast<std::size_t>(n), ")");
+        break;
+      }
       default: break;
     }
     write_event(ev);
