@@ -9,6 +9,11 @@ namespace gpt::core {
 namespace {
 constexpr std::uint16_t kResistedMetaMask = kResistedMask & ~kResistedHeelMask;        // bits 0..3
 constexpr std::uint16_t kUnresistedMetaMask = kUnresistedMask & ~kUnresistedHeelMask;  // bits 6..9
+/// Both feet down with no edge for this long: the person stands (between
+/// trials, at the end of the walkway), so the stride chains restart. A
+/// double support while walking is far shorter (supervisor.double_support_cap_s
+/// is 0.5 s; the plant's walkers show ≤ 0.1 s at the switches).
+constexpr double kStanding_s = 1.0;
 }  // namespace
 
 void GaitDetector::reset() noexcept {
@@ -16,6 +21,7 @@ void GaitDetector::reset() noexcept {
   feet_[0] = Foot{};
   feet_[1] = Foot{};
   clean_strikes_ = 0;
+  last_edge_s_ = -1.0;
   have_frame_ = false;
   new_frame_ = false;
   last_stamp_s_ = -1.0;
@@ -56,7 +62,8 @@ const GaitStatus& GaitDetector::update(const SensorFrame& f, EventSink& events) 
     const std::uint16_t m = f.switches;
     // Frames close enough together to follow the gait from one to the next.
     const bool chained = have_frame_ && stamp - last_stamp_s_ <= link_timeout_s_;
-    if (!chained) {
+    const bool standing = feet_[0].on && feet_[1].on && stamp - last_edge_s_ > kStanding_s;
+    if (!chained || standing) {
       for (Foot& ft : feet_) ft.other_toe_offs = ft.other_strikes = 0;
     }
     const bool r_was = feet_[0].on, ur_was = feet_[1].on;
@@ -104,6 +111,7 @@ const GaitStatus& GaitDetector::update(const SensorFrame& f, EventSink& events) 
       status_.violations = 0;
       clean_strikes_ = 0;
     }
+    if (!have_frame_ || r_on != r_was || ur_on != ur_was) last_edge_s_ = stamp;
     status_.r_on = r_on;
     status_.ur_on = ur_on;
     have_frame_ = true;

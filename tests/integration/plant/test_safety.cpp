@@ -5,6 +5,7 @@
 // shipped fault scenarios config/scenarios/fault-*.yaml (DESIGN §9.7–§9.9).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "gpt/core/types.hpp"
@@ -205,6 +206,35 @@ TEST(SafetyVerification, ShippedDefaultsKeepTable33AfterTheGentleStart) {
   EXPECT_NEAR(v.active_tension_N.mean(), 62.5, 3.8) << "Table 3.3 (40 % BL)";
   EXPECT_NEAR(v.onset_s.mean(), 0.051, 0.022);
   EXPECT_NEAR(v.termination_s.mean(), 0.113, 0.020);
+}
+
+}  // namespace
+
+namespace {
+
+/// Median brake-episode length (applied current > 0) while walking.
+double median_episode_s(const std::vector<Sample>& v) {
+  std::vector<double> d;
+  for (const Episode& e : episodes(v)) d.push_back(e.end_s - e.begin_s);
+  if (d.empty()) return 0.0;
+  std::sort(d.begin(), d.end());
+  return d[d.size() / 2];
+}
+
+// DESIGN §9.7 must not cut the ordinary steps of a slow hemiparetic walker
+// (Bowden et al. 2006 moderate severity, 0.5 m/s; hemiparetic-example.yaml):
+// the bounds learn the person's own stance and double support.
+TEST(SafetyStance, HemipareticStepsAreNotCut) {
+  const Scenario s = load("hemiparetic-example.yaml");
+  const RunResult seed = run_closed_loop(s, seed_params());
+  const RunResult ship = run_closed_loop(s, shipped_params());
+  const auto a = episodes(seed.samples), b = episodes(ship.samples);
+  const double ma = median_episode_s(seed.samples), mb = median_episode_s(ship.samples);
+  std::printf("[hemiparetic] seed: %zu brake episodes, median %.3f s | shipped: %zu, median %.3f s\n", a.size(), ma,
+              b.size(), mb);
+  ASSERT_GT(a.size(), 10u);
+  EXPECT_NEAR(static_cast<double>(b.size()), static_cast<double>(a.size()), 0.1 * static_cast<double>(a.size()));
+  EXPECT_NEAR(mb, ma, 0.05 * ma);
 }
 
 }  // namespace

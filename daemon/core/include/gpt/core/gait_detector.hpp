@@ -24,7 +24,9 @@
 //
 // Plausibility (violations raise pattern_fault): on consecutive frames (a
 // gap longer than link_timeout_s between frames breaks the chain and resets
-// the counters, since the gait between them is unknown),
+// the counters, since the gait between them is unknown; so does standing,
+// both feet down with no edge for 1 s, since a foot may stay down from one
+// walk into the next),
 //   kViolationToeFirst   a foot's toes lifted before its heel (above);
 //   kViolationStuckOn    a foot stayed on while the other foot toed off
 //                        twice: it was "in stance" through the other foot's
@@ -86,6 +88,7 @@ class GaitDetector {
   GaitStatus status_{};
   Foot feet_[2]{};  ///< [0] resisted, [1] unresisted
   int clean_strikes_ = 0;  ///< resisted heel strikes since the last violation
+  double last_edge_s_ = -1.0;  ///< stamp of the last frame where a foot went on or off
   bool have_frame_ = false;
   bool new_frame_ = false;
   double last_stamp_s_ = -1.0;
