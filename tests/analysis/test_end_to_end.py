@@ -13,6 +13,11 @@ switch mask (before the radio), the recording holds what the host received,
 so ours are later by the radio's mean sampling delay plus latency,
 1/(2·radio_rate_Hz) + radio_latency_s (13 ms with the defaults); checked
 within RADIO_TOL_S.
+
+Both run the seed's rig as the thesis ran it: the C++ test with its
+seed_params(), gptd with config/gpt-seed.yaml (the shipped defaults with the
+safety additions of DESIGN §9.7–§9.9, e.g. the gentle start, set to the
+seed's Fig. 3.6).
 """
 import json
 import os
@@ -54,8 +59,9 @@ def recordings(tmp_path_factory):
     for b in LEVELS:
         d = base / f"v{b}"
         scen = os.path.join(SOURCE_DIR, "config", "scenarios", f"verification-{b}bl.yaml")
-        r = subprocess.run([tool("gptd"), "--sim", "--fast", "--no-dds", "--log-level", "error", "--scenario", scen,
-                            "--record", str(d)], capture_output=True, text=True, timeout=600)
+        cfg = os.path.join(SOURCE_DIR, "config", "gpt-seed.yaml")
+        r = subprocess.run([tool("gptd"), "--sim", "--fast", "--no-dds", "--log-level", "error", "--config", cfg,
+                            "--scenario", scen, "--record", str(d)], capture_output=True, text=True, timeout=600)
         assert r.returncode == 0, r.stderr
         dirs[b] = d
     return dirs

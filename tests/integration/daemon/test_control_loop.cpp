@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 #include <vector>
 
@@ -153,14 +154,20 @@ TEST(ControlLoop, FastModeInjectsTheScriptAndMarksTheTrial) {
   EXPECT_NE(begin.state, core::State::kIdle);
   EXPECT_FALSE(r.samples[99].in_trial());
   EXPECT_EQ(r.samples[99].state, core::State::kIdle);
-  // Stop at 1.5 s closes it with an Idle row
+  // Stop at 1.5 s closes it with an Idle row — at once with the brake off;
+  // with the brake on after the release over brake.release_time_s, which is
+  // part of the trial (DESIGN §9.8).
+  const bool braking = r.samples[1499].brake_cmd_A > 0.0;
+  const std::size_t release_ticks = static_cast<std::size_t>(std::lround(core::Params{}.brake.release_time_s / 1e-3));
+  const std::size_t expect_end = braking ? 1500u + release_ticks : 1500u;
   std::size_t end_i = 0;
   for (std::size_t i = 0; i < r.samples.size(); ++i)
     if (r.samples[i].flags & kSampleTrialEnd) end_i = i;
-  ASSERT_EQ(end_i, 1500u);
+  ASSERT_EQ(end_i, expect_end);
   EXPECT_EQ(r.samples[end_i].state, core::State::kIdle);
-  EXPECT_FALSE(r.samples[1501].in_trial());
-  for (std::size_t i = 100; i <= 1500; ++i) ASSERT_TRUE(r.samples[i].in_trial()) << i;
+  EXPECT_FALSE(r.samples[end_i + 1].in_trial());
+  for (std::size_t i = 100; i <= end_i; ++i) ASSERT_TRUE(r.samples[i].in_trial()) << i;
+  for (std::size_t i = 1500; i < end_i; ++i) ASSERT_EQ(r.samples[i].state, core::State::kNonResisting) << i;
   // the backend heard Start and Stop at their virtual times
   ASSERT_GE(r.rig.sim.n_events, 2);
   EXPECT_EQ(r.rig.sim.events[0].e, OperatorCue::kStart);
