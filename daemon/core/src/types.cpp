@@ -78,4 +78,23 @@ const char* to_string(HapticKind h) noexcept {
   return "Unknown";
 }
 
+const char* fault_name(std::uint32_t bit) noexcept {
+  for (const FaultInfo& f : kFaults)
+    if (f.bit == bit) return f.name;
+  return "unknown";
+}
+
+const char* transition_reason_name(std::uint32_t r) noexcept {
+  switch (r) {
+    case kReasonNone: return "none";
+    case kReasonStopRelease: return "stop_release";
+    case kReasonSingleStanceBound: return "single_stance_bound";
+    case kReasonDoubleSupportBound: return "double_support_bound";
+    case kReasonSwitchPattern: return "switch_pattern";
+    case kReasonDeviceFault: return "device_fault";
+    case kReasonReleaseDone: return "release_done";
+    default: return "unknown";
+  }
+}
+
 }  // namespace gpt::core

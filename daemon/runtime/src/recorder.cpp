@@ -320,8 +320,13 @@ void Recorder::log_events(const TelemetrySample& s) {
     const core::Event& e = s.events[i];
     switch (e.kind) {
       case core::EventKind::kStateChanged:
-        spdlog::debug("t={:.3f} s state {} -> {}", s.t_s, core::to_string(static_cast<core::State>(e.a)),
-                      core::to_string(static_cast<core::State>(e.b)));
+        if (e.bits != core::kReasonNone) {
+          spdlog::warn("t={:.3f} s state {} -> {} ({})", s.t_s, core::to_string(static_cast<core::State>(e.a)),
+                       core::to_string(static_cast<core::State>(e.b)), core::transition_reason_name(e.bits));
+        } else {
+          spdlog::debug("t={:.3f} s state {} -> {}", s.t_s, core::to_string(static_cast<core::State>(e.a)),
+                        core::to_string(static_cast<core::State>(e.b)));
+        }
         break;
       case core::EventKind::kCommandAccepted:
         spdlog::info("t={:.3f} s command {} (seq {}) accepted", s.t_s,

@@ -234,5 +234,5 @@ TEST(FaultTable, OneEntryPerBitInOrderWithUniqueNames) {
     EXPECT_TRUE(names.insert(f.name).second) << f.name;
     EXPECT_NE(std::string(f.words), "");
   }
-  EXPECT_EQ(prev, static_cast<std::uint32_t>(kFaultLoopStall)) << "the newest fault bit is in the table";
+  EXPECT_EQ(prev, 1u << (kFaultBitCount - 1)) << "the newest fault bit is in the table";
 }
