@@ -68,6 +68,7 @@ void Supervisor::reset() noexcept {
   single_n_ = double_n_ = 0;
   single_next_ = double_next_ = 0;
   bound_latch_ = false;
+  episode_since_s_ = 0.0;
 }
 
 bool Supervisor::is_walking() const noexcept {
@@ -92,6 +93,7 @@ void Supervisor::set_state(State s, double t_s, EventSink& ev, std::uint32_t rea
   if (s == State::kResisting && from != State::kResistingTimer) {
     restart_ramp_ = true;  // §3.3.3
     ++resisted_steps_;     // gentle start counts resisted steps
+    episode_since_s_ = t_s;
   }
   if (s != State::kNonResisting) {
     releasing_ = false;
@@ -346,6 +348,10 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
           bound_latch_ = true;
         } else if (phase_ == kPhaseDouble && t - phase_since_s_ + kTimeEps_s >= double_support_bound_s()) {
           begin_release(t, kReasonDoubleSupportBound, ev);  // the person stopped (DESIGN §9.7)
+        } else if (t - episode_since_s_ + kTimeEps_s >=
+                   p_.supervisor.single_stance_cap_s + p_.supervisor.double_support_cap_s) {
+          begin_release(t, kReasonEpisodeBound, ev);  // a resisted stance is one single stance + one double support
+          bound_latch_ = true;
         }
         break;
       case State::kResistingTimer: {

@@ -85,6 +85,7 @@ const char* transition_reason_name(std::uint32_t r) noexcept {
     case kReasonSwitchPattern: return "switch_pattern";
     case kReasonDeviceFault: return "device_fault";
     case kReasonReleaseDone: return "release_done";
+    case kReasonEpisodeBound: return "episode_bound";
     default: return "unknown";
   }
 }

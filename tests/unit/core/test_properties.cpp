@@ -12,7 +12,9 @@
 //        Timer the state is neither Resisting nor ResistingTimer; in
 //        NonResisting the brake never rises
 //   §9.7 resistance is bounded in time: Resisting never lasts longer than
-//        the larger stance-bound cap with the gait pattern unchanged
+//        the larger stance-bound cap with the gait pattern unchanged, and an
+//        episode (Resisting/ResistingTimer since the entry from NonResisting)
+//        never longer than both caps + the Resisting Timer
 //   §9.9 Resisting is never entered while kFaultSwitchPattern is raised
 //   every command gets exactly one accepted/rejected event carrying its seq
 #include <gtest/gtest.h>
@@ -87,6 +89,9 @@ void run_random_sequence(const Params& p) {
   double pattern_since = 0.0;  // time the gait pattern (link, Ron, URon) last changed
   int prev_pattern = -1;
   const double max_cap_s = std::fmax(p.supervisor.single_stance_cap_s, p.supervisor.double_support_cap_s);
+  const double episode_cap_s =
+      p.supervisor.single_stance_cap_s + p.supervisor.double_support_cap_s + p.supervisor.resisting_timer_s;
+  double episode_since = -1.0;
 
   const int n_actions = *rc::gen::inRange(1, 30);
   for (int a = 0; a < n_actions; ++a) {
@@ -185,6 +190,13 @@ void run_random_sequence(const Params& p) {
       if (!display && o.state == State::kResisting && prev_state != State::kResisting) {
         RC_ASSERT((o.faults & kFaultSwitchPattern) == 0);
       }
+      const bool resisting = o.state == State::kResisting || o.state == State::kResistingTimer;
+      if (!resisting) {
+        episode_since = -1.0;
+      } else if (episode_since < 0.0) {
+        episode_since = r.t;
+      }
+      if (!display && resisting) RC_ASSERT(r.t - episode_since <= episode_cap_s + 2 * r.dt);
       prev_state = o.state;
       prev_brake = o.brake_current_A;
     }

@@ -322,5 +322,38 @@ TEST(SwitchPattern, DeadUnresistedFootIsRaised) {
   EXPECT_NE(v.back().o.state, State::kResisting);
 }
 
+TEST(StanceBound, AnEpisodeEndsEvenWhenItsPhasesKeepChanging) {
+  // The resisted foot never lifts while the other one steps: the pattern
+  // check would raise kFaultSwitchPattern at the second unresisted toe-off
+  // (SwitchPattern.StuckToeIsRaisedWithinTwoStrides); switched off here so
+  // that the episode bound alone is seen.
+  Params p = no_gentle();
+  p.gait.check_plausibility = false;
+  Rig r(p);
+  start(r);
+  r.switches = kR;
+  r.run(0.02);
+  ASSERT_EQ(r.c.state(), State::kResisting);
+  // Single stance and double support alternating, each well inside its own
+  // bound (0.4 s < 1.0 s cap, 0.2 s < 0.5 s cap): the episode still ends at
+  // single_stance_cap_s + double_support_cap_s = 1.5 s.
+  const double t0 = r.t;
+  bool released = false;
+  for (int k = 0; k < 10 && !released; ++k) {
+    for (auto [secs, m] : {std::pair{0.4, kR}, std::pair{0.2, kBoth}}) {
+      r.switches = m;
+      for (int i = 0; i < static_cast<int>(std::lround(secs / r.dt)); ++i) {
+        const ControlOutput& o = r.tick();
+        if (!released && o.state == State::kNonResisting) {
+          released = true;
+          EXPECT_TRUE(has_state_event(o, State::kNonResisting, kReasonEpisodeBound));
+          EXPECT_NEAR(r.t - t0, 1.5 - 0.02, 0.003);
+        }
+      }
+    }
+  }
+  EXPECT_TRUE(released);
+}
+
 }  // namespace
 }  // namespace gpt::core

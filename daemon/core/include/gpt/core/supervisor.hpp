@@ -42,6 +42,9 @@
 //     NonResisting, brake released (kReasonSingleStanceBound /
 //     kReasonDoubleSupportBound); Resisting is not entered again until the
 //     gait leaves Ron·URoff
+//   Resisting --episode (since the entry from NonResisting) longer than
+//     single_stance_cap_s + double_support_cap_s--> NonResisting, brake
+//     released (kReasonEpisodeBound): phases that keep changing cannot hold it
 //   Resisting/ResistingTimer --kFaultSwitchPattern--> NonResisting, brake
 //     released (kReasonSwitchPattern); NonResisting never enters Resisting
 //     while the fault is set
@@ -175,6 +178,7 @@ class Supervisor {
   int single_n_ = 0, double_n_ = 0;   ///< samples stored (≤ kHistory)
   int single_next_ = 0, double_next_ = 0;
   bool bound_latch_ = false;       ///< released by a bound: wait until the gait leaves Ron·URoff
+  double episode_since_s_ = 0.0;   ///< entry into Resisting from NonResisting
 };
 
 }  // namespace gpt::core

@@ -111,6 +111,7 @@ enum TransitionReason : std::uint32_t {
   kReasonSwitchPattern = 4,      ///< kFaultSwitchPattern raised while resisting (DESIGN §9.9)
   kReasonDeviceFault = 5,        ///< a device went down while the brake was on: release, then Idle
   kReasonReleaseDone = 6,        ///< the release that a Stop or a device fault began has finished
+  kReasonEpisodeBound = 7,       ///< a resisting episode longer than both stance caps together (DESIGN §9.7)
 };
 /// "stop_release", "single_stance_bound", ...; "none" for 0.
 const char* transition_reason_name(std::uint32_t r) noexcept;
