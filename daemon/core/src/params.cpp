@@ -3,6 +3,17 @@
 
 namespace gpt::core {
 
+Params seed_behaviour_params() {
+  Params p;
+  p.supervisor.gentle_start_steps = 1;
+  p.brake.release_time_s = 0.0;
+  p.supervisor.single_stance_cap_s = 3600.0;
+  p.supervisor.double_support_min_s = 3600.0;
+  p.supervisor.double_support_cap_s = 3600.0;
+  p.gait.check_plausibility = false;
+  return p;
+}
+
 Params force_display_defaults() {
   Params p;
   p.profile = DeviceProfile::kForceDisplay;

@@ -29,8 +29,10 @@ ScriptEntry start_at(double t_s) {
 }
 
 /// Virtual time through the ControlLoop, every sample collected.
+/// The fake rig walks in place with both feet switching at once: the seed's
+/// Fig. 3.6 without the gait-plausibility and stance bounds of DESIGN §9.7–9.9.
 std::vector<TelemetrySample> run_loop(FakeRig& rig, const LoopOptions& o, std::vector<ScriptEntry> script) {
-  core::Controller ctl(core::Params{});
+  core::Controller ctl(core::seed_behaviour_params());
   ctl.reset();
   EXPECT_EQ(rig.start(), BackendStatus::kOk);
   Session session(*rig.set, ctl, std::move(script), &rig.sim, nullptr);
@@ -110,7 +112,7 @@ TEST(Session, AStalledLoopRaisesTheFaultAndZeroesTheOutputsOnTheFirstTickBack) {
 TEST(Session, AFailedDeviceRaisesTheFaultRecoversWithBackoffAndNeedsConsent) {
   FakeRig rig;
   ASSERT_EQ(rig.start(), BackendStatus::kOk);
-  core::Controller ctl(core::Params{});
+  core::Controller ctl(core::seed_behaviour_params());
   ctl.reset();
   Session session(*rig.set, ctl, {start_at(0.1)}, &rig.sim, nullptr);
   const double dt = 1e-3;

@@ -654,6 +654,11 @@ TEST_F(DdsTest, EndToEndSimDaemonCommandedOnlyThroughGptctl) {
 
   r = run(gptctl(dom, "stop"));
   EXPECT_EQ(r.rc, 0) << r.out;
+  // Stop releases the brake over brake.release_time_s, then System Idle, where Reel is taken.
+  bool idle = false;
+  for (int i = 0; i < 100 && !idle; ++i)
+    for (const auto& t : cl->take_telemetry(1000, 0.05)) idle |= t.state == static_cast<std::uint8_t>(State::kIdle);
+  ASSERT_TRUE(idle) << "Idle after the release";
   r = run(gptctl(dom, "reel"));
   EXPECT_EQ(r.rc, 0) << r.out;
 

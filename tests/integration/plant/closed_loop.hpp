@@ -43,16 +43,7 @@ struct RunResult {
 /// the core's defaults with the safety additions of DESIGN §9.7–§9.9 set to
 /// the seed's behaviour — full force from the first resisted step, Stop
 /// drops the brake at once, no stance bounds, Ron = any switch on.
-inline core::Params seed_params() {
-  core::Params p;
-  p.supervisor.gentle_start_steps = 1;
-  p.brake.release_time_s = 0.0;
-  p.supervisor.single_stance_cap_s = 3600.0;
-  p.supervisor.double_support_min_s = 3600.0;
-  p.supervisor.double_support_cap_s = 3600.0;
-  p.gait.check_plausibility = false;
-  return p;
-}
+inline core::Params seed_params() { return core::seed_behaviour_params(); }
 /// The shipped defaults (config/gpt.yaml).
 inline core::Params shipped_params() { return core::Params{}; }
 

@@ -28,7 +28,7 @@ TEST(SameLoop, ValidationLoopAndGptdRecordTheSameTrajectory) {
   ASSERT_TRUE(t.has_truth);
   ASSERT_GT(t.rows.size(), 10000u);
 
-  const RunResult rr = run_closed_loop(load_scenario(scn), seed_params(), end_s);
+  const RunResult rr = run_closed_loop(load_scenario(scn), shipped_params(), end_s);  // gptd's embedded defaults
   std::map<long, const Sample*> by_tick;
   for (const Sample& s : rr.samples) by_tick[std::lround(s.t_s * 1000.0)] = &s;
   std::size_t compared = 0;

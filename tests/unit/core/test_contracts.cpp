@@ -185,11 +185,16 @@ TEST(DeviceFault, OutputsOffTrialEndsAndNothingStartsUntilTheDeviceIsBack) {
   r.switches = kR;
   r.run(0.2);
   ASSERT_EQ(r.c.state(), State::kResisting);
+  const double held_A = r.c.actuator_command().brake_current_A;
   r.f.backend_flags |= kBackendDeviceFault;
   const ControlOutput& o = r.tick();
-  EXPECT_EQ(o.state, State::kIdle);
   EXPECT_NE(o.faults & kFaultBackend, 0u);
-  EXPECT_EQ(o.brake_current_A, 0.0);
+  EXPECT_EQ(o.motor_current_A, 0.0) << "motor off at once";
+  EXPECT_LT(o.brake_current_A, held_A) << "the brake is released, ramped (DESIGN §9.8)";
+  EXPECT_NE(o.state, State::kResisting);
+  r.run(r.p.brake.release_time_s + 0.01);
+  EXPECT_EQ(r.c.state(), State::kIdle) << "the trial ends once the release is done";
+  EXPECT_EQ(r.c.actuator_command().brake_current_A, 0.0);
   RejectReason why{};
   bool accepted = true;
   const OperatorCommand start = r.cmd(CommandKind::kStart, 56.0);
