@@ -25,6 +25,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -82,12 +84,7 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using gpt::test::slurp;
 
 struct Proc {
   pid_t pid = -1;

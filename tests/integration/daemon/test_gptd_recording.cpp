@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -37,19 +39,9 @@ const std::string kGptd = GPTD_BIN;
 const std::string kGptctl = GPTCTL_BIN;
 constexpr int kDomain = 229;  // this file's DDS domain
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("gptd-rec-it-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return gpt::test::fresh_dir("gptd-rec-it", name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using gpt::test::slurp;
 
 struct Result {
   int code = -1;

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -29,12 +31,7 @@ const std::string kGptd = GPTD_BIN;
 const std::string kGptctl = GPTCTL_BIN;
 const fs::path kSource = GPT_SOURCE_DIR;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using gpt::test::slurp;
 
 struct Result {
   int code = -1;

@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -35,19 +37,9 @@ using namespace gpt::runtime;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("gptd-integrity-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return gpt::test::fresh_dir("gptd-integrity", name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using gpt::test::slurp;
 
 /// A tmpfs of `size` (mount(8) syntax, e.g. "256k") at `d`, visible only to
 /// this process. Returns "" or why it cannot be done here.

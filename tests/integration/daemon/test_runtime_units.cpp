@@ -3,6 +3,8 @@
 // (fed synthetic samples), script translation, the watchdog supervisor.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -29,19 +31,9 @@ using namespace gpt::rt;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("gptd-unit-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return gpt::test::fresh_dir("gptd-unit", name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using gpt::test::slurp;
 
 std::vector<std::string> lines_of(const std::string& s) {
   std::vector<std::string> out;

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,19 +42,9 @@ double mono_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("gpt-panel-it-" + std::to_string(getpid()) + "-" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return gpt::test::fresh_dir("gpt-panel-it", name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using gpt::test::slurp;
 
 std::string quote(const std::string& s) {
   std::string o = "'";
