@@ -11,6 +11,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(GPT_BUILD_TESTS "Build the test suite" ON)
 option(GPT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(GPT_FUZZ_SUBBUILD "Internal: the clang sub-build that builds only the fuzzers" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(GptFuzz)
+if(GPT_FUZZ_SUBBUILD)
+  add_custom_target(gpt_fuzzers)
+endif()
 
 include(GNUInstallDirs)
 
@@ -51,7 +58,10 @@ if(GPT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(benchmark REQUIRED)
   find_package(rapidcheck REQUIRED)
+  gpt_fuzz_subbuild()
   add_subdirectory(tests)
+elseif(GPT_FUZZ_SUBBUILD)
+  add_subdirectory(tests/fuzz)
 endif()
 
 install(FILES config/gpt.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/gptd)

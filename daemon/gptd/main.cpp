@@ -130,20 +130,6 @@ void print_params(const gpt::core::Params& p) {
   gpt::core::visit_params(p, printer);
 }
 
-/// The daemon's verdict on a scenario's script command, for the loader.
-gpt::plant::ScriptCheck script_check(const gpt::core::Params& params) {
-  return [params](const gpt::plant::ScriptCommand& c) -> std::string {
-    try {
-      (void)gpt::gptd::translate_script({c}, params);
-    } catch (const std::exception& e) {
-      const std::string m = e.what();
-      const auto colon = m.find("): ");  // drop the "script[i] (t_s ...)" prefix: the loader names the line
-      return colon == std::string::npos ? m : m.substr(colon + 3);
-    }
-    return "";
-  };
-}
-
 /// CLI11's range checks compare, and every comparison with NaN is false:
 /// numbers given on the command line must be finite first.
 const CLI::Validator kFinite(
@@ -239,7 +225,7 @@ int main(int argc, char** argv) {
   }
   std::optional<gpt::plant::Scenario> scenario;
   try {
-    if (!scenario_file.empty()) scenario = gpt::plant::load_scenario(scenario_file, script_check(cfg.params));
+    if (!scenario_file.empty()) scenario = gpt::plant::load_scenario(scenario_file, gpt::gptd::script_check(cfg.params));
   } catch (const gpt::yamlcheck::LoadError& e) {
     print_load_error("scenario", e);
     return kExitBadInput;

@@ -65,4 +65,17 @@ std::vector<runtime::ScriptEntry> translate_script(const std::vector<plant::Scri
   return out;
 }
 
+plant::ScriptCheck script_check(const core::Params& params) {
+  return [params](const plant::ScriptCommand& c) -> std::string {
+    try {
+      (void)translate_script({c}, params);
+    } catch (const std::exception& e) {
+      const std::string m = e.what();
+      const auto colon = m.find("): ");
+      return colon == std::string::npos ? m : m.substr(colon + 3);
+    }
+    return "";
+  };
+}
+
 }  // namespace gpt::gptd

@@ -18,4 +18,9 @@ namespace gpt::gptd {
 std::vector<runtime::ScriptEntry> translate_script(const std::vector<plant::ScriptCommand>& script,
                                                    const core::Params& params);
 
+/// The daemon's verdict on one scenario script command, for the scenario
+/// loader (gpt::plant::load_scenario): "" or why translate_script refuses it,
+/// without the "script[i]" prefix (the loader names the line).
+plant::ScriptCheck script_check(const core::Params& params);
+
 }  // namespace gpt::gptd

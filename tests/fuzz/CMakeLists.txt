@@ -1,0 +1,4 @@
+# libFuzzer targets (cmake/GptFuzz.cmake): built by clang in build/fuzz, run
+# by ctest with label fuzz (short) and fuzz-long (opt-in).
+gpt_add_fuzzer(NAME fuzz_config SOURCES fuzz_config.cpp LIBRARIES gpt_config CORPUS config)
+gpt_add_fuzzer(NAME fuzz_scenario SOURCES fuzz_scenario.cpp LIBRARIES gpt_assembly gpt_plant CORPUS scenario)
