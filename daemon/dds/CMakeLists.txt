@@ -3,12 +3,14 @@
 idlc_generate(TARGET gpt_dds_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/gpt.idl
   DEFAULT_EXTENSIBILITY final)
 
-add_library(gpt_dds STATIC src/bridge.cpp src/client.cpp src/names.cpp src/qos.cpp)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+add_library(gpt_dds STATIC src/bridge.cpp src/client.cpp src/json.cpp src/names.cpp src/qos.cpp)
 target_include_directories(gpt_dds PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   # header-only parts of the runtime (SpscRing, TelemetrySample, mailbox)
   ${PROJECT_SOURCE_DIR}/daemon/runtime/include)
 target_link_libraries(gpt_dds PUBLIC gpt_dds_types CycloneDDS::ddsc gpt_core gpt_backend gpt_rt Threads::Threads
+  nlohmann_json::nlohmann_json
   PRIVATE gpt_warnings)
 
 install(FILES idl/gpt.idl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt/dds)

@@ -11,6 +11,7 @@
 
 #include "gpt/core/types.hpp"
 #include "gpt/dds/bridge.hpp"  // gpt::dds::command_allowed (the bridge's Fig. 3.6 table)
+#include "gpt/dds/json.hpp"
 #include "gpt/dds/names.hpp"
 
 namespace gpt::console {
@@ -48,18 +49,6 @@ bool trial_csv_name(const std::string& path) {
 
 }  // namespace
 
-std::vector<std::string> fault_words(std::uint32_t bits) {
-  // The core's fault table (gpt/core/types.hpp), bit by bit.
-  std::vector<std::string> v;
-  for (unsigned b = 0; b < 32; ++b) {
-    if ((bits & (1u << b)) == 0) continue;
-    const char* words = nullptr;
-    for (const core::FaultInfo& f : core::kFaults)
-      if (f.bit == (1u << b)) words = f.words;
-    v.push_back(words != nullptr ? words : "fault bit " + std::to_string(b));
-  }
-  return v;
-}
 
 std::vector<std::string> allowed_commands(std::uint8_t state) {
   using core::CommandKind;
@@ -100,34 +89,13 @@ double Hub::wall_of(const gpt_dds_Event& e, double received_wall_s) const {
 
 json Hub::event_json(const StoredEvent& s) const {
   const gpt_dds_Event& e = s.e;
-  json j = {
-      {"id", s.console_id},
-      {"daemon_id", str(e.daemon_id)},
-      {"daemon_event_id", e.id},
-      {"t_s", e.t_s},
-      {"wall_time_s", wall_of(e, s.received_wall_s)},
-      {"kind", gpt::dds::event_kind_name(e.kind)},
-      {"kind_id", e.kind},
-      {"a", e.a},
-      {"b", e.b},
-      {"bits", e.bits},
-      {"trial", e.trial},
-      {"sender", str(e.sender)},
-      {"seq", e.seq},
-      {"own", str(e.sender) == client_.sender()},
-      {"text", str(e.text)},
-  };
+  json j = gpt::dds::event_json(e);
+  j["id"] = s.console_id;  // the console's own numbering, continuous across daemon restarts
+  j["daemon_event_id"] = e.id;
+  j["wall_time_s"] = wall_of(e, s.received_wall_s);
+  j["own"] = str(e.sender) == client_.sender();
   if (e.kind == ev(EventKind::kHeelStrike) || e.kind == ev(EventKind::kToeOff))
     j["side"] = e.side == 0 ? "resisted" : "unresisted";
-  if (e.kind == ev(EventKind::kCommandAccepted) || e.kind == ev(EventKind::kCommandRejected))
-    j["command"] = gpt::dds::command_name(e.a);
-  if (e.kind == ev(EventKind::kCommandRejected)) j["reason"] = gpt::dds::reason_name(e.b);
-  if (e.kind == ev(EventKind::kStateChanged)) {
-    j["from"] = gpt::dds::state_name(e.a);
-    j["to"] = gpt::dds::state_name(e.b);
-  }
-  if (e.kind == ev(EventKind::kFaultRaised) || e.kind == ev(EventKind::kFaultCleared))
-    j["fault_words"] = fault_words(e.bits);
   return j;
 }
 
@@ -150,7 +118,7 @@ json Hub::telemetry_json(const gpt_dds_Telemetry& t) const {
       {"brake_cmd_A", t.brake_cmd_A},
       {"motor_cmd_A", t.motor_cmd_A},
       {"faults", t.faults},
-      {"fault_words", fault_words(t.faults)},
+      {"fault_words", gpt::dds::fault_words_json(t.faults)},
       {"limits", t.limits},
       {"trial", t.trial},
       {"trial_running", walking(t.state)},
@@ -194,29 +162,7 @@ json Hub::status_json_locked() const {
     return j;
   }
   const gpt_dds_Status& s = status_;
-  j["daemon"] = {
-      {"daemon_id", str(s.daemon_id)},
-      {"software_version", str(s.software_version)},
-      {"dds_version", str(s.dds_version)},
-      {"device_profile", str(s.device_profile)},
-      {"backend", str(s.backend)},
-      {"config_digest", str(s.config_digest)},
-      {"rt_status", str(s.rt_status)},
-      {"degraded", s.degraded},
-      {"state", gpt::dds::state_name(s.state)},
-      {"state_id", s.state},
-      {"faults", s.faults},
-      {"fault_words", fault_words(s.faults)},
-      {"trial", s.trial},
-      {"in_trial", s.in_trial},
-      {"running", s.running},
-      {"control_rate_Hz", s.control_rate_Hz},
-      {"telemetry_rate_Hz", s.telemetry_rate_Hz},
-      {"max_force_N", s.max_force_N},
-      {"last_trial_file", str(s.last_trial_file)},
-      {"commands_accepted", s.commands_accepted},
-      {"commands_rejected", s.commands_rejected},
-  };
+  j["daemon"] = gpt::dds::status_json(s);
   // The state the page acts on: the newest telemetry of this daemon run if
   // it is fresh, else the status (published on change).
   const double age = latest_ ? wall_now_s() - latest_wall_s_ : 1e9;

@@ -41,9 +41,6 @@ inline constexpr std::size_t kEventHistory = 2000;
 /// replaced, never thrown.
 inline std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
 
-/// Plain words for a gpt::core::FaultBit mask (gpt/core/types.hpp), e.g.
-/// ["foot-switch radio data stale"]; empty for 0.
-std::vector<std::string> fault_words(std::uint32_t bits);
 /// The commands (page names: start, stop, reel, manual_reel_start,
 /// manual_reel_stop, set) the daemon accepts in state `state`
 /// (gpt::dds::command_allowed, Fig. 3.6).

@@ -28,6 +28,7 @@
 #include "gpt/dds/bridge.hpp"
 #include "gpt/dds/client.hpp"
 #include "gpt/core/types.hpp"
+#include "gpt/dds/json.hpp"
 #include "gpt/dds/names.hpp"
 #include "monitor_panel.hpp"
 
@@ -38,43 +39,14 @@ enum Exit : int { kAccepted = 0, kRejected = 1, kUsage = 2, kNoDaemon = 3 };
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_signal(int) { g_interrupted.store(true); }
 
-std::string json_str(const char* s) {
-  std::string o = "\"";
-  for (const char* p = s; *p != '\0'; ++p) {
-    const auto c = static_cast<unsigned char>(*p);
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += static_cast<char>(c);
-    }
-  }
-  return o + "\"";
+/// One JSON object per line; bytes that are not UTF-8 are replaced.
+void print_json(const nlohmann::ordered_json& j) {
+  std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
 }
 
 /// JSON numbers cannot be NaN/inf.
-std::string json_num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-
-std::string event_json(const gpt_dds_Event& e) {
-  std::string o = "{\"daemon_id\":" + json_str(e.daemon_id) + ",\"id\":" + std::to_string(e.id) +
-                  ",\"t_s\":" + json_num(e.t_s) + ",\"kind\":" + json_str(gpt::dds::event_kind_name(e.kind)) +
-                  ",\"kind_id\":" + std::to_string(e.kind) + ",\"side\":" + std::to_string(e.side) +
-                  ",\"a\":" + std::to_string(e.a) + ",\"b\":" + std::to_string(e.b) +
-                  ",\"bits\":" + std::to_string(e.bits) + ",\"trial\":" + std::to_string(e.trial) +
-                  ",\"sender\":" + json_str(e.sender) + ",\"seq\":" + std::to_string(e.seq) +
-                  ",\"text\":" + json_str(e.text);
-  if (e.kind == static_cast<std::uint8_t>(gpt::dds::EventKind::kCommandRejected))
-    o += ",\"reason\":" + json_str(gpt::dds::reason_name(e.b));
-  return o + "}";
+nlohmann::ordered_json num(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
 /// "radio_stale,switch_pattern" for a core::FaultBit mask; "none" for 0.
@@ -90,7 +62,7 @@ std::string fault_list(std::uint32_t m) {
 
 void print_event(const gpt_dds_Event& e, bool json) {
   if (json) {
-    std::printf("%s\n", event_json(e).c_str());
+    print_json(gpt::dds::event_json<nlohmann::ordered_json>(e));
   } else {
     std::printf("%6llu %10.3f %-15s %s", static_cast<unsigned long long>(e.id), e.t_s,
                 gpt::dds::event_kind_name(e.kind), e.text);
@@ -102,19 +74,7 @@ void print_event(const gpt_dds_Event& e, bool json) {
 
 void print_status(const gpt_dds_Status& s, bool json) {
   if (json) {
-    std::printf(
-        "{\"daemon_id\":%s,\"software_version\":%s,\"dds_version\":%s,\"device_profile\":%s,\"backend\":%s,"
-        "\"config_digest\":%s,\"rt_status\":%s,\"degraded\":%s,\"state\":%s,\"state_id\":%u,\"faults\":%u,"
-        "\"trial\":%u,\"in_trial\":%s,\"running\":%s,\"control_rate_Hz\":%s,\"telemetry_rate_Hz\":%s,"
-        "\"max_force_N\":%s,\"last_trial_file\":%s,\"commands_accepted\":%llu,\"commands_rejected\":%llu,"
-        "\"recording_error\":%s}\n",
-        json_str(s.daemon_id).c_str(), json_str(s.software_version).c_str(), json_str(s.dds_version).c_str(),
-        json_str(s.device_profile).c_str(), json_str(s.backend).c_str(), json_str(s.config_digest).c_str(),
-        json_str(s.rt_status).c_str(), s.degraded ? "true" : "false", json_str(gpt::dds::state_name(s.state)).c_str(),
-        s.state, s.faults, s.trial, s.in_trial ? "true" : "false", s.running ? "true" : "false",
-        json_num(s.control_rate_Hz).c_str(), json_num(s.telemetry_rate_Hz).c_str(), json_num(s.max_force_N).c_str(),
-        json_str(s.last_trial_file).c_str(), static_cast<unsigned long long>(s.commands_accepted),
-        static_cast<unsigned long long>(s.commands_rejected), json_str(s.recording_error).c_str());
+    print_json(gpt::dds::status_json<nlohmann::ordered_json>(s));
   } else {
     std::printf("daemon          %s (%s)\n", s.daemon_id, s.running ? "running" : "stopping");
     std::printf("state           %s\n", gpt::dds::state_name(s.state));
@@ -140,17 +100,26 @@ void print_status(const gpt_dds_Status& s, bool json) {
 
 void print_telemetry(const gpt_dds_Telemetry& t, bool json, bool tty) {
   if (json) {
-    std::printf(
-        "{\"tick\":%llu,\"t_s\":%s,\"state\":%s,\"r_stance\":%d,\"ur_stance\":%d,\"switches\":%u,"
-        "\"link_age_s\":%s,\"theta_rad\":%s,\"omega_rad_s\":%s,\"force_des_N\":%s,\"brake_cmd_A\":%s,"
-        "\"motor_cmd_A\":%s,\"faults\":%u,\"trial\":%u,\"latency_p99_s\":%s,\"overruns\":%llu,\"degraded\":%d,"
-        "\"truth_valid\":%d,\"true_tension_N\":%s,\"true_pelvis_v_m_s\":%s}\n",
-        static_cast<unsigned long long>(t.tick), json_num(t.t_s).c_str(), json_str(gpt::dds::state_name(t.state)).c_str(),
-        t.r_stance ? 1 : 0, t.ur_stance ? 1 : 0, t.switches, json_num(t.link_age_s).c_str(),
-        json_num(t.theta_rad).c_str(), json_num(t.omega_rad_s).c_str(), json_num(t.force_des_N).c_str(),
-        json_num(t.brake_cmd_A).c_str(), json_num(t.motor_cmd_A).c_str(), t.faults, t.trial,
-        json_num(t.latency_p99_s).c_str(), static_cast<unsigned long long>(t.overruns), t.degraded ? 1 : 0,
-        t.truth_valid ? 1 : 0, json_num(t.true_tension_N).c_str(), json_num(t.true_pelvis_v_m_s).c_str());
+    print_json({{"tick", t.tick},
+                {"t_s", num(t.t_s)},
+                {"state", gpt::dds::state_name(t.state)},
+                {"r_stance", t.r_stance ? 1 : 0},
+                {"ur_stance", t.ur_stance ? 1 : 0},
+                {"switches", t.switches},
+                {"link_age_s", num(t.link_age_s)},
+                {"theta_rad", num(t.theta_rad)},
+                {"omega_rad_s", num(t.omega_rad_s)},
+                {"force_des_N", num(t.force_des_N)},
+                {"brake_cmd_A", num(t.brake_cmd_A)},
+                {"motor_cmd_A", num(t.motor_cmd_A)},
+                {"faults", t.faults},
+                {"trial", t.trial},
+                {"latency_p99_s", num(t.latency_p99_s)},
+                {"overruns", t.overruns},
+                {"degraded", t.degraded ? 1 : 0},
+                {"truth_valid", t.truth_valid ? 1 : 0},
+                {"true_tension_N", num(t.true_tension_N)},
+                {"true_pelvis_v_m_s", num(t.true_pelvis_v_m_s)}});
   } else {
     std::printf("%st=%9.3f s %-14s R%d UR%d th=%8.2f rad w=%7.2f rad/s F=%6.1f N brake=%.3f A motor=%+.3f A "
                 "faults=0x%x p99=%.3f ms ovr=%llu",
@@ -186,8 +155,7 @@ int no_daemon(const Options& o) {
 int rejected_locally(const Options& o, gpt::dds::Reason why) {
   const auto r = static_cast<std::uint8_t>(why);
   if (o.json) {
-    std::printf("{\"result\":\"rejected\",\"reason\":\"%s\",\"checked_by\":\"gptctl\"}\n",
-                gpt::dds::reason_name(r));
+    print_json({{"result", "rejected"}, {"reason", gpt::dds::reason_name(r)}, {"checked_by", "gptctl"}});
   } else {
     std::printf("rejected: %s (checked before sending)\n", gpt::dds::reason_name(r));
   }
@@ -220,7 +188,7 @@ int run_command(const Options& o, const gpt_dds_Command& cmd) {
   }
   const bool accepted = ack.kind == static_cast<std::uint8_t>(gpt::dds::EventKind::kCommandAccepted);
   if (o.json) {
-    std::printf("{\"result\":\"%s\",\"event\":%s}\n", accepted ? "accepted" : "rejected", event_json(ack).c_str());
+    print_json({{"result", accepted ? "accepted" : "rejected"}, {"event", gpt::dds::event_json<nlohmann::ordered_json>(ack)}});
   } else if (accepted) {
     std::printf("%s\n", ack.text);
   } else {
