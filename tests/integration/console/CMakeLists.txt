@@ -30,3 +30,9 @@ set_tests_properties(gpt_console_browser PROPERTIES LABELS integration TIMEOUT 3
   ENVIRONMENT "${_env};GPT_TEST_DOMAIN=202;GPT_TEST_OUTPUT=${_out}"
   # pytest -rs prints "SKIPPED [1] ...: reason" when chromium is absent
   SKIP_REGULAR_EXPRESSION "SKIPPED \\[")
+
+add_test(NAME gpt_console_firefox
+  COMMAND ${_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_console_firefox.py)
+set_tests_properties(gpt_console_firefox PROPERTIES LABELS integration TIMEOUT 300
+  ENVIRONMENT "${_env};GPT_TEST_DOMAIN=204;GPT_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/firefox-output"
+  SKIP_REGULAR_EXPRESSION "SKIPPED \\[")
