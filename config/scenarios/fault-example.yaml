@@ -34,4 +34,4 @@ faults:
 script:
   - {t_s: 1.0,  command: start, subject: 0, percent_bl: 40, baseline_N: 140}
   - {t_s: 19.0, command: stop}
-  - {t_s: 24.0, command: reel}
+  - {t_s: 24.0, command: reel, expect: rejected}   # Motor Error is absorbing (Fig. 3.6)

@@ -54,11 +54,13 @@ constexpr int kExitOther = 1;     // internal error, recording failure
 constexpr int kExitUsage = 2;     // bad command line
 constexpr int kExitBadInput = 3;  // bad configuration, scenario or recording directory
 constexpr int kExitBackend = 4;   // no usable backend, or it failed to configure/activate/run
+constexpr int kExitScriptRejected = 5;  // the core rejected a command of the scenario's script
 
 constexpr const char* kFooter =
     "Exit codes: 0 ok (also after SIGTERM/SIGINT), 1 other/internal or recording error, 2 bad command line, "
     "3 bad configuration/scenario/recording directory (errors name file:line:column: key), "
-    "4 no usable backend (daemon.backend sim without --sim, a device that fails to start) or backend failure.\n"
+    "4 no usable backend (daemon.backend sim without --sim, a device that fails to start) or backend failure, "
+    "5 a command of the scenario's script was rejected at run time (or accepted, when marked expect: rejected).\n"
     "See docs/daemon.md and docs/recording.md.";
 
 void print_load_error(const char* what_kind, const gpt::yamlcheck::LoadError& e) {
@@ -495,5 +497,16 @@ int main(int argc, char** argv) {
   spdlog::info("gptd stopped ({})", gpt::runtime::to_string(loop.end_reason()));
   std::fputs(summary.text().c_str(), stdout);
   if (!recorder->error().empty()) return kExitOther;
+  if (session.script_mismatches() > 0) {
+    const auto& m = session.first_script_mismatch();
+    const std::string what =
+        m.expected_rejected ? std::string("accepted, but the script expects it rejected")
+                            : std::string("rejected: ") + gpt::core::reject_words(static_cast<std::uint8_t>(m.reason));
+    spdlog::error("{} command(s) of the scenario's script did not meet their expectation; the first: script entry {} "
+                  "({}) at t = {:.3f} s was {} (exit code {})",
+                  session.script_mismatches(), m.index + 1, gpt::core::to_string(m.kind), m.t_s, what,
+                  kExitScriptRejected);
+    return kExitScriptRejected;
+  }
   return kExitOk;
 }

@@ -338,6 +338,9 @@ bool read_command(yc::Reader& r, ScriptCommand& c, const ScriptCheck& check) {
     double v = 0.0;
     r.opt("value", v);
   }
+  int expect = 0;
+  if (r.opt_enum("expect", expect, {"accepted", "rejected"})) c.expect_rejected = expect == 1;
+  else if (r.has("expect")) ok = false;
   if (ok && check) {
     const std::string why = check(c);
     if (!why.empty()) {
@@ -595,6 +598,7 @@ std::string to_yaml(const Scenario& s) {
           << ", stiffness_N_m: " << num(c.stiffness_N_m) << ", damping_Ns_m: " << num(c.damping_Ns_m);
     }
     if (c.kind == ScriptKind::kSet) o << ", param: " << quote(c.param) << ", value: " << num(c.value);
+    if (c.expect_rejected) o << ", expect: rejected";
     o << "}\n";
   }
   return o.str();

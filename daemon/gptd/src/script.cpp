@@ -20,6 +20,7 @@ std::vector<runtime::ScriptEntry> translate_script(const std::vector<plant::Scri
     const std::string where = "script[" + std::to_string(i) + "] (t_s " + std::to_string(c.t_s) + ")";
     runtime::ScriptEntry e;
     e.t_s = c.t_s;
+    e.expect_rejected = c.expect_rejected;
     e.cmd.seq = ++seq;
     switch (c.kind) {
       case plant::ScriptKind::kStart:

@@ -358,6 +358,8 @@ std::vector<std::string> render(const PanelValues& v, const Layout& l) {
 
   // 4: faults now, last fault or rejection
   std::vector<Seg> l4;
+  if (!v.recording_error.empty())
+    l4.push_back({paint("RECORDING FAILED: " + sanitize(v.recording_error), kRed, c), 10});
   if (v.faults != 0) l4.push_back({paint("FAULT " + fault_words(v.faults), kRed, c), 9});
   const std::string last = last_field(v);
   l4.push_back({v.last_notice.empty() ? paint(last, kDim, c)
@@ -384,6 +386,7 @@ std::string render_plain(const PanelValues& v) {
   s += " | " + loop_field(v);
   if (!v.fast) s += " overruns " + std::to_string(v.overruns);
   if (v.degraded) s += " | DEGRADED";
+  if (!v.recording_error.empty()) s += " | RECORDING FAILED: " + v.recording_error;
   if (v.faults != 0) s += " | FAULT " + fault_words(v.faults);
   s += " | " + last_field(v);
   return sanitize(s);

@@ -51,6 +51,13 @@ void RunSummary::attach(RecorderMeta& meta) {
     if (prev) prev(saved, trial, file, t_s);
     trial_file(saved, trial, file);
   };
+  auto prev_failed = std::move(meta.on_trial_failed);
+  meta.on_trial_failed = [this, prev_failed](std::uint32_t trial, const std::string& file, const std::string& reason,
+                                             double t_s) {
+    if (prev_failed) prev_failed(trial, file, reason, t_s);
+    std::lock_guard<std::mutex> lk(mu_);
+    if (live_.recording_error.empty()) live_.recording_error = "trial " + std::to_string(trial) + ": " + reason;
+  };
 }
 
 void RunSummary::add(const TelemetrySample& s) {

@@ -45,8 +45,10 @@ TelemetrySample& Session::tick(std::uint64_t tick, double t_s, double dt_s) noex
   // One command per step: the scenario script first (deterministic in
   // virtual time), then the operator mailbox.
   core::OperatorCommand cmd{};
+  const ScriptEntry* from_script = nullptr;
   if (script_next_ < script_.size() && script_[script_next_].t_s <= t_s + 1e-9) {
-    cmd = script_[script_next_++].cmd;
+    from_script = &script_[script_next_++];
+    cmd = from_script->cmd;
   } else if (mailbox_ != nullptr) {
     if (!mailbox_->poll(cmd)) cmd = core::OperatorCommand{};
   }
@@ -60,6 +62,14 @@ TelemetrySample& Session::tick(std::uint64_t tick, double t_s, double dt_s) noex
   std::uint32_t flags = extra_flags_;
   for (int i = 0; i < out.n_events; ++i) {
     const core::Event& e = out.events[i];
+    const bool verdict = e.kind == core::EventKind::kCommandRejected || e.kind == core::EventKind::kCommandAccepted;
+    if (from_script != nullptr && verdict && e.seq == cmd.seq) {
+      const bool rejected = e.kind == core::EventKind::kCommandRejected;
+      if (rejected != from_script->expect_rejected && script_mismatches_++ == 0)
+        first_script_mismatch_ = {t_s, script_next_ - 1, cmd.kind,
+                                  rejected ? static_cast<core::RejectReason>(e.b) : core::RejectReason::kNone,
+                                  from_script->expect_rejected};
+    }
     if (e.kind != core::EventKind::kCommandAccepted) continue;
     const auto kind = static_cast<core::CommandKind>(e.a);
     if (kind == core::CommandKind::kStart) {

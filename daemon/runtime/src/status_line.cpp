@@ -86,6 +86,7 @@ panel::PanelValues panel_values(const TelemetrySample& s, const RunSummary::Live
     v.last_notice = live->notice;
     v.last_notice_t_s = live->notice_t_s;
     v.last_notice_is_fault = live->notice_is_fault;
+    v.recording_error = live->recording_error;
   }
   return v;
 }

@@ -400,6 +400,32 @@ TEST(GptdCli, ScenarioScriptIsJudgedByTheDaemonsCommandRules) {
   EXPECT_EQ(r.err.find(f.string() + ":3:"), std::string::npos) << "a negative walking angle is valid: " << r.err;
 }
 
+TEST(GptdCli, FastExitsFiveWhenAScriptedCommandMissesItsExpectation) {
+  const fs::path d = fresh_dir("scriptoutcome");
+  const auto scenario = [&](const std::string& name, const std::string& reel_extra, const std::string& stop_extra) {
+    const fs::path f = d / name;
+    std::ofstream(f) << "end_time_s: 4\nscript:\n"
+                        "  - {t_s: 1.0, command: start, subject: 1, force_N: 30}\n"
+                        "  - {t_s: 1.5, command: reel" << reel_extra << "}\n"  // Reel while walking: Fig. 3.6 refuses
+                        "  - {t_s: 3.0, command: stop" << stop_extra << "}\n";
+    return f.string();
+  };
+  Result r = run({"--sim", "--fast", "--no-dds", "--scenario", scenario("plain.yaml", "", "")});
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("script entry 2 (Reel) at t = 1.500 s was rejected: not allowed in the current state"),
+            std::string::npos) << r.err;
+  r = run({"--sim", "--fast", "--no-dds", "--scenario", scenario("expected.yaml", ", expect: rejected", "")});
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run({"--sim", "--fast", "--no-dds", "--scenario",
+           scenario("wrong.yaml", ", expect: rejected", ", expect: rejected")});
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("script entry 3 (Stop) at t = 3.000 s was accepted, but the script expects it rejected"),
+            std::string::npos) << r.err;
+  r = run({"--sim", "--fast", "--no-dds", "--scenario", scenario("bad.yaml", ", expect: maybe", "")});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("expect"), std::string::npos) << r.err;
+}
+
 TEST(GptdCli, WithoutSimThereIsNoBackend) {
   Result r = run({});
   EXPECT_EQ(r.code, 4);

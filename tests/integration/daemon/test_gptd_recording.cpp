@@ -167,10 +167,12 @@ TEST(GptdRecordingFullDisk, ARealTimeTrialOnAFillingDiskFailsVisiblyAndExitsNonZ
   const std::string body =
       "'" + kGptctl + "' --domain " + std::to_string(kDomain) + " events --follow --duration 9 > '" +
       (out / "events").string() + "' 2>&1 &\nev=$!\nsleep 1\n'" + kGptd + "' --sim --dds-domain " +
-      std::to_string(kDomain) + " --duration 6 --config '" + cfg + "' --record \"$REC\"\nrc=$?\nwait $ev\n(exit $rc)";
+      std::to_string(kDomain) + " --duration 6 --status --config '" + cfg + "' --record \"$REC\"\nrc=$?\nwait $ev\n(exit $rc)";
   const Result r = in_private_tmpfs(out, "size=512k", body, 90.0);
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("RECORDING FAILED"), std::string::npos) << r.err;
+  // The status line (--status, one plain line per second off a terminal) says so too.
+  EXPECT_NE(r.err.find("| RECORDING FAILED: trial 1: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("0 trials completed, 1 failed"), std::string::npos) << r.err;
 
   const std::string y = slurp(out / "rec" / "trial-0001.yaml");

@@ -209,6 +209,20 @@ TEST(PanelPlain, OneLineSameWordsNoControlCharacters) {
   }
 }
 
+TEST(PanelRecording, AFailedRecordingIsShownInBothForms) {
+  PanelValues v = walking_sample();
+  EXPECT_EQ(render_plain(v).find("RECORDING FAILED"), std::string::npos);
+  v.recording_error = "trial 1: write failed: No space left on device\n";
+  const std::string p = render_plain(v);
+  EXPECT_NE(p.find("| RECORDING FAILED: trial 1: write failed: No space left on device"), std::string::npos) << p;
+  EXPECT_FALSE(has_control(p, false)) << p;
+  Layout l;
+  l.width = 100;
+  bool shown = false;
+  for (const std::string& line : render(v, l)) shown = shown || line.find("RECORDING FAILED: trial 1") != std::string::npos;
+  EXPECT_TRUE(shown);
+}
+
 TEST(PanelColour, OnlyOnATerminalAndNeverWithNoColor) {
   const char* old_nc = std::getenv("NO_COLOR");
   const char* old_term = std::getenv("TERM");

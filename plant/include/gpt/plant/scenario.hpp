@@ -138,6 +138,10 @@ struct ScriptCommand {
   double damping_Ns_m = 0.0;   ///< kStart: damper c, 0..1e4 N·s/m (core::ParamBounds)
   std::string param;   ///< kSet: a name of the daemon's operator table (docs/parameters.md)
   double value = 0.0;  ///< kSet
+  /// The scenario expects the daemon to refuse this command when it arrives
+  /// (`expect: rejected`, e.g. Reel after a Motor Error): gptd's exit code
+  /// then says whether every command met its expectation.
+  bool expect_rejected = false;
 };
 
 struct Scenario {

@@ -73,6 +73,7 @@ struct PanelValues {
   std::string last_notice;      ///< last fault or rejection in words ("" = none yet)
   double last_notice_t_s = -1;  ///< its daemon time
   bool last_notice_is_fault = false;
+  std::string recording_error;  ///< "" = recording fine (or none); else why the trial's files failed
 
   /// Recent force-made samples, oldest first (at most kTraceCapacity).
   std::vector<float> trace_N;

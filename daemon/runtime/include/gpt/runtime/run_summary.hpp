@@ -80,9 +80,10 @@ class RunSummary {
   RunSummary() : RunSummary(Options{}) {}
   explicit RunSummary(Options o) : opt_(o) {}
 
-  /// Sets meta.on_sample to feed this summary and wraps meta.on_trial (the
-  /// previous callback is still called) to learn the files written. The
-  /// summary must outlive the recorder.
+  /// Sets meta.on_sample to feed this summary and wraps meta.on_trial and
+  /// meta.on_trial_failed (the previous callbacks are still called) to learn
+  /// the files written and a recording failure. The summary must outlive the
+  /// recorder.
   void attach(RecorderMeta& meta);
 
   /// Every sample, in order (the recorder's stream). Not for the control thread.
@@ -102,6 +103,7 @@ class RunSummary {
     std::string notice;             ///< last fault or rejection in words
     double notice_t_s = -1.0;
     bool notice_is_fault = false;
+    std::string recording_error;    ///< the first recording failure ("" = none)
   };
   Live live() const;
 

@@ -29,6 +29,7 @@ namespace gpt::runtime {
 struct ScriptEntry {
   double t_s = 0.0;
   core::OperatorCommand cmd;
+  bool expect_rejected = false;  ///< the script expects the core to refuse it
 };
 
 class Session {
@@ -58,6 +59,20 @@ class Session {
   std::size_t script_size() const noexcept { return script_.size(); }
   const TelemetrySample& sample() const noexcept { return sample_; }
 
+  /// Script commands whose outcome was not what the script expected: a
+  /// rejection of a command not marked expect_rejected (the loader checked
+  /// each command's fields; its state and timing only the run can judge), or
+  /// an acceptance of one that was. Read after the control thread finished.
+  struct ScriptMismatch {
+    double t_s = 0.0;
+    std::size_t index = 0;  ///< script entry (0-based, in time order)
+    core::CommandKind kind = core::CommandKind::kNone;
+    core::RejectReason reason = core::RejectReason::kNone;  ///< kNone: accepted
+    bool expected_rejected = false;
+  };
+  std::uint32_t script_mismatches() const noexcept { return script_mismatches_; }
+  const ScriptMismatch& first_script_mismatch() const noexcept { return first_script_mismatch_; }
+
  private:
   void fill_truth() noexcept;
 
@@ -71,6 +86,8 @@ class Session {
   std::uint32_t trial_ = 0;
   bool in_trial_ = false;
   std::uint64_t device_errors_ = 0;
+  std::uint32_t script_mismatches_ = 0;
+  ScriptMismatch first_script_mismatch_{};
   SensorFrame frame_{};
   TelemetrySample sample_{};
 };
