@@ -25,6 +25,7 @@
 
 #include <gtest/gtest.h>
 
+#include "subprocess.hpp"
 #include "test_files.hpp"
 
 #include <algorithm>
@@ -86,73 +87,19 @@ fs::path fresh_dir(const std::string& name) {
 
 using gpt::test::slurp;
 
-struct Proc {
-  pid_t pid = -1;
-  fs::path out, err;
-};
+using gpt::test::Proc;
+using gpt::test::Result;
+using gpt::test::wait_for;
 
+/// gptd with args; stdout and stderr in a fresh directory.
 Proc spawn(const std::vector<std::string>& args, const std::vector<std::string>& extra_env = {}) {
-  Proc p;
-  const fs::path d = fresh_dir("proc");
-  p.out = d / "stdout";
-  p.err = d / "stderr";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> all{kGptd};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string kv = *e;
-    if (kv.rfind("NOTIFY_SOCKET=", 0) == 0 || kv.rfind("WATCHDOG_", 0) == 0) continue;
-    env_s.push_back(kv);
-  }
-  for (const auto& e : extra_env) env_s.push_back(e);
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  const int rc = posix_spawn(&p.pid, kGptd.c_str(), &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) p.pid = -1;
-  return p;
+  gpt::test::SpawnOptions o;
+  o.extra_env = extra_env;
+  return gpt::test::spawn(kGptd, args, fresh_dir("proc"), o);
 }
-
-/// Exit code, 128+signal if killed, -1 on timeout (then the child is killed).
-int wait_for(pid_t pid, double timeout_s) {
-  const double until = mono_s() + timeout_s;
-  int st = 0;
-  for (;;) {
-    const pid_t r = waitpid(pid, &st, WNOHANG);
-    if (r == pid) break;
-    if (mono_s() > until) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &st, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  if (WIFEXITED(st)) return WEXITSTATUS(st);
-  if (WIFSIGNALED(st)) return 128 + WTERMSIG(st);
-  return -2;
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
 
 Result run(const std::vector<std::string>& args, double timeout_s = 120.0) {
-  Proc p = spawn(args);
-  Result r;
-  if (p.pid < 0) return r;
-  r.code = wait_for(p.pid, timeout_s);
-  r.out = slurp(p.out);
-  r.err = slurp(p.err);
-  return r;
+  return gpt::test::run(kGptd, args, fresh_dir("proc"), timeout_s);
 }
 
 // ------------------------------------------------------------------ CSV

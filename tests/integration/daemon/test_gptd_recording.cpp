@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "subprocess.hpp"
 #include "test_files.hpp"
 
 #include <chrono>
@@ -43,46 +44,17 @@ fs::path fresh_dir(const std::string& name) { return gpt::test::fresh_dir("gptd-
 
 using gpt::test::slurp;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using gpt::test::Result;
 
-/// Runs argv with stdout/stderr captured; the exit code, 128+signal, or -1
-/// on timeout (the child is killed).
+/// Runs argv (args[0] the program) with stdout/stderr captured; the exit
+/// code, 128+signal, or -1 on timeout (the child is killed).
 Result run(std::vector<std::string> args, double timeout_s) {
   const fs::path d = fresh_dir("proc" + std::to_string(std::rand()));
-  const fs::path out = d / "out", err = d / "err";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  Result r;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return r;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  int st = 0;
-  for (;;) {
-    if (waitpid(pid, &st, WNOHANG) == pid) break;
-    if (std::chrono::steady_clock::now() > until) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &st, 0);
-      r.code = -1;
-      r.out = slurp(out);
-      r.err = slurp(err);
-      fs::remove_all(d);
-      return r;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -2;
-  r.out = slurp(out);
-  r.err = slurp(err);
+  gpt::test::SpawnOptions o;
+  o.drop_systemd_env = false;
+  const std::string exe = args.front();
+  args.erase(args.begin());
+  Result r = gpt::test::run(exe, args, d, timeout_s, o);
   fs::remove_all(d);
   return r;
 }

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "subprocess.hpp"
 #include "test_files.hpp"
 
 #include <algorithm>
@@ -33,48 +34,20 @@ const fs::path kSource = GPT_SOURCE_DIR;
 
 using gpt::test::slurp;
 
-struct Result {
-  int code = -1;
-  std::string err;
-};
+using gpt::test::Result;
 
-/// Exit code (128+signal; -1 after `timeout_s`, the child killed) and stderr.
+/// Exit code (128+signal; -1 after `timeout_s`, the child killed) and stderr;
+/// args[0] is the program.
 Result run(std::vector<std::string> args, double timeout_s = 30.0) {
-  const fs::path err = fs::temp_directory_path() / ("gpt-strict-" + std::to_string(::getpid()) + ".err");
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  // No daemon may be reached by accident: an isolated DDS domain.
-  std::vector<std::string> env_s{"GPT_DDS_DOMAIN=230"};
-  for (char** e = environ; *e != nullptr; ++e) env_s.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  pid_t pid = -1;
-  Result r;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return r;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  int st = 0;
-  for (;;) {
-    if (waitpid(pid, &st, WNOHANG) == pid) break;
-    if (std::chrono::steady_clock::now() > until) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &st, 0);
-      r.err = slurp(err);
-      fs::remove(err);
-      return r;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -2;
-  r.err = slurp(err);
-  fs::remove(err);
+  gpt::test::SpawnOptions o;
+  o.stdout_path = "/dev/null";
+  o.drop_systemd_env = false;
+  o.extra_env = {"GPT_DDS_DOMAIN=230"};  // no daemon may be reached by accident: an isolated DDS domain
+  const std::string exe = args.front();
+  args.erase(args.begin());
+  const fs::path d = gpt::test::fresh_dir("gpt-strict", "proc");
+  Result r = gpt::test::run(exe, args, d, timeout_s, o);
+  fs::remove_all(d);
   return r;
 }
 

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "subprocess.hpp"
 #include "test_files.hpp"
 
 #include <chrono>
@@ -81,53 +82,13 @@ std::vector<std::string> lines_of(const std::string& s) {
   return v;
 }
 
-struct Proc {
-  pid_t pid = -1;
-  fs::path out, err;
-};
+using gpt::test::Proc;
+using gpt::test::wait_for;
 
 Proc spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& dir) {
-  Proc p;
-  p.out = dir / "stdout";
-  p.err = dir / "stderr";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> all{exe};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string kv = *e;
-    if (kv.rfind("NOTIFY_SOCKET=", 0) == 0 || kv.rfind("WATCHDOG_", 0) == 0) continue;
-    env_s.push_back(kv);
-  }
-  env_s.push_back("CYCLONEDDS_URI=" + kDdsUri);
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  if (posix_spawn(&p.pid, exe.c_str(), &fa, nullptr, argv.data(), envp.data()) != 0) p.pid = -1;
-  posix_spawn_file_actions_destroy(&fa);
-  return p;
-}
-
-int wait_for(pid_t pid, double timeout_s) {
-  const double until = mono_s() + timeout_s;
-  int st = 0;
-  for (;;) {
-    if (waitpid(pid, &st, WNOHANG) == pid) break;
-    if (mono_s() > until) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &st, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  gpt::test::SpawnOptions o;
+  o.extra_env = {"CYCLONEDDS_URI=" + kDdsUri};
+  return gpt::test::spawn(exe, args, dir, o);
 }
 
 /// A scenario like the default one with Start at 6 s (a clear Idle phase for
