@@ -23,6 +23,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 
 #include "gpt/config/config.hpp"
@@ -268,6 +269,19 @@ int main(int argc, char** argv) {
     return false;
   };
   if (scenario && !rig_matches_profile(*scenario)) return kExitBadInput;
+  // Fig. 2.3c: the controller must know which actuators the shaft carries.
+  if (scenario && cfg.params.profile == gpt::core::DeviceProfile::kForceDisplay) {
+    const char* rig_shaft = gpt::plant::to_string(scenario->rig.shaft);
+    const char* cfg_act =
+        gpt::core::kActuatorsNames[static_cast<std::size_t>(cfg.params.force_display.actuators)];
+    if (std::string_view(rig_shaft) != cfg_act) {
+      std::fprintf(stderr,
+                   "gptd: scenario %s: rig.shaft %s does not match configuration %s: force_display.actuators %s "
+                   "(the controller must drive the actuators that are on the shaft, Fig. 2.3c)\n",
+                   scenario->source.c_str(), rig_shaft, cfg.source.c_str(), cfg_act);
+      return kExitBadInput;
+    }
+  }
 
   if (checking) {
     try {

@@ -152,6 +152,9 @@ ModelParams make_model_params(const RigParams& rig, const SubjectParams& subject
   p.cos_alpha = std::max(0.1, std::cos(subject.walking_angle_rad));
   p.curve = rig.kind == RigKind::kGpt ? calibrated_gpt_brake_curve(rig) : force_display_brake_curve(rig);
   if (rig.kind == RigKind::kForceDisplay) p.hysteresis = 0.08;  // Fig. 2.4a: the branches ~7 % apart at 60 N
+  p.brake_on_shaft = rig.shaft != ShaftCoupling::kMotorOnly;
+  p.motor_on_shaft = rig.shaft != ShaftCoupling::kBrakeOnly;
+  p.bearing_friction_Nm = rig.shaft == ShaftCoupling::kBoth ? 0.0 : rig.bearing_friction_Nm;
   return p;
 }
 
@@ -226,12 +229,15 @@ ModelOutputs outputs(double t, const double* x, const ModelInput& u, const Model
   const double w = x[kOmega];
   const double os = overshoot(t, u, p);
   const double ws = w / p.overshoot_speed_rad_s;
-  o.brake_capacity_Nm = (p.brake_friction_Nm + std::max(0.0, x[kField])) * (1.0 + (os > 0.0 ? os * std::exp(-ws * ws) : 0.0));
+  o.brake_capacity_Nm = p.brake_on_shaft ? (p.brake_friction_Nm + std::max(0.0, x[kField])) *
+                                               (1.0 + (os > 0.0 ? os * std::exp(-ws * ws) : 0.0))
+                                         : 0.0;
   o.brake_torque_Nm = -o.brake_capacity_Nm * sg(w, p.omega_eps_rad_s);
   o.coil_current_A = coil_current_A(t, u, p);
   o.motor_current_A = motor_current_A(t, u, p);
-  o.motor_torque_Nm = p.kt_Nm_A * o.motor_current_A;
-  o.motor_friction_Nm = -p.motor_friction_Nm * sg(w, p.omega_eps_rad_s);
+  o.motor_torque_Nm = p.motor_on_shaft ? p.kt_Nm_A * o.motor_current_A : 0.0;
+  o.motor_friction_Nm = p.motor_on_shaft ? -p.motor_friction_Nm * sg(w, p.omega_eps_rad_s) : 0.0;
+  o.bearing_friction_Nm = -p.bearing_friction_Nm * sg(w, p.omega_eps_rad_s);
   if (u.attached && !u.snapped) {
     o.cable_torque_Nm = p.r_m * c.F * (p.energy_consistent ? (1.0 + 0.5 * c.s / c.L) : 1.0);
   } else if (!u.attached) {
@@ -249,7 +255,8 @@ ModelOutputs outputs(double t, const double* x, const ModelInput& u, const Model
 void derivative(double t, const double* x, const ModelInput& u, const ModelParams& p, double* xd) noexcept {
   const ModelOutputs o = outputs(t, x, u, p);
   xd[kTheta] = x[kOmega];
-  xd[kOmega] = (o.cable_torque_Nm + o.brake_torque_Nm + o.motor_friction_Nm - p.b_Nms * x[kOmega] + o.motor_torque_Nm) /
+  xd[kOmega] = (o.cable_torque_Nm + o.brake_torque_Nm + o.motor_friction_Nm + o.bearing_friction_Nm -
+                p.b_Nms * x[kOmega] + o.motor_torque_Nm) /
                p.J_kgm2;
   xd[kPos] = x[kVel];
   xd[kVel] = (o.ext_force_N - ((u.attached && !u.snapped) ? o.path_force_N : 0.0)) / p.mass_kg;

@@ -12,13 +12,16 @@
 //               motor_kt_Nm_A, motor_friction_Nm, motor_current_lag_s,
 //               motor_max_current_A, brake_friction_Nm, brake_max_torque_Nm,
 //               encoder_counts_per_rev, cable_EA_N, cable_damping_ratio,
-//               cable_initial_length_m }
+//               cable_initial_length_m,
+//               shaft: both|brake_only|motor_only (force_display only, Fig. 2.3c),
+//               bearing_friction_Nm (only with brake_only or motor_only) }
 //   subject:  { mass_kg, speed_m_s, cadence_steps_min, stance_fraction,
 //               paretic_propulsion_share, paretic_stance_scale, paretic_is_resisted,
 //               walking_angle_rad, reaction_time_s, stride_variability,
 //               regulator_gain, max_propulsion_scale }
 //   walk:     { kind: walker|hand, start_x_m, distance_m, detach_delay_s,
-//               return_speed_m_s, hand_speed_m_s, hand_travel_m, hand_pause_s }
+//               return_speed_m_s, hand_speed_m_s, hand_travel_m, hand_pause_s,
+//               hand_speed_step_m_s }
 //   sensors:  { radio_rate_Hz, radio_latency_s, radio_latency_jitter_s, radio_loss_rate,
 //               heel_switch_delay_s, heel_switch_delay_sd_s, toe_switch_lead_s,
 //               toe_switch_lead_sd_s, encoder_rate_Hz, sonar_rate_Hz,
@@ -70,6 +73,7 @@ namespace yc = gpt::yamlcheck;
 namespace {
 
 const std::vector<std::string> kRigKinds = {"gpt", "force_display"};
+const std::vector<std::string> kShaftCouplings = {"both", "brake_only", "motor_only"};
 const std::vector<std::string> kSubjectKinds = {"walker", "hand"};
 const std::vector<std::string> kFaultKinds = {"radio_loss",    "radio_burst",    "switch_stuck_on",
                                               "switch_dead",   "motor_runaway",  "encoder_glitch",
@@ -105,6 +109,21 @@ void read_rig(yc::Reader r, RigParams& p) {
   r.opt("cable_damping_ratio", p.cable_damping_ratio, yc::between(0.0, 2.0));
   r.opt("cable_initial_length_m", p.cable_initial_length_m, yc::Range{0.0, 100.0, true, false});
   if (p.brake_friction_Nm >= p.brake_max_torque_Nm) r.error("must be below brake_max_torque_Nm", "brake_friction_Nm");
+  // Fig. 2.3c: only the force display's actuators come off the shaft; the
+  // support bearing exists only then.
+  int shaft = static_cast<int>(p.shaft);
+  if (r.opt_enum("shaft", shaft, kShaftCouplings)) {
+    p.shaft = static_cast<ShaftCoupling>(shaft);
+    if (p.kind != RigKind::kForceDisplay && p.shaft != ShaftCoupling::kBoth)
+      r.error("brake_only and motor_only need kind: force_display (Fig. 2.3c; the GPT's actuators stay on the shaft)",
+              "shaft");
+  }
+  if (r.has("bearing_friction_Nm")) {
+    r.opt("bearing_friction_Nm", p.bearing_friction_Nm, yc::between(0.0, 5.0));
+    if (p.shaft == ShaftCoupling::kBoth)
+      r.error("applies only with shaft: brake_only or motor_only (the support bearing of Fig. 2.3c)",
+              "bearing_friction_Nm");
+  }
   r.finish();
 }
 
@@ -134,6 +153,7 @@ void read_walk(yc::Reader r, WalkPlan& p) {
   r.opt("hand_speed_m_s", p.hand_speed_m_s, yc::Range{0.0, 3.0, true, false});
   r.opt("hand_travel_m", p.hand_travel_m, yc::Range{0.0, 10.0, true, false});
   r.opt("hand_pause_s", p.hand_pause_s, yc::between(0.0, 60.0));
+  r.opt("hand_speed_step_m_s", p.hand_speed_step_m_s, yc::between(0.0, 1.0));
   r.finish();
 }
 
@@ -448,6 +468,11 @@ const char* to_string(ScriptKind k) noexcept {
   return "?";
 }
 
+const char* to_string(ShaftCoupling c) noexcept {
+  const auto k = static_cast<std::size_t>(c);
+  return k < kShaftCouplings.size() ? kShaftCouplings[k].c_str() : "unknown";
+}
+
 const char* to_string(FaultKind k) noexcept {
   switch (k) {
     case FaultKind::kRadioLoss: return "radio_loss";
@@ -533,7 +558,9 @@ std::string to_yaml(const Scenario& s) {
     << "  encoder_counts_per_rev: " << g.encoder_counts_per_rev << "\n"
     << "  cable_EA_N: " << num(g.cable_EA_N) << "\n"
     << "  cable_damping_ratio: " << num(g.cable_damping_ratio) << "\n"
-    << "  cable_initial_length_m: " << num(g.cable_initial_length_m) << "\n";
+    << "  cable_initial_length_m: " << num(g.cable_initial_length_m) << "\n"
+    << "  shaft: " << kShaftCouplings[static_cast<int>(g.shaft)] << "\n";
+  if (g.shaft != ShaftCoupling::kBoth) o << "  bearing_friction_Nm: " << num(g.bearing_friction_Nm) << "\n";
   const SubjectParams& p = s.subject;
   o << "subject:\n"
     << "  mass_kg: " << num(p.mass_kg) << "\n"
@@ -557,7 +584,8 @@ std::string to_yaml(const Scenario& s) {
     << "  return_speed_m_s: " << num(w.return_speed_m_s) << "\n"
     << "  hand_speed_m_s: " << num(w.hand_speed_m_s) << "\n"
     << "  hand_travel_m: " << num(w.hand_travel_m) << "\n"
-    << "  hand_pause_s: " << num(w.hand_pause_s) << "\n";
+    << "  hand_pause_s: " << num(w.hand_pause_s) << "\n"
+    << "  hand_speed_step_m_s: " << num(w.hand_speed_step_m_s) << "\n";
   const SensorParams& n = s.sensors;
   o << "sensors:\n"
     << "  radio_rate_Hz: " << num(n.radio_rate_Hz) << "\n"

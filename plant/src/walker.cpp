@@ -149,12 +149,14 @@ bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
   if (plan_.kind == SubjectKind::kHand) {
     // A new Start begins another away/back move once the previous one is over
     // (a Start during a move is remembered and honoured when the hand is back).
-    const double move_s = 2.0 * plan_.hand_travel_m / std::max(1e-3, plan_.hand_speed_m_s) + plan_.hand_pause_s;
+    const double move_s = 2.0 * plan_.hand_travel_m / std::max(1e-3, hand_speed_m_s_) + plan_.hand_pause_s;
     if (pending_start_ && (mode_ != WalkerMode::kHandMoving || t0 - hand_t0_s_ >= move_s)) {
       pending_start_ = false;
       mode_ = WalkerMode::kHandMoving;
       hand_t0_s_ = t0;
       t_mode_s_ = t0;
+      hand_speed_m_s_ = std::min(3.0, plan_.hand_speed_m_s + plan_.hand_speed_step_m_s * hand_moves_);
+      ++hand_moves_;
     }
     return false;  // the hand's force law is continuous in time
   }
@@ -260,7 +262,7 @@ double Walker::force_N(double t, double x, double v) const noexcept {
     // Trapezoidal reference: away at hand_speed for hand_travel, pause, back, stop.
     double xr = plan_.start_x_m, vr = 0.0;
     if (mode_ == WalkerMode::kHandMoving) {
-      const double sp = std::max(1e-3, plan_.hand_speed_m_s);
+      const double sp = std::max(1e-3, hand_speed_m_s_);
       const double tm = plan_.hand_travel_m / sp;
       const double tau = t - hand_t0_s_;
       if (tau < tm) {

@@ -9,6 +9,12 @@ namespace gpt::core {
 
 namespace {
 bool fin(double x) noexcept { return std::isfinite(x); }
+bool brake_only(const Params& p) noexcept {
+  return p.profile == DeviceProfile::kForceDisplay && p.force_display.actuators == Actuators::kBrakeOnly;
+}
+bool motor_only(const Params& p) noexcept {
+  return p.profile == DeviceProfile::kForceDisplay && p.force_display.actuators == Actuators::kMotorOnly;
+}
 }  // namespace
 
 bool command_allowed_in(CommandKind k, State s) noexcept {
@@ -32,10 +38,12 @@ RejectReason check_command_fields(const OperatorCommand& c, const Params& p) noe
   switch (c.kind) {
     case CommandKind::kNone:
     case CommandKind::kStop:
-    case CommandKind::kReel:
-    case CommandKind::kManualReelStart:
     case CommandKind::kManualReelStop:
       return RejectReason::kNone;
+    case CommandKind::kReel:
+    case CommandKind::kManualReelStart:
+      // §2.5.1: "the brake does not have the ability to gather unwound cable".
+      return brake_only(p) ? RejectReason::kActuatorDisconnected : RejectReason::kNone;
     case CommandKind::kStart: {
       if (!fin(c.force_N)) return RejectReason::kNotFinite;
       if (c.subject < 0 || !(c.force_N >= 0.0 && c.force_N <= p.supervisor.max_force_N))
@@ -46,6 +54,21 @@ RejectReason check_command_fields(const OperatorCommand& c, const Params& p) noe
             !(c.stiffness_N_m >= 0.0 && c.stiffness_N_m <= kStiffnessMax_N_m) ||
             !(c.damping_Ns_m >= 0.0 && c.damping_Ns_m <= kDampingMax_Ns_m))
           return RejectReason::kOutOfRange;
+        if (motor_only(p)) {
+          // §2.5.1: the motor alone "cannot continuously generate large
+          // forces due to its maximum steady-state current of 3.94 A, which
+          // corresponds to an output force of 27.56 N" (0.35 N·m / 1.27 cm).
+          const bool constant = c.haptic == HapticKind::kConstantForce;
+          if (constant && c.force_N * p.spool.radius_m > p.motor.continuous_torque_Nm)
+            return RejectReason::kBeyondMotorAlone;
+          // Below that the motor could, but it never resists (it would pull
+          // the user toward the base, DESIGN §9.1): every element but free
+          // space needs the brake.
+          const bool resists = (constant && c.force_N > 0.0) ||
+                               (c.haptic == HapticKind::kSpring && c.stiffness_N_m > 0.0) ||
+                               (c.haptic == HapticKind::kDamper && c.damping_Ns_m > 0.0);
+          if (resists) return RejectReason::kActuatorDisconnected;
+        }
       }
       return RejectReason::kNone;
     }

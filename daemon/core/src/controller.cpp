@@ -23,9 +23,6 @@ namespace gpt::core {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925;
-/// Force display: the reel counts as commanded for this long after the last
-/// reel tick (the shaft coasts in the reel direction), for Motor Error detection.
-constexpr double kDisplayReelGrace_s = 0.1;
 /// Force display: sonar speed low-pass cut-off (25 Hz samples, 0.01 m steps).
 constexpr double kSonarSpeedCutoff_Hz = 5.0;
 
@@ -92,6 +89,8 @@ struct Controller::Impl {
     sonar_last_m = 0.0;
     sonar_speed_m_s = 0.0;
     sonar_x0_m = 0.0;
+    damper_v_m_s = 0.0;
+    damper_accel_m_s2 = 0.0;
   }
 
   // [control thread] Sonar (force display): freshness and a low-passed speed.
@@ -126,6 +125,10 @@ struct Controller::Impl {
   /// Sonar reading when Start was accepted: θ is zeroed at Start (§3.3.4),
   /// so eq. 2.4.1 compares θ with the distance moved since then.
   double sonar_x0_m = 0.0;
+  /// Virtual damper (§2.5.2): cable speed ω·r through a first-order low-pass
+  /// of force_display.damper_filter_s, and its rate of change.
+  double damper_v_m_s = 0.0;
+  double damper_accel_m_s2 = 0.0;
 };
 
 Controller::Controller(const Params& p) {
@@ -187,7 +190,11 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   in.omega_rad_s = m.velocity.omega_rad_s();
   in.encoder_stale = m.velocity.stale();
   in.sonar_stale = !sonar_fresh;
-  in.display_reel_recent = (t - m.last_display_reel_s) <= kDisplayReelGrace_s;
+  // Force display: the reel counts as commanded for supervisor.reel_coast_s
+  // after its last tick, as after a GPT reel (the unpowered spool coasts in
+  // the reel direction; with the motor alone on the shaft, Fig. 2.3c, the
+  // coast lasts longer than with the brake's friction), for Motor Error detection.
+  in.display_reel_recent = (t - m.last_display_reel_s) <= p.supervisor.reel_coast_s;
   in.device_fault = (frame.backend_flags & kBackendDeviceFault) != 0;
   in.tick_gap = dt_s > p.supervisor.max_tick_gap_s;
   const State state_before = m.supervisor.state();
@@ -198,11 +205,28 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   const OperatorSettings& rt = m.supervisor.runtime();
   const double theta = theta_raw - m.supervisor.theta_zero_rad();
   const double omega = m.velocity.omega_rad_s();
+  if (display) {
+    // §2.5.2 damper speed. The brake's field lags its current by tens of
+    // milliseconds while the cable-shaft mode is a few milliseconds fast, so
+    // F = c·ω·r on the raw speed chatters (the shaft sticks and slips); the
+    // low-pass makes the force follow the user's speed instead.
+    const double v_raw = omega * p.spool.radius_m;
+    const double tau = p.force_display.damper_filter_s;
+    const double a = tau > 0.0 ? dt_s / (dt_s + tau) : 1.0;
+    const double v_new = m.damper_v_m_s + a * (v_raw - m.damper_v_m_s);
+    m.damper_accel_m_s2 = (v_new - m.damper_v_m_s) / dt_s;
+    m.damper_v_m_s = v_new;
+  }
 
   // Force display reel strategy first (§2.4.2): while the motor reels the
   // slack cable in, the brake is off (it would fight the reel).
+  // Fig. 2.3c: an actuator off the shaft gets no current (§2.5.1: alone,
+  // the brake is "not activated at all" in free space and cannot reel; the
+  // motor alone displays free space only, command_check refuses the rest).
+  const bool motor_coupled = !display || p.force_display.actuators != Actuators::kBrakeOnly;
+  const bool brake_coupled = !display || p.force_display.actuators != Actuators::kMotorOnly;
   DisplayReelOutput display_reel_out{};
-  if (d.motor == MotorMode::kHaptic) {
+  if (d.motor == MotorMode::kHaptic && motor_coupled) {
     DisplayReelInput ri;
     ri.theta_rad = theta;
     ri.omega_rad_s = omega;
@@ -241,12 +265,21 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
         hi.x0_m = 0.0;                      // θ zeroed at Start
         hi.v_m_s = omega * p.spool.radius_m;
         hi.accel_rad_s2 = m.velocity.accel_rad_s2();
+        if (hi.kind == HapticKind::kDamper) {
+          hi.v_m_s = m.damper_v_m_s;
+          hi.accel_rad_s2 = m.damper_accel_m_s2 / p.spool.radius_m;
+        }
         hi.free_space_comp_Nm = p.force_display.free_space_comp_Nm;
         haptic = haptic_element(hi);
         demand_N = haptic.force_N;
         hint = haptic.branch;
       }
       force_N = m.safety.clamp_force(demand_N, limits);
+      if (!brake_coupled) {
+        force_N = 0.0;
+        brake_A = m.brake.off();
+        break;
+      }
       brake_A = m.brake.resist(force_N, rt.ramp_time_s, dt_s, rt.walking_angle_rad, hint);
       break;
     }
@@ -269,6 +302,10 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
         motor_torque_Nm = haptic.motor_torque_Nm;
       }
       break;
+  }
+  if (!motor_coupled) {
+    motor_torque_Nm = 0.0;
+    allow_reel = false;
   }
   const double motor_A = motor_current_for_torque_A(motor_torque_Nm, p.motor.kt_Nm_A);
 

@@ -46,6 +46,8 @@ const char* reject_words(std::uint8_t r) noexcept {
     case 4: return "unknown command or parameter";
     case 5: return "Motor Error latched (restart the daemon)";
     case 6: return "a device is down (wait until it is back)";
+    case 7: return "beyond what the motor alone can hold (the brake is disconnected)";
+    case 8: return "needs an actuator that is disconnected from the shaft";
     case 16: return "duplicate sequence number";
     case 17: return "stale sequence number";
     case 18: return "malformed command (sender or seq)";
@@ -64,6 +66,8 @@ const char* to_string(RejectReason r) noexcept {
     case RejectReason::kUnknownCommand: return "UnknownCommand";
     case RejectReason::kMotorErrorLatched: return "MotorErrorLatched";
     case RejectReason::kDeviceFault: return "DeviceFault";
+    case RejectReason::kBeyondMotorAlone: return "BeyondMotorAlone";
+    case RejectReason::kActuatorDisconnected: return "ActuatorDisconnected";
   }
   return "Unknown";
 }

@@ -57,7 +57,8 @@ std::vector<runtime::ScriptEntry> translate_script(const std::vector<plant::Scri
     }
     if (why != core::RejectReason::kNone)
       throw std::invalid_argument(where + ": the daemon would reject this " + core::to_string(e.cmd.kind) +
-                                  ": " + core::to_string(why));
+                                  ": " + core::reject_words(static_cast<std::uint8_t>(why)) + " (" +
+                                  core::to_string(why) + ")");
     out.push_back(e);
   }
   std::stable_sort(out.begin(), out.end(),

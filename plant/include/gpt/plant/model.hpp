@@ -20,7 +20,8 @@
 // or the hand's impedance), evaluated by a callback so f stays pure.
 //
 // Equations (docs/plant.md has the full list and sources):
-//   shaft   J ω̇ = r F − τ_b − τ_mf·sg(ω) − b ω + K_t i_m           (§2.3.2 eq. 2.3.3, §3.3.2)
+//   shaft   J ω̇ = r F − τ_b − (τ_mf + τ_bearing)·sg(ω) − b ω + K_t i_m (§2.3.2 eq. 2.3.3, §3.3.2)
+//           (a disconnected actuator, Fig. 2.3c, contributes neither torque nor friction)
 //   brake   τ_b = (τ_0 + φ)(1 + s_os(t)·e^(−(ω/ω_s)²)) · sg(ω)      (§3.3.2, §3.3.3)
 //   cable   F_path = max(0, k s + c ṡ·min(1, s/s_ε)),  k = EA/L       (Hunt–Crossley style, NOTES)
 //   pelvis  m v̇ = F_ext(t, x, v) − F_path
@@ -101,6 +102,9 @@ struct ModelParams {
   double mass_kg = 70.0;               ///< pelvis (or hand) mass
   double cos_alpha = 1.0;              ///< §3.7 walking angle
   double drag_N_per_m = 0.001;         ///< detached cable dragged on the floor: N per metre out
+  bool brake_on_shaft = true;          ///< RigParams::shaft (Fig. 2.3c): brake coupled to the shaft
+  bool motor_on_shaft = true;          ///< RigParams::shaft: motor coupled to the shaft
+  double bearing_friction_Nm = 0.0;    ///< support bearing (one actuator only, Fig. 2.3c)
   bool energy_consistent = true;       ///< add ½F s/L to the spool torque (exact energy, docs/plant.md)
   BrakeCurve curve;
 };
@@ -144,6 +148,7 @@ struct ModelOutputs {
   double coil_current_A = 0.0;
   double motor_current_A = 0.0;
   double motor_friction_Nm = 0.0;   ///< signed, applied to the shaft
+  double bearing_friction_Nm = 0.0; ///< signed, applied to the shaft (support bearing, Fig. 2.3c)
   double cable_torque_Nm = 0.0;     ///< torque of the cable on the shaft (+ unwinds)
   double ext_force_N = 0.0;
   double energy_J = 0.0;        ///< ½ m v² + ½ J ω² + ½ EA s²/L (attached, not snapped)

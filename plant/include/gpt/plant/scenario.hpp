@@ -23,6 +23,17 @@ enum class RigKind : std::uint8_t {
   kForceDisplay = 1,  ///< chapter 2 rig: B28D37H38 brake, r = 1.27 cm
 };
 
+/// Which actuators the shaft carries (Fig. 2.3). The force display's motor
+/// and brake are joined to the centre shaft by flexible couplers and either
+/// can be taken off (§2.2.3); with one actuator a self-aligning bearing
+/// supports the free end (Fig. 2.3c). A disconnected actuator adds neither
+/// torque nor friction; its driver may still be commanded.
+enum class ShaftCoupling : std::uint8_t {
+  kBoth = 0,       ///< Fig. 2.3b: motor and brake on the shaft, no bearing
+  kBrakeOnly = 1,  ///< Fig. 2.3c: brake and bearing, motor off the shaft
+  kMotorOnly = 2,  ///< Fig. 2.3c: motor and bearing, brake off the shaft
+};
+
 /// Physical parameters of the rig (the plant's truth, not the controller's
 /// belief). Defaults: the GPT rig of §3.3.2 with the motor of §2.2.1/§2.3.2.
 /// The plant owner documents each in docs/plant.md.
@@ -41,6 +52,14 @@ struct RigParams {
   double cable_EA_N = 10000.0;             ///< braided line ≈0.8 % strain at 85 N, NOTES "Physics" (plant owner documents: docs/plant.md)
   double cable_damping_ratio = 0.1;        ///< ζ, NOTES "Physics"
   double cable_initial_length_m = 1.0;     ///< cable out when the harness is at start_x_m
+  /// Force display only: which actuators drive the shaft (Fig. 2.3c).
+  ShaftCoupling shaft = ShaftCoupling::kBoth;
+  /// Friction of the self-aligning bearing that supports the shaft when one
+  /// actuator is off it (Fig. 2.3c). §2.5.1: the brake alone is felt as
+  /// ≈ 4 N at r = 1.27 cm, "from the inherent friction of the brake and the
+  /// bearing": 4 N · 0.0127 m − 0.034 N·m ≈ 0.017 N·m. Applies only when
+  /// `shaft` is not kBoth.
+  double bearing_friction_Nm = 0.017;
   // The brake's true curve, field lags and overshoot are plant-internal
   // (calibrated, see docs/plant.md); overrides may be added by the plant owner.
 };
@@ -80,6 +99,10 @@ struct WalkPlan {
   double hand_speed_m_s = 0.3;             ///< slow ≈ 0.3, fast ≈ 1.0 (§2.5.1)
   double hand_travel_m = 1.5;
   double hand_pause_s = 1.0;
+  /// Each move after the first is this much faster (move k at hand_speed_m_s
+  /// + k·step, at most 3 m/s): a range of speeds for force against velocity
+  /// (the virtual damper of §2.5.2, Fig. 2.8c/d). 0 = every move alike.
+  double hand_speed_step_m_s = 0.0;
 };
 
 /// Sensor models (§2.2.2, §3.3.1).
@@ -173,5 +196,7 @@ std::string to_yaml(const Scenario& s);
 
 const char* to_string(ScriptKind k) noexcept;
 const char* to_string(FaultKind k) noexcept;
+/// "both", "brake_only", "motor_only" (the scenario key rig.shaft).
+const char* to_string(ShaftCoupling c) noexcept;
 
 }  // namespace gpt::plant

@@ -114,6 +114,8 @@ class Walker {
   int steps_taken_ = 0;
   int trials_ = 0;
   double hand_t0_s_ = 0.0;
+  int hand_moves_ = 0;            ///< moves begun (WalkPlan::hand_speed_step_m_s)
+  double hand_speed_m_s_ = 0.0;   ///< speed of the current move
 };
 
 }  // namespace gpt::plant

@@ -24,7 +24,10 @@ bool command_allowed_in(CommandKind k, State s) noexcept;
 /// Everything that does not depend on the state: a known kind, finite
 /// numbers, bounds (force within [0, supervisor.max_force_N], subject ≥ 0,
 /// SetParam value within its table bound, the haptic element and its k and c
-/// on the force display). kNone is accepted as "no command".
+/// on the force display; with force_display.actuators brake_only no reel,
+/// with motor_only no resisting element: kBeyondMotorAlone for a constant
+/// force above motor.continuous_torque_Nm / spool.radius_m, else
+/// kActuatorDisconnected). kNone is accepted as "no command".
 RejectReason check_command_fields(const OperatorCommand& c, const Params& p) noexcept;
 
 /// The supervisor's verdict: Motor Error latched, then the state rule, then

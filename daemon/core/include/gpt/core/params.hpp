@@ -19,6 +19,14 @@ enum class DeviceProfile : std::uint8_t {
 };
 
 /// Which inverse brake model turns a torque into a current.
+/// Which actuators the force display's shaft carries (Fig. 2.3, §2.2.3):
+/// either can be uncoupled, a bearing then supports the shaft (Fig. 2.3c).
+enum class Actuators : std::uint8_t {
+  kBoth = 0,       ///< the hybrid device (Fig. 2.3b)
+  kBrakeOnly = 1,  ///< motor off the shaft: no friction compensation, no reel (§2.5.1)
+  kMotorOnly = 2,  ///< brake off the shaft: free space only (§2.5.1)
+};
+
 enum class BrakeModel : std::uint8_t {
   kGptPower = 0,               ///< eq. 3.3.2, single curve
   kForceDisplayHysteresis = 1, ///< eqs. 2.3.1 (rising) / 2.3.2 (falling)
@@ -65,6 +73,9 @@ struct BrakeParams {
 struct MotorParams {
   double kt_Nm_A = 0.08;              ///< eq. 3.3.1 k_t used by the controller
   double max_current_A = 3.94;        ///< §2.5.1 continuous current limit
+  /// Table 2.1 / §2.2.1: maximum continuous torque 0.35 N·m; §2.5.1 turns it
+  /// into the largest force the motor alone holds, 0.35 / 0.0127 = 27.56 N.
+  double continuous_torque_Nm = 0.35;
   double friction_comp_Nm = 0.06;     ///< §3.3.3 forward friction compensation
   /// eq. 3.3.1 τ_m0 feed-forward. The seed prints 0.12 N·m ("slightly larger
   /// than the brake's inherent friction"), but that is below the 0.131 N·m of
@@ -151,9 +162,13 @@ struct SupervisorParams {
 
 /// Force display (chapter 2) parameters.
 struct ForceDisplayParams {
+  Actuators actuators = Actuators::kBoth; ///< Fig. 2.3c: what is coupled to the shaft
   double reel_threshold_rad = 3.0;        ///< eq. 2.4.1 δ_th
   double free_space_comp_Nm = 0.023;      ///< §2.5.1: ≈45 % of 0.051 N·m combined friction
   double sonar_timeout_s = 0.2;           ///< sonar older than this is stale (25 Hz)
+  /// §2.5.2 virtual damper: time constant of the low-pass on the cable speed
+  /// ω·r that the damper force c·v uses (0 = unfiltered).
+  double damper_filter_s = 0.1;
   /// Reel PD (eq. 2.3.4 with identified J, b) gains.
   double reel_kp_1_s2 = 400.0;
   double reel_kd_1_s = 40.0;

@@ -26,6 +26,7 @@ namespace gpt::core {
 
 inline constexpr std::array<const char*, 2> kProfileNames{"gpt", "force_display"};
 inline constexpr std::array<const char*, 2> kBrakeModelNames{"gpt_power", "force_display_hysteresis"};
+inline constexpr std::array<const char*, 3> kActuatorsNames{"both", "brake_only", "motor_only"};
 
 namespace bounds {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -91,6 +92,7 @@ void visit_params(P& p, V& v) {
   v.section("motor", [&] {
     v.real("kt_Nm_A", p.motor.kt_Nm_A, above_upto(0, 10), "N·m/A", "eq. 3.3.1");
     v.real("max_current_A", p.motor.max_current_A, above_upto(0, 50), "A", "§2.5.1");
+    v.real("continuous_torque_Nm", p.motor.continuous_torque_Nm, above_upto(0, 10), "N·m", "Table 2.1, §2.5.1");
     v.real("friction_comp_Nm", p.motor.friction_comp_Nm, kFrictionCompBound, "N·m", "§3.3.3");
     v.real("reel_tau0_Nm", p.motor.reel_tau0_Nm, kReelTau0Bound, "N·m", "eq. 3.3.1");
     v.real("reel_gain_Nms", p.motor.reel_gain_Nms, closed(0, 1), "N·m·s", "eq. 3.3.1");
@@ -121,9 +123,11 @@ void visit_params(P& p, V& v) {
   });
   v.section("force_display", [&] {
     auto& f = p.force_display;
+    v.choice("actuators", f.actuators, kActuatorsNames, "Fig. 2.3c, §2.5.1");
     v.real("reel_threshold_rad", f.reel_threshold_rad, closed(0, 100), "rad", "eq. 2.4.1");
     v.real("free_space_comp_Nm", f.free_space_comp_Nm, closed(0, 0.15), "N·m", "§2.5.1");
     v.real("sonar_timeout_s", f.sonar_timeout_s, closed(0.01, 5), "s", "§2.2.2 (25 Hz)");
+    v.real("damper_filter_s", f.damper_filter_s, closed(0, 2), "s", "§2.5.2 (ours: the damper's speed low-pass)");
     v.real("reel_kp_1_s2", f.reel_kp_1_s2, kPdStiffnessBound, "1/s²", "eq. 2.3.4");
     v.real("reel_kd_1_s", f.reel_kd_1_s, kPdDampingBound, "1/s", "eq. 2.3.4");
     v.real("inertia_kgm2", f.inertia_kgm2, above_upto(0, 1), "kg·m²", "Table 2.1");
@@ -154,6 +158,8 @@ void check_params_consistency(const Params& p, Report&& report) {
     report("supervisor", "max_force_N", "max_force_N x spool.radius_m exceeds brake.max_torque_Nm");
   if (p.supervisor.double_support_min_s > p.supervisor.double_support_cap_s)
     report("supervisor", "double_support_min_s", "must not exceed supervisor.double_support_cap_s");
+  if (p.profile != DeviceProfile::kForceDisplay && p.force_display.actuators != Actuators::kBoth)
+    report("force_display", "actuators", "brake_only and motor_only apply only to profile force_display (Fig. 2.3c)");
   if (p.supervisor.max_tick_gap_s * p.control_rate_Hz < 2.0)
     report("supervisor", "max_tick_gap_s", "must be at least two control periods (1 / control_rate_Hz)");
 }

@@ -76,6 +76,14 @@ enum class RejectReason : std::uint8_t {
   kUnknownCommand = 4,
   kMotorErrorLatched = 5,  ///< nothing but restart leaves Motor Error
   kDeviceFault = 6,        ///< a device is down: nothing may drive the outputs until it is back
+  /// Force display, brake off the shaft (force_display.actuators:
+  /// motor_only): a constant force above motor.continuous_torque_Nm /
+  /// spool.radius_m (§2.5.1: 3.94 A, 27.56 N at r = 1.27 cm).
+  kBeyondMotorAlone = 7,
+  /// Force display: the command needs an actuator the configuration says is
+  /// off the shaft (a reel without the motor; resistance without the brake,
+  /// which the motor never gives, DESIGN §9.1).
+  kActuatorDisconnected = 8,
 };
 const char* to_string(RejectReason r) noexcept;
 /// A rejection in words for operators ("out of range"). Also names the DDS

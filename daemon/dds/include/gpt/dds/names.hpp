@@ -1,5 +1,5 @@
 // gpt/dds/names.hpp — stable numbers of the DDS interface (idl/gpt.idl) and
-// their names. Numbers 0..5 of Reason and 0..6 of EventKind are the core's
+// their names. Numbers 0..8 of Reason and 0..6 of EventKind are the core's
 // (gpt/core/types.hpp); the bridge adds the ones below. Never renumber.
 #pragma once
 
@@ -18,6 +18,8 @@ enum class Reason : std::uint8_t {
   kUnknownCommand = 4,
   kMotorErrorLatched = 5,
   kDeviceFault = 6,    ///< a device is down (core::RejectReason::kDeviceFault)
+  kBeyondMotorAlone = 7,      ///< core::RejectReason::kBeyondMotorAlone
+  kActuatorDisconnected = 8,  ///< core::RejectReason::kActuatorDisconnected
   kDuplicateSeq = 16,  ///< this sender already used this sequence number
   kStaleSeq = 17,      ///< lower than the sender's last sequence number
   kMalformed = 18,     ///< empty/unterminated/non-printable sender, or seq 0
