@@ -32,6 +32,7 @@ brake:
 motor:
   kt_Nm_A: 0.08                 # eq. 3.3.1: k_t used by the controller (§2.3.2 measured 0.076)
   max_current_A: 3.94           # §2.5.1: DCM50207 continuous current
+  continuous_torque_Nm: 0.35    # Table 2.1: DCM50207 maximum continuous torque (motor alone: 27.56 N at 1.27 cm, §2.5.1)
   friction_comp_Nm: 0.06        # §3.3.3: forward friction compensation (≈54 % of 0.11 N·m)
   reel_tau0_Nm: 0.14            # eq. 3.3.1 τ_m0; seed prints 0.12 — see docs/control-core.md
   reel_gain_Nms: 0.000127       # eq. 3.3.1: K
@@ -60,9 +61,11 @@ supervisor:
   double_support_cap_s: 3600.0  # ... (Fig. 3.6 has no exit from Resisting in double support)
 
 force_display:
+  actuators: both               # Fig. 2.3c: both actuators on the shaft (brake_only / motor_only: one off it)
   reel_threshold_rad: 3.0       # eq. 2.4.1: δ_th
   free_space_comp_Nm: 0.023     # §2.5.1: ≈45 % of the 0.051 N·m combined friction
   sonar_timeout_s: 0.2          # sonar runs at 25 Hz (§2.2.2)
+  damper_filter_s: 0.1          # §2.5.2 virtual damper: low-pass of the cable speed it uses (ours)
   reel_kp_1_s2: 400.0           # eq. 2.3.4: K_p of the reel PD
   reel_kd_1_s: 40.0             # eq. 2.3.4: K_d
   inertia_kgm2: 0.0000803       # Table 2.1: hybrid device inertia
