@@ -323,9 +323,16 @@ const fs::path kForceDisplayConfig = kSource / "config" / "force-display.yaml";
 bool is_force_display(const fs::path& scenario) {
   return std::regex_search(slurp(scenario), std::regex(R"(\n\s+kind:\s*force_display\b)"));
 }
+/// With one actuator off the shaft (rig.shaft, Fig. 2.3c) the configuration
+/// must say so (force_display.actuators): the shipped one-actuator files.
 std::vector<std::string> config_args_for(const fs::path& scenario) {
-  if (is_force_display(scenario)) return {"--config", kForceDisplayConfig.string()};
-  return {};
+  if (!is_force_display(scenario)) return {};
+  const std::string text = slurp(scenario);
+  if (std::regex_search(text, std::regex(R"(\n\s+shaft:\s*brake_only\b)")))
+    return {"--config", (kSource / "config" / "force-display-brake-only.yaml").string()};
+  if (std::regex_search(text, std::regex(R"(\n\s+shaft:\s*motor_only\b)")))
+    return {"--config", (kSource / "config" / "force-display-motor-only.yaml").string()};
+  return {"--config", kForceDisplayConfig.string()};
 }
 std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
