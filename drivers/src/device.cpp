@@ -39,9 +39,17 @@ BackendStatus Device::configure() {
   return s;
 }
 
+DeviceCounters Device::counters() const noexcept {
+  DeviceCounters c = do_counters();
+  c.reconnects = reconnects_.load(std::memory_order_acquire);
+  return c;
+}
+
 BackendStatus Device::activate() {
   if (state() != LifecycleState::kInactive) return BackendStatus::kInvalidArgument;
   const BackendStatus s = do_activate();
+  if (s == BackendStatus::kOk && recovered_.exchange(false, std::memory_order_acq_rel))
+    reconnects_.fetch_add(1, std::memory_order_acq_rel);
   if (s != BackendStatus::kOk) {
     (void)do_deactivate();  // outputs off, whatever failed
     last_error_.store(s, std::memory_order_release);
@@ -63,6 +71,7 @@ BackendStatus Device::recover() {
   if (state() != LifecycleState::kError) return BackendStatus::kInvalidArgument;
   const BackendStatus s = do_recover();
   if (s == BackendStatus::kOk) {
+    recovered_.store(true, std::memory_order_release);
     state_.store(LifecycleState::kInactive, std::memory_order_release);
   } else {
     last_error_.store(s, std::memory_order_release);
@@ -158,6 +167,18 @@ BackendStatus DeviceSet::write(const ActuatorCommand& cmd) noexcept {
     if (s != BackendStatus::kOk && first == BackendStatus::kOk) first = s;
   }
   return first;
+}
+
+DeviceCounters DeviceSet::counters() const noexcept {
+  DeviceCounters t;
+  for (const auto& d : devices_) {
+    const DeviceCounters c = d->counters();
+    t.frames += c.frames;
+    t.bad_frames += c.bad_frames;
+    t.gaps += c.gaps;
+    t.reconnects += c.reconnects;
+  }
+  return t;
 }
 
 std::size_t DeviceSet::service(double now_s) {

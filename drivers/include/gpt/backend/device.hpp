@@ -45,6 +45,17 @@ enum class BackendStatus : std::uint8_t {
 
 enum class LifecycleState : std::uint8_t { kUnconfigured = 0, kInactive = 1, kActive = 2, kError = 3 };
 
+/// Link counters every driver keeps (frames, bad frames, sequence gaps,
+/// reconnects); they go to telemetry, `gptctl status` and the recording.
+/// Counts since the daemon started; a driver that has no such notion leaves
+/// a field at 0.
+struct DeviceCounters {
+  std::uint32_t frames = 0;      ///< good frames (or samples) received
+  std::uint32_t bad_frames = 0;  ///< frames rejected: checksum/CRC, length, malformed, unknown
+  std::uint32_t gaps = 0;        ///< frames missing by the sender's sequence numbers
+  std::uint32_t reconnects = 0;  ///< times the device came back after a failure (kept by Device)
+};
+
 const char* to_string(BackendStatus s) noexcept;
 const char* to_string(LifecycleState s) noexcept;
 
@@ -74,6 +85,9 @@ class Device {
   BackendStatus last_error() const noexcept { return last_error_.load(std::memory_order_acquire); }
   /// Failures since start (monotonic).
   std::uint32_t failures() const noexcept { return failures_.load(std::memory_order_acquire); }
+  /// Any thread: the driver's counters, with `reconnects` = activations
+  /// after a failure.
+  DeviceCounters counters() const noexcept;
 
   BackendStatus configure();
   BackendStatus activate();
@@ -96,12 +110,17 @@ class Device {
   virtual BackendStatus do_recover();
   virtual BackendStatus do_read(double now_s, SensorFrame& out) noexcept = 0;
   virtual BackendStatus do_write(const ActuatorCommand& cmd) noexcept = 0;
+  /// Any thread: frames, bad_frames, gaps (reconnects is filled by Device).
+  /// Default: none kept.
+  virtual DeviceCounters do_counters() const noexcept { return {}; }
 
  private:
   void fail(BackendStatus why) noexcept;  // [control thread] Active → Error
   std::atomic<LifecycleState> state_{LifecycleState::kUnconfigured};
   std::atomic<BackendStatus> last_error_{BackendStatus::kOk};
   std::atomic<std::uint32_t> failures_{0};
+  std::atomic<std::uint32_t> reconnects_{0};
+  std::atomic<bool> recovered_{false};
 };
 
 /// The devices of one rig, driven as one by the control loop.
@@ -132,6 +151,8 @@ class DeviceSet {
   /// [control thread] The core's consent to (re)activate devices: its outputs
   /// are off. Published every tick.
   void set_consent(bool outputs_off) noexcept { consent_.store(outputs_off, std::memory_order_release); }
+  /// Any thread: every device's counters summed.
+  DeviceCounters counters() const noexcept;
 
   /// Service thread, called periodically (e.g. 10 Hz): recover failed devices
   /// with exponential back-off (min_backoff_s doubling up to max_backoff_s)
