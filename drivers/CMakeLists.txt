@@ -7,3 +7,4 @@ add_library(gpt::backend ALIAS gpt_backend)
 add_subdirectory(mock)
 add_subdirectory(serial)
 
+add_subdirectory(xbee)

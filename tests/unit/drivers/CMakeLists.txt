@@ -5,3 +5,9 @@ gpt_add_gtest(NAME gpt_serial_test
   LIBS gpt_serial
   LABELS unit
   TIMEOUT 60)
+
+gpt_add_gtest(NAME gpt_xbee_codec_test
+  SOURCES test_xbee_codec.cpp
+  LIBS gpt_xbee_codec
+  LABELS unit
+  TIMEOUT 60)
