@@ -8,3 +8,4 @@ add_subdirectory(mock)
 add_subdirectory(serial)
 
 add_subdirectory(xbee)
+add_subdirectory(mcu)

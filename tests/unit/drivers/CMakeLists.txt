@@ -11,3 +11,9 @@ gpt_add_gtest(NAME gpt_xbee_codec_test
   LIBS gpt_xbee_codec
   LABELS unit
   TIMEOUT 60)
+
+gpt_add_gtest(NAME gpt_mcu_protocol_test
+  SOURCES test_mcu_protocol.cpp
+  LIBS gpt_mcu_protocol
+  LABELS unit
+  TIMEOUT 60)
