@@ -5,13 +5,15 @@
 #include <vector>
 
 #include "gpt/drivers/mock_device.hpp"
+#include "gpt/mcu/mcu_device.hpp"
+#include "gpt/xbee/xbee_device.hpp"
 #include "gpt/yamlcheck/reader.hpp"
 
 namespace gpt::gptd {
 
 namespace {
 
-const std::vector<std::string> kTypes{"mock"};
+const std::vector<std::string> kTypes{"mock", "xbee", "mcu"};
 
 std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
   yamlcheck::ErrorList errs;
@@ -22,6 +24,10 @@ std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
     if (!r.get_enum("type", type, kTypes)) continue;
     switch (type) {
       case 0: out.push_back(std::make_unique<drivers::MockDevice>(drivers::read_mock(r))); break;
+      case 1:
+        out.push_back(std::make_unique<xbee::XbeeDevice>(xbee::read_xbee(r, cfg.params.gait.link_timeout_s)));
+        break;
+      case 2: out.push_back(std::make_unique<mcu::McuDevice>(mcu::read_mcu(r, cfg.params.gait.link_timeout_s))); break;
       default: break;
     }
     r.finish();
@@ -32,7 +38,7 @@ std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
 
 }  // namespace
 
-const char* device_types() noexcept { return "mock"; }
+const char* device_types() noexcept { return "mock, xbee, mcu"; }
 
 Rig make_sim_rig(const plant::Scenario& scenario, double period_s, double rtol) {
   auto plant = std::make_unique<plant::VirtualPlant>(scenario, period_s, rtol);

@@ -17,3 +17,16 @@ gpt_add_gtest(NAME gpt_mcu_protocol_test
   LIBS gpt_mcu_protocol
   LABELS unit
   TIMEOUT 60)
+
+# Real time against pty peers: about 10 s in all.
+gpt_add_gtest(NAME gpt_serial_devices_test
+  SOURCES test_serial_devices.cpp
+  LIBS gpt_driver_xbee gpt_driver_mcu gpt_driver_mock gpt_rt
+  LABELS unit
+  TIMEOUT 120)
+
+gpt_add_gtest(NAME gpt_driver_config_test
+  SOURCES test_driver_config.cpp
+  LIBS gpt_assembly gpt_config
+  LABELS unit
+  TIMEOUT 60)

@@ -287,7 +287,7 @@ TEST(XbeeRx, Series1IoSamplesTakeTheNewest) {
   // 0x83: src16, RSSI, options, 3 samples, mask DIO0..DIO8 + ADC0, each
   // sample: digital word then one ADC word.
   Bytes d = {0x83, 0x12, 0x34, 40, 0x00, 3, 0x03, 0xFF};
-  for (std::uint16_t v : {0x0001, 0x0002, 0x01F0}) d.insert(d.end(), {std::uint8_t(v >> 8), std::uint8_t(v), 0x02, 0x00});
+  for (unsigned v : {0x0001u, 0x0002u, 0x01F0u}) d.insert(d.end(), {std::uint8_t(v >> 8), std::uint8_t(v), 0x02, 0x00});
   RxFrame rx;
   ASSERT_EQ(decode_rx(d.data(), d.size(), rx), RxKind::kIoSample);
   EXPECT_EQ(rx.src16, 0x1234);

@@ -123,7 +123,7 @@ TEST(DeviceFactory, RigDevicesFromTheConfigEachValidatedByItsDriver) {
   const std::string bad = issues(rig_config("  - {type: mock, provides: [brake], baud: 9600}\n"));
   EXPECT_NE(bad.find("rig.yaml:4:"), std::string::npos) << bad;
   EXPECT_NE(bad.find("devices[0].baud: unknown key"), std::string::npos) << bad;
-  EXPECT_NE(issues(rig_config("  - {type: xbee}\n")).find("devices[0].type"), std::string::npos);
+  EXPECT_NE(issues(rig_config("  - {type: teleporter}\n")).find("devices[0].type"), std::string::npos);
   EXPECT_NE(issues(rig_config("  - {type: mock, provides: [brake, brakes]}\n")).find("must be one of"),
             std::string::npos);
   // Two devices cannot drive the same actuator; something must drive the brake.

@@ -31,7 +31,7 @@ class Latest {
   /// (the one producer) Publish v.
   void write(const T& v) noexcept {
     std::array<std::uint64_t, kWords> w{};
-    std::memcpy(w.data(), &v, sizeof(T));
+    std::memcpy(w.data(), static_cast<const void*>(&v), sizeof(T));
     const std::uint32_t s = seq_.load(std::memory_order_relaxed);
     seq_.store(s + 1, std::memory_order_relaxed);
     std::atomic_thread_fence(std::memory_order_release);
@@ -50,7 +50,7 @@ class Latest {
       for (std::size_t i = 0; i < kWords; ++i) w[i] = words_[i].load(std::memory_order_relaxed);
       std::atomic_thread_fence(std::memory_order_acquire);
       if (seq_.load(std::memory_order_relaxed) == s1) {
-        std::memcpy(&out, w.data(), sizeof(T));
+        std::memcpy(static_cast<void*>(&out), w.data(), sizeof(T));
         return true;
       }
     }
