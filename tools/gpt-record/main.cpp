@@ -47,6 +47,10 @@ gpt::recording::Row to_row(const gpt_dds_Telemetry& t) {
   r.encoder_counts = (t.sensors & 4) != 0 ? t.encoder_counts : gpt::recording::kAbsent;
   r.walking_angle_rad = t.walking_angle_rad;
   r.haptic = t.haptic >= 0 ? t.haptic : gpt::recording::kAbsent;
+  r.dev_frames = t.dev_frames;
+  r.dev_bad_frames = t.dev_bad_frames;
+  r.dev_gaps = t.dev_gaps;
+  r.dev_reconnects = t.dev_reconnects;
   r.true_r_contact = t.true_r_contact ? 1 : 0;
   r.true_ur_contact = t.true_ur_contact ? 1 : 0;
   r.true_tension_N = t.true_tension_N;

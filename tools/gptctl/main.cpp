@@ -100,14 +100,14 @@ void print_event(const gpt_dds_Event& e, bool json) {
   std::fflush(stdout);
 }
 
-void print_status(const gpt_dds_Status& s, bool json) {
+void print_status(const gpt_dds_Status& s, bool json, const gpt_dds_Telemetry* t) {
   if (json) {
     std::printf(
         "{\"daemon_id\":%s,\"software_version\":%s,\"dds_version\":%s,\"device_profile\":%s,\"backend\":%s,"
         "\"config_digest\":%s,\"rt_status\":%s,\"degraded\":%s,\"state\":%s,\"state_id\":%u,\"faults\":%u,"
         "\"trial\":%u,\"in_trial\":%s,\"running\":%s,\"control_rate_Hz\":%s,\"telemetry_rate_Hz\":%s,"
         "\"max_force_N\":%s,\"last_trial_file\":%s,\"commands_accepted\":%llu,\"commands_rejected\":%llu,"
-        "\"recording_error\":%s}\n",
+        "\"recording_error\":%s",
         json_str(s.daemon_id).c_str(), json_str(s.software_version).c_str(), json_str(s.dds_version).c_str(),
         json_str(s.device_profile).c_str(), json_str(s.backend).c_str(), json_str(s.config_digest).c_str(),
         json_str(s.rt_status).c_str(), s.degraded ? "true" : "false", json_str(gpt::dds::state_name(s.state)).c_str(),
@@ -115,6 +115,10 @@ void print_status(const gpt_dds_Status& s, bool json) {
         json_num(s.control_rate_Hz).c_str(), json_num(s.telemetry_rate_Hz).c_str(), json_num(s.max_force_N).c_str(),
         json_str(s.last_trial_file).c_str(), static_cast<unsigned long long>(s.commands_accepted),
         static_cast<unsigned long long>(s.commands_rejected), json_str(s.recording_error).c_str());
+    if (t != nullptr)
+      std::printf(",\"dev_frames\":%u,\"dev_bad_frames\":%u,\"dev_gaps\":%u,\"dev_reconnects\":%u", t->dev_frames,
+                  t->dev_bad_frames, t->dev_gaps, t->dev_reconnects);
+    std::printf("}\n");
   } else {
     std::printf("daemon          %s (%s)\n", s.daemon_id, s.running ? "running" : "stopping");
     std::printf("state           %s\n", gpt::dds::state_name(s.state));
@@ -134,6 +138,11 @@ void print_status(const gpt_dds_Status& s, bool json) {
     std::printf("software        %s, %s\n", s.software_version, s.dds_version);
     std::printf("commands        %llu accepted, %llu rejected\n", static_cast<unsigned long long>(s.commands_accepted),
                 static_cast<unsigned long long>(s.commands_rejected));
+    if (t != nullptr)
+      std::printf("device links    %u frames, %u bad, %u missing (sequence gaps), %u reconnects\n", t->dev_frames,
+                  t->dev_bad_frames, t->dev_gaps, t->dev_reconnects);
+    else
+      std::printf("device links    (no telemetry)\n");
   }
   std::fflush(stdout);
 }
@@ -231,12 +240,14 @@ int run_command(const Options& o, const gpt_dds_Command& cmd) {
 }
 
 int run_status(const Options& o) {
-  gpt::dds::Client cl(o.domain, gpt::dds::kClientStatus);
+  gpt::dds::Client cl(o.domain, gpt::dds::kClientStatus | gpt::dds::kClientTelemetry);
   gpt_dds_Status st;
   if (!cl.wait_status(o.timeout_s, st)) {
     return no_daemon(o);
   }
-  print_status(st, o.json);
+  // The device links' counters travel in telemetry: the newest sample, if one comes soon.
+  const auto tel = cl.take_telemetry(64, o.timeout_s < 0.5 ? o.timeout_s : 0.5);
+  print_status(st, o.json, tel.empty() ? nullptr : &tel.back());
   return 0;
 }
 

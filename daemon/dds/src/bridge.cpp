@@ -440,6 +440,10 @@ struct Bridge::Impl {
     t.missed_cycles = s.loop.missed_cycles;
     t.degraded = s.degraded();
     t.telemetry_drops = tel_in.dropped();
+    t.dev_frames = s.devices.frames;
+    t.dev_bad_frames = s.devices.bad_frames;
+    t.dev_gaps = s.devices.gaps;
+    t.dev_reconnects = s.devices.reconnects;
     t.truth_valid = s.truth.valid;
     t.true_tension_N = s.truth.tension_N;
     t.true_pelvis_x_m = s.truth.pelvis_x_m;

@@ -47,6 +47,12 @@ const std::vector<Column> kColumns = {
     real("walking_angle_rad", "rad", "walking angle alpha in force (§3.7)", &Row::walking_angle_rad),
     integer("haptic", "", "force display: haptic element (0 free space, 1 constant, 2 spring, 3 damper); empty "
             "for the GPT", &Row::haptic),
+    integer("dev_frames", "count", "good frames the device links received so far (all devices; 0 for the plant)",
+            &Row::dev_frames),
+    integer("dev_bad_frames", "count", "frames the device links rejected so far (checksum/CRC, length, malformed)",
+            &Row::dev_bad_frames),
+    integer("dev_gaps", "count", "frames missing by the senders' sequence numbers so far", &Row::dev_gaps),
+    integer("dev_reconnects", "count", "times a device came back after a failure so far", &Row::dev_reconnects),
     integer("true_r_contact", "0/1", "resisted foot truly on the ground", &Row::true_r_contact, true),
     integer("true_ur_contact", "0/1", "unresisted foot truly on the ground", &Row::true_ur_contact, true),
     real("true_tension_N", "N", "cable tension at the harness", &Row::true_tension_N, true),

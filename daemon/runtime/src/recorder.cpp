@@ -109,6 +109,10 @@ recording::Row to_row(const TelemetrySample& s) noexcept {
   r.encoder_counts = s.frame.encoder_stamp_s >= 0.0 ? s.frame.encoder_counts : recording::kAbsent;
   r.walking_angle_rad = s.op.walking_angle_rad;
   r.haptic = (s.flags & kSampleHaptic) != 0 ? static_cast<std::int64_t>(s.haptic) : recording::kAbsent;
+  r.dev_frames = s.devices.frames;
+  r.dev_bad_frames = s.devices.bad_frames;
+  r.dev_gaps = s.devices.gaps;
+  r.dev_reconnects = s.devices.reconnects;
   r.true_r_contact = s.truth.r_contact ? 1 : 0;
   r.true_ur_contact = s.truth.ur_contact ? 1 : 0;
   r.true_tension_N = s.truth.tension_N;

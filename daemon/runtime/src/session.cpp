@@ -41,6 +41,7 @@ void Session::fill_truth() noexcept {
 TelemetrySample& Session::tick(std::uint64_t tick, double t_s, double dt_s) noexcept {
   TelemetrySample& s = sample_;
   const BackendStatus rs = devices_.read(t_s, frame_);
+  s.devices = devices_.counters();
 
   // One command per step: the scenario script first (deterministic in
   // virtual time), then the operator mailbox.

@@ -40,6 +40,10 @@ struct Row {
   std::int64_t encoder_counts = kAbsent;
   double walking_angle_rad = 0.0;
   std::int64_t haptic = kAbsent;
+  std::int64_t dev_frames = 0;
+  std::int64_t dev_bad_frames = 0;
+  std::int64_t dev_gaps = 0;
+  std::int64_t dev_reconnects = 0;
   // Simulation side channel (truth columns, present only in simulated recordings).
   std::int64_t true_r_contact = 0;
   std::int64_t true_ur_contact = 0;

@@ -67,6 +67,7 @@ struct TelemetrySample {
   double dt_s = 0.0;             ///< measured period handed to the core
   LoopStatsSnapshot loop;
   std::uint64_t recorder_drops = 0;  ///< samples the recorder ring dropped so far (real time)
+  DeviceCounters devices;        ///< every device's link counters, summed (DeviceSet::counters)
   GroundTruth truth;             ///< simulation side channel only (truth.valid)
 
   bool degraded() const noexcept { return (flags & kSampleDegraded) != 0; }
