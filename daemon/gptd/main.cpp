@@ -167,7 +167,9 @@ int main(int argc, char** argv) {
   double duration_s = -1.0, rate_Hz = 0.0, stall_after_s = -1.0;
   app.add_option("--config", config_file, "device/controller configuration (YAML); default: embedded seed values");
   app.add_flag("--sim", sim, "drive the in-process virtual plant (otherwise the devices of daemon.backend: rig)");
-  app.add_option("--scenario", scenario_file, "simulation scenario (YAML); default: the embedded default scenario");
+  app.add_option("--scenario", scenario_file,
+                 "scenario (YAML): with --sim the virtual plant and its operator script (default: the embedded "
+                 "default scenario); on a rig only its operator script (hardware-in-the-loop, tools/hil)");
   app.add_flag("--fast", fast, "virtual time: run as fast as possible, exit at the scenario's end_time_s");
   app.add_option("--duration", duration_s, "stop after S seconds of (virtual or real) time (at most 1e6 s)")
       ->check(kFinite)
@@ -313,8 +315,11 @@ int main(int argc, char** argv) {
   }
   controller->reset();  // System Idle, outputs off (DESIGN §9.5)
 
+  // The scenario's operator script drives the daemon with --sim and also on
+  // a rig (hardware-in-the-loop: gpt-plant cues its simulated person from
+  // the same script, tools/hil).
   std::vector<gpt::runtime::ScriptEntry> script;
-  if (use_sim) {
+  if (scenario) {
     try {
       script = gpt::gptd::translate_script(scenario->script, cfg.params);
     } catch (const std::exception& e) {

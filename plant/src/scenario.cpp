@@ -26,8 +26,10 @@
 //   faults:                        # list; sorted by t_s on load (stable)
 //     - { t_s (REQUIRED), duration_s (>= 0, 0 = until the end),
 //         kind (REQUIRED): radio_loss|radio_burst|switch_stuck_on|switch_dead|
-//                          motor_runaway|encoder_glitch|cable_snap|serial_unplug,
-//         value (radio_loss: loss probability [0,1]; motor_runaway: A, < 0 = reel
+//                          motor_runaway|encoder_glitch|cable_snap|serial_unplug|
+//                          radio_unplug|wire_corrupt (the last acts only on gpt-plant's wires),
+//         value (radio_loss: loss probability [0,1]; wire_corrupt: probability a
+//                byte is corrupted [0,1]; motor_runaway: A, < 0 = reel
 //                direction; encoder_glitch: counts, integer, != 0),
 //         mask (switch_stuck_on/switch_dead only, REQUIRED there: 12-bit switch
 //               mask, frame.hpp layout, != 0; decimal, 0x.. hex or 0b.. binary) }
@@ -73,7 +75,8 @@ const std::vector<std::string> kRigKinds = {"gpt", "force_display"};
 const std::vector<std::string> kSubjectKinds = {"walker", "hand"};
 const std::vector<std::string> kFaultKinds = {"radio_loss",    "radio_burst",    "switch_stuck_on",
                                               "switch_dead",   "motor_runaway",  "encoder_glitch",
-                                              "cable_snap",    "serial_unplug"};
+                                              "cable_snap",    "serial_unplug",  "radio_unplug",
+                                              "wire_corrupt"};
 const std::vector<std::string> kScriptKinds = {"start",  "stop", "reel", "manual_reel_start",
                                                "manual_reel_stop", "set"};
 // Same numbering as core::HapticKind (the plant does not include core headers).
@@ -155,7 +158,8 @@ void read_sensors(yc::Reader r, SensorParams& p) {
 }
 
 bool uses_value(FaultKind k) {
-  return k == FaultKind::kRadioLoss || k == FaultKind::kMotorRunaway || k == FaultKind::kEncoderGlitch;
+  return k == FaultKind::kRadioLoss || k == FaultKind::kMotorRunaway || k == FaultKind::kEncoderGlitch ||
+         k == FaultKind::kWireCorrupt;
 }
 bool uses_mask(FaultKind k) { return k == FaultKind::kSwitchStuckOn || k == FaultKind::kSwitchDead; }
 
@@ -198,7 +202,7 @@ bool read_fault(yc::Reader& r, FaultEvent& f) {
     r.opt("value", f.value);
     r.error(std::string("'value' does not apply to fault kind ") + kFaultKinds[kind], "value");
     ok_value = false;
-  } else if (ok_kind && f.kind == FaultKind::kRadioLoss) {
+  } else if (ok_kind && (f.kind == FaultKind::kRadioLoss || f.kind == FaultKind::kWireCorrupt)) {
     ok_value = r.get("value", f.value, yc::between(0.0, 1.0));
   } else if (ok_kind && f.kind == FaultKind::kMotorRunaway) {
     ok_value = r.get("value", f.value, yc::Range{-100.0, 0.0, false, true});
@@ -458,6 +462,8 @@ const char* to_string(FaultKind k) noexcept {
     case FaultKind::kEncoderGlitch: return "encoder_glitch";
     case FaultKind::kCableSnap: return "cable_snap";
     case FaultKind::kSerialUnplug: return "serial_unplug";
+    case FaultKind::kRadioUnplug: return "radio_unplug";
+    case FaultKind::kWireCorrupt: return "wire_corrupt";
   }
   return "?";
 }

@@ -169,7 +169,7 @@ struct SensorModel::Impl {
       // Draw every time (also during bursts) so that faults do not shift later randomness.
       const double u = radio_rng.uniform();
       const double lat = std::fmax(0.0, sp.radio_latency_s + sp.radio_latency_jitter_s * radio_rng.normal());
-      if (faults.active(FaultKind::kRadioBurst, tk)) continue;
+      if (faults.active(FaultKind::kRadioBurst, tk) || faults.active(FaultKind::kRadioUnplug, tk)) continue;
       double p_loss = sp.radio_loss_rate;
       if (const FaultEvent* f = faults.active(FaultKind::kRadioLoss, tk)) p_loss = f->value;
       if (u < p_loss) continue;

@@ -107,7 +107,9 @@ enum class FaultKind : std::uint8_t {
   kMotorRunaway = 4,   ///< driver adds `value` A in the reel direction (negative)
   kEncoderGlitch = 5,  ///< encoder jumps by `value` counts at t_s (once)
   kCableSnap = 6,      ///< cable tension 0 from t_s on (permanent)
-  kSerialUnplug = 7,   ///< encoder/serial data stop updating during the window
+  kSerialUnplug = 7,   ///< encoder/serial data stop updating during the window (gpt-plant: the mcu line is closed)
+  kRadioUnplug = 8,    ///< the radio's serial line is gone during the window (in-process: no frames; gpt-plant: the xbee line is closed)
+  kWireCorrupt = 9,    ///< gpt-plant only: each byte on every wire link is corrupted with probability `value`
 };
 
 struct FaultEvent {

@@ -1,0 +1,177 @@
+"""Hardware-in-the-loop tests: gptd with the real xbee and mcu drivers
+against gpt-plant over pseudo-terminals (./tools/hil), in real time.
+
+test_trial_matches_in_process: one short trial (hil-short.yaml, 9 s of real
+time) through gpt-plant and the drivers, compared with the same scenario run
+in-process (gptd --sim --fast). Tolerances and why:
+  * state sequence per resisted stride: the most common sequence is the same
+    and at least 75 % of HIL strides show it (radio timing differs run to
+    run, so a stride may see an extra Resisting Timer);
+  * onset and termination delays (gpt-analyze's definitions, truth contacts):
+    means within 0.030 s. Budget of the wire path over the in-process plant:
+    the plant's own radio model (latency, loss) is the same on both sides;
+    added are pty transfer and the driver thread's wake-up (< 1 ms idle),
+    the driver's poll and the loop's next tick (1 ms), the set-point period
+    of the mcu link (5 ms) and the emulator's 1 ms loop, about 8 ms, plus
+    scheduling jitter on this shared 2-core machine (measured up to ~10 ms);
+  * mean force while resisting: within 10 % (the same plant and law; the
+    set-point quantisation is 1 mA).
+test_unplug_replug_and_corrupted_storm (hil-unplug.yaml, 11 s): each link
+unplugged mid-trial (fault, outputs safe, reconnect, the next trial
+resists), then a storm of corrupted bytes (no crash, no hang, no NaN).
+DDS domains 220-224 only (the test suite's other tests use 180-199).
+"""
+import csv
+import math
+import os
+import subprocess
+import sys
+
+import pytest
+
+SOURCE_DIR = os.environ.get("GPT_SOURCE_DIR") or os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+BUILD_DIR = os.environ.get("GPT_BUILD_DIR") or os.path.join(SOURCE_DIR, "build")
+PKG_DIR = os.path.join(BUILD_DIR, "share", "gptd", "python")
+if not os.path.isdir(os.path.join(PKG_DIR, "gpt_analysis")):
+    PKG_DIR = os.path.join(SOURCE_DIR, "tools", "analysis")
+sys.path.insert(0, PKG_DIR)
+
+from gpt_analysis import recording as R  # noqa: E402
+from gpt_analysis import verification as V  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+STATES = ["Idle", "NonResisting", "Resisting", "ResistingTimer", "Reeling", "ManualReel", "MotorError"]
+
+
+def need_tools():
+    for exe in ("gptd", "gpt-plant"):
+        p = os.path.join(BUILD_DIR, "bin", exe)
+        if not os.access(p, os.X_OK):
+            pytest.skip(f"{p} not built")
+    if not os.access("/dev/ptmx", os.R_OK | os.W_OK):
+        pytest.skip("no pseudo-terminals here (/dev/ptmx not usable)")
+
+
+def env():
+    e = dict(os.environ)
+    e["CYCLONEDDS_URI"] = "file://" + os.path.join(SOURCE_DIR, "config", "dds", "loopback.xml")
+    return e
+
+
+def run_hil(scenario, rec, links, domain):
+    p = subprocess.run([os.path.join(SOURCE_DIR, "tools", "hil"), "--no-build", "--scenario", scenario,
+                        "--record", rec, "--link-dir", links, "--dds-domain", str(domain)],
+                       capture_output=True, text=True, env=env(), timeout=180)
+    assert p.returncode == 0, p.stdout + p.stderr
+    return p.stdout
+
+
+def run_inprocess(scenario, rec, domain):
+    p = subprocess.run([os.path.join(BUILD_DIR, "bin", "gptd"), "--sim", "--fast", "--scenario", scenario,
+                        "--record", rec, "--dds-domain", str(domain)],
+                       capture_output=True, text=True, env=env(), timeout=180)
+    assert p.returncode == 0, p.stdout + p.stderr
+
+
+def trials(rec):
+    return [R.read_trial(os.path.join(rec, f)) for f in sorted(os.listdir(rec))
+            if f.startswith("trial-") and f.endswith(".csv")]
+
+
+def stride_sequences(tr):
+    """The states visited (repeats collapsed) between successive true resisted heel strikes."""
+    t = tr.t
+    st = list(tr.data["state"])
+    c = tr.col(R.S.TRUE_R_CONTACT)
+    strikes = [k for k in range(1, len(t)) if c[k] > 0.5 and c[k - 1] < 0.5]
+    seqs = []
+    for a, b in zip(strikes, strikes[1:]):
+        seq = []
+        for s in st[a:b]:
+            if not seq or seq[-1] != s:
+                seq.append(s)
+        seqs.append(tuple(seq))
+    return seqs
+
+
+def summary(tr):
+    v = V.analyse_trial(tr, force_source="truth")
+    steps = [e for e in v.episodes if e.kind == "step"]
+    on = [e.onset_delay_s for e in steps if e.onset_delay_s is not None]
+    off = [e.termination_delay_s for e in steps if e.termination_delay_s is not None]
+    force = [e.mean_force_N for e in steps if e.mean_force_N is not None]
+    mean = lambda x: sum(x) / len(x) if x else float("nan")
+    return {"steps": len(steps), "onset_s": mean(on), "termination_s": mean(off), "force_N": mean(force)}
+
+
+def test_trial_matches_in_process(tmp_path):
+    need_tools()
+    scen = os.path.join(HERE, "hil-short.yaml")
+    run_inprocess(scen, str(tmp_path / "inproc"), 220)
+    out = run_hil(scen, str(tmp_path / "hil"), str(tmp_path / "links"), 221)
+    assert "recording in" in out
+    a, = trials(str(tmp_path / "inproc"))
+    b, = trials(str(tmp_path / "hil"))
+    assert b.has(R.S.TRUE_R_CONTACT), "the plant's truth was joined into the HIL recording"
+    sa, sb = summary(a), summary(b)
+    print("in-process", sa, "\nHIL       ", sb)
+    assert sa["steps"] >= 3 and sb["steps"] >= 3, (sa, sb)
+    assert abs(sb["steps"] - sa["steps"]) <= 1, (sa, sb)
+    assert abs(sb["onset_s"] - sa["onset_s"]) <= 0.030, (sa, sb)
+    assert abs(sb["termination_s"] - sa["termination_s"]) <= 0.030, (sa, sb)
+    assert abs(sb["force_N"] - sa["force_N"]) <= 0.10 * sa["force_N"], (sa, sb)
+
+    qa, qb = stride_sequences(a), stride_sequences(b)
+    assert qa and qb
+    common = max(set(qa), key=qa.count)
+    assert max(set(qb), key=qb.count) == common, (qa, qb)
+    assert qb.count(common) >= 0.75 * len(qb), (common, qb)
+    # The device links counted frames and no errors on a clean wire.
+    last = {k: b.data[k].iloc[-1] for k in ("dev_frames", "dev_bad_frames", "dev_reconnects")}
+    assert last["dev_frames"] > 500 and last["dev_bad_frames"] == 0 and last["dev_reconnects"] == 0, last
+
+
+def read_truth(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_unplug_replug_and_corrupted_storm(tmp_path):
+    need_tools()
+    scen = os.path.join(HERE, "hil-unplug.yaml")
+    rec = str(tmp_path / "hil")
+    run_hil(scen, rec, str(tmp_path / "links"), 222)
+    ts = trials(rec)
+    # Trial 1 ends at the radio unplug (2.5 s), trial 2 at the mcu unplug
+    # (5.0 s); trial 3 starts once both are back.
+    assert len(ts) >= 3, [t.name for t in ts]
+    t1, t2, t3 = ts[0], ts[1], ts[2]
+    assert t1.t[-1] < 3.2, t1.t[-1]
+    assert 3.4 < t2.t[0] and t2.t[-1] < 5.7, (t2.t[0], t2.t[-1])  # the start at 3.5 s was accepted
+    assert t3.t[0] >= 5.9
+    for tr in (t1, t2):
+        assert list(tr.data["state"])[-1] == "Idle"
+        # Ended by the device fault (the backend fault bit), not by the script.
+        assert (tr.data["faults"].to_numpy().astype(int) != 0).any()
+    # The next trial works: it resists again after both reconnects, before the storm.
+    st3 = list(t3.data["state"])
+    t3t = t3.t
+    assert any(s == "Resisting" and t < 8.0 for s, t in zip(st3, t3t)), "no resistance after the reconnects"
+    # Counters: two reconnects, bad frames from the storm.
+    end = ts[-1].data
+    assert end["dev_reconnects"].iloc[-1] >= 2, end["dev_reconnects"].iloc[-1]
+    assert end["dev_bad_frames"].iloc[-1] > 0
+    # No NaN ever reached an output; the brake command is never negative.
+    for tr in ts:
+        for col in ("brake_cmd_A", "motor_cmd_A", "force_des_N"):
+            v = tr.data[col].to_numpy()
+            assert not any(math.isnan(x) or math.isinf(x) for x in v), col
+        assert (tr.data["brake_cmd_A"].to_numpy() >= 0).all()
+    # Outputs safe while the mcu line is out: the amplifiers' currents are
+    # zero within the command timeout (0.1 s) plus a loop period.
+    truth = read_truth(os.path.join(rec, "plant-truth.csv"))
+    out = [r for r in truth if r["mcu_plugged"] == "0"]
+    assert out, "the mcu link was never unplugged"
+    t_unplug = float(out[0]["plant_t_s"])
+    late = [r for r in out if float(r["plant_t_s"]) > t_unplug + 0.11]
+    assert late and all(float(r["brake_applied_A"]) == 0.0 and float(r["motor_applied_A"]) == 0.0 for r in late)

@@ -1,0 +1,295 @@
+// gpt-plant — the virtual plant in real time as its own process, speaking
+// the rig's real wire protocols on pseudo-terminals (DESIGN §4; docs/hil.md).
+//
+//   gpt-plant --scenario FILE --link-dir DIR [--truth FILE] [--duration S]
+//             [--resisted-side left|right] [--api-mode 1|2] [--actuators mcu]
+//             [--wait-for-host S] [--encoder-offset N] [--daemon-t0-file FILE] [--quiet]
+//
+// Links (symlinks to ptys): DIR/xbee (the wearable's radio, XBee API
+// frames), DIR/mcu (the microcontroller protocol: encoder, sonar, load
+// cell, set-points), DIR/can (an slcan CiA 402 drive, where built in).
+// Clock: plant time 0 is the moment the host (gptd) completes the mcu
+// handshake, which gptd does just before its control loop starts; until
+// then the person stands still. The operator script is in the daemon's
+// time: with --daemon-t0-file (tools/hil writes the daemon's loop origin
+// there, CLOCK_MONOTONIC seconds, as soon as gptd logs it) the cues are
+// given at the daemon's script times; without it, at plant time. One loop at the control period (1 ms):
+// host bytes → set-points of the actuator link applied to the plant
+// (zero-order hold) → the scenario's operator script cues the simulated
+// person (the side channel: the person hears the operator; the daemon
+// runs the same script) → plant.read → radio frames as the plant's radio
+// model delivers them, mcu reports at its rate → the truth row.
+// Wire faults from the scenario: serial_unplug closes the mcu line and
+// radio_unplug the xbee line for their window (replugged after);
+// wire_corrupt corrupts each byte sent with probability `value`.
+// Truth: one CSV row per loop (docs/hil.md), stamped with CLOCK_MONOTONIC
+// so tools/hil can join it to the daemon's recording by time.
+// Exit: at --duration (default: the scenario's end_time_s + 1 s) or on
+// SIGINT/SIGTERM; the links are removed. Exit codes: 0 done, 2 usage,
+// 3 bad scenario, 4 a link could not be made, 5 the host never connected.
+#include <signal.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "gpt/emulator/links.hpp"
+#include "gpt/plant/scenario.hpp"
+#include "gpt/plant/sensors.hpp"
+#include "gpt/plant/virtual_plant.hpp"
+#include "gpt/rt/rt.hpp"
+#include "gpt/yamlcheck/reader.hpp"
+
+namespace {
+
+volatile sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+double mono_s() { return 1e-9 * static_cast<double>(gpt::rt::monotonic_ns()); }
+
+bool cue_of(gpt::plant::ScriptKind k, gpt::OperatorCue& c) {
+  using gpt::plant::ScriptKind;
+  switch (k) {
+    case ScriptKind::kStart: c = gpt::OperatorCue::kStart; return true;
+    case ScriptKind::kStop: c = gpt::OperatorCue::kStop; return true;
+    case ScriptKind::kReel: c = gpt::OperatorCue::kReel; return true;
+    case ScriptKind::kManualReelStart: c = gpt::OperatorCue::kManualReelStart; return true;
+    case ScriptKind::kManualReelStop: c = gpt::OperatorCue::kManualReelStop; return true;
+    case ScriptKind::kSet: return false;
+  }
+  return false;
+}
+
+const char* kTruthHeader =
+    "mono_s,plant_t_s,true_r_contact,true_ur_contact,true_tension_N,true_pelvis_x_m,true_pelvis_v_m_s,"
+    "true_grf_r_N,true_grf_ur_N,true_brake_torque_Nm,true_motor_torque_Nm,brake_applied_A,motor_applied_A,"
+    "wearable_switches,mcu_plugged,xbee_plugged";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gpt-plant: the virtual plant in real time behind the rig's wire protocols on pseudo-terminals"};
+  std::string scenario_file, link_dir, truth_file, side = "left", actuators = "mcu";
+  double duration_s = -1.0, wait_host_s = 30.0;
+  int api_mode = 2;
+  long long encoder_offset = 0xFFFFF000LL;  // the 32-bit counter wraps ~1 rev after the start
+  bool quiet = false;
+  std::string t0_file;
+  app.add_option("--scenario", scenario_file, "scenario (YAML): rig, subject, walk, sensors, faults, operator script")
+      ->required();
+  app.add_option("--link-dir", link_dir, "directory for the link symlinks xbee, mcu (created if missing)")->required();
+  app.add_option("--truth", truth_file, "truth CSV (default: LINK-DIR/truth.csv)");
+  app.add_option("--duration", duration_s, "seconds of plant time to run (default: scenario end_time_s + 1)")
+      ->check(CLI::Range(0.001, 1e6));
+  app.add_option("--resisted-side", side, "which shoe is resisted (wearable payload: bits 0-5 left)")
+      ->check(CLI::IsMember({"left", "right"}));
+  app.add_option("--api-mode", api_mode, "the radio's XBee API mode (AP): 1 or 2")->check(CLI::Range(1, 2));
+  app.add_option("--actuators", actuators, "which link carries the set-points to the plant")
+      ->check(CLI::IsMember({"mcu", "can"}));
+  app.add_option("--wait-for-host", wait_host_s, "seconds to wait for the host's handshake on the mcu link")
+      ->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--encoder-offset", encoder_offset, "added to the microcontroller's 32-bit encoder counter");
+  app.add_option("--daemon-t0-file", t0_file,
+                 "file that will hold the daemon's loop t0 (CLOCK_MONOTONIC s): script cues in daemon time");
+  app.add_flag("--quiet", quiet, "no progress lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (actuators == "can") {
+    std::fprintf(stderr, "gpt-plant: --actuators can: no CAN drive emulator is built into this gpt-plant\n");
+    return 2;
+  }
+
+  gpt::plant::Scenario sc;
+  try {
+    sc = gpt::plant::load_scenario(scenario_file);
+  } catch (const gpt::yamlcheck::LoadError& e) {
+    std::fprintf(stderr, "gpt-plant: scenario:\n%s", e.errors().str().c_str());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gpt-plant: %s: %s\n", scenario_file.c_str(), e.what());
+    return 3;
+  }
+  if (duration_s < 0.0) duration_s = sc.end_time_s + 1.0;
+
+  std::error_code ec;
+  std::filesystem::create_directories(link_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "gpt-plant: --link-dir %s: %s\n", link_dir.c_str(), ec.message().c_str());
+    return 4;
+  }
+  if (truth_file.empty()) truth_file = (std::filesystem::path(link_dir) / "truth.csv").string();
+
+  const double period_s = 1e-3;
+  std::unique_ptr<gpt::plant::VirtualPlant> plant;
+  try {
+    plant = std::make_unique<gpt::plant::VirtualPlant>(sc, period_s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gpt-plant: plant: %s\n", e.what());
+    return 3;
+  }
+  if (plant->configure() != gpt::BackendStatus::kOk || plant->activate() != gpt::BackendStatus::kOk) {
+    std::fprintf(stderr, "gpt-plant: the plant failed to start\n");
+    return 3;
+  }
+
+  const auto dir = std::filesystem::path(link_dir);
+  gpt::emulator::XbeeLink xbee((dir / "xbee").string(),
+                               api_mode == 1 ? gpt::xbee::ApiMode::kUnescaped : gpt::xbee::ApiMode::kEscaped,
+                               side == "left", sc.seed * 7919 + 1);
+  const std::uint8_t caps = gpt::mcu::kCapEncoder | gpt::mcu::kCapSonar | gpt::mcu::kCapLoadCell |
+                            gpt::mcu::kCapBrake | gpt::mcu::kCapMotor;
+  const double report_Hz = std::min(std::max(sc.sensors.encoder_rate_Hz, 50.0), 1000.0);
+  gpt::emulator::McuLink mcu((dir / "mcu").string(), caps, report_Hz, encoder_offset, sc.seed * 7919 + 2);
+  gpt::emulator::ActuatorLink& act = mcu;
+  for (gpt::emulator::WireLink* l : {static_cast<gpt::emulator::WireLink*>(&xbee), static_cast<gpt::emulator::WireLink*>(&mcu)}) {
+    if (!l->open()) {
+      std::fprintf(stderr, "gpt-plant: link %s: %s\n", l->path().c_str(), l->error().c_str());
+      return 4;
+    }
+  }
+  std::FILE* truth = std::fopen(truth_file.c_str(), "w");
+  if (truth == nullptr) {
+    std::fprintf(stderr, "gpt-plant: --truth %s: %s\n", truth_file.c_str(), std::strerror(errno));
+    xbee.remove();
+    mcu.remove();
+    return 4;
+  }
+  static char truth_buf[1 << 16];
+  std::setvbuf(truth, truth_buf, _IOFBF, sizeof truth_buf);
+  std::fprintf(truth, "%s\n", kTruthHeader);
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  std::printf("gpt-plant: scenario '%s' (%s); links %s/xbee %s/mcu; truth %s; waiting for the host\n", sc.name.c_str(),
+              sc.source.c_str(), link_dir.c_str(), link_dir.c_str(), truth_file.c_str());
+  std::fflush(stdout);
+
+  // Wait for the host's handshake; the plant's clock starts then.
+  const double wait_end = mono_s() + wait_host_s;
+  while (!g_stop && !mcu.greeted() && mono_s() < wait_end) {
+    mcu.poll(0.0);
+    usleep(1000);
+  }
+  if (!mcu.greeted()) {
+    std::fprintf(stderr, "gpt-plant: no host completed the handshake on %s/mcu within %g s\n", link_dir.c_str(),
+                 wait_host_s);
+    std::fclose(truth);
+    xbee.remove();
+    mcu.remove();
+    return g_stop ? 0 : 5;
+  }
+  const std::int64_t t0_ns = gpt::rt::monotonic_ns();
+  std::printf("gpt-plant: host connected; plant t = 0 at CLOCK_MONOTONIC %.6f s\n", 1e-9 * static_cast<double>(t0_ns));
+  std::fflush(stdout);
+
+  const gpt::plant::FaultTimeline faults(sc.faults);
+  std::size_t next_cue = 0;
+  // Daemon time = plant time - cue_offset_s once the daemon's t0 is known.
+  double cue_offset_s = 0.0;
+  bool have_daemon_t0 = t0_file.empty();
+  double next_t0_poll = 0.0;
+  std::uint32_t last_radio = 0;
+  double radio_t0_s = -1.0;
+  std::uint16_t last_seq = 0;
+  gpt::SensorFrame f{};
+  gpt::GroundTruth gt{};
+  const auto period_ns = static_cast<std::int64_t>(period_s * 1e9);
+  std::int64_t k = 0;
+  double next_progress = 1.0;
+  int rc = 0;
+  for (;;) {
+    ++k;
+    const std::int64_t deadline = t0_ns + k * period_ns;
+    gpt::rt::sleep_until_ns(deadline);
+    if (g_stop) break;
+    const double t = 1e-9 * static_cast<double>(gpt::rt::monotonic_ns() - t0_ns);
+    if (t > duration_s) break;
+
+    // Wire faults of the scenario, window by window.
+    const bool mcu_out = faults.active(gpt::plant::FaultKind::kSerialUnplug, t) != nullptr;
+    const bool radio_out = faults.active(gpt::plant::FaultKind::kRadioUnplug, t) != nullptr;
+    if (mcu_out && mcu.plugged()) mcu.unplug();
+    if (!mcu_out && !mcu.plugged() && !mcu.replug())
+      std::fprintf(stderr, "gpt-plant: replug %s: %s\n", mcu.path().c_str(), mcu.error().c_str());
+    if (radio_out && xbee.plugged()) xbee.unplug();
+    if (!radio_out && !xbee.plugged() && !xbee.replug())
+      std::fprintf(stderr, "gpt-plant: replug %s: %s\n", xbee.path().c_str(), xbee.error().c_str());
+    const gpt::plant::FaultEvent* wc = faults.active(gpt::plant::FaultKind::kWireCorrupt, t);
+    const double corrupt = wc != nullptr ? wc->value : 0.0;
+    xbee.set_corruption(corrupt);
+    mcu.set_corruption(corrupt);
+
+    mcu.poll(t);
+    (void)plant->write(act.outputs(t));
+    if (!have_daemon_t0 && t >= next_t0_poll) {
+      next_t0_poll = t + 0.01;
+      if (std::FILE* tf = std::fopen(t0_file.c_str(), "r")) {
+        double d0 = 0.0;
+        if (std::fscanf(tf, "%lf", &d0) == 1 && d0 > 0.0) {
+          cue_offset_s = d0 - 1e-9 * static_cast<double>(t0_ns);
+          have_daemon_t0 = true;
+          if (!quiet) std::printf("gpt-plant: daemon t0 %.6f s: script cues %+.3f s after plant time\n", d0, cue_offset_s);
+        }
+        std::fclose(tf);
+      }
+    }
+    while (have_daemon_t0 && next_cue < sc.script.size() && sc.script[next_cue].t_s + cue_offset_s <= t) {
+      gpt::OperatorCue c{};
+      if (cue_of(sc.script[next_cue].kind, c)) plant->cue(c, t);
+      ++next_cue;
+    }
+    if (plant->read(t, f) != gpt::BackendStatus::kOk) {
+      std::fprintf(stderr, "gpt-plant: the plant's integrator failed at t = %.3f s\n", t);
+      rc = 3;
+      break;
+    }
+    if (f.radio_frames != last_radio && f.switches_stamp_s >= 0.0) {
+      // The wearable numbers its frames at the radio rate; frames the radio
+      // model lost show as gaps.
+      if (radio_t0_s < 0.0) radio_t0_s = f.switches_stamp_s;
+      auto seq = static_cast<std::uint16_t>(
+          std::llround((f.switches_stamp_s - radio_t0_s - sc.sensors.radio_latency_s) * sc.sensors.radio_rate_Hz));
+      if (last_radio != 0 && static_cast<std::uint16_t>(seq - last_seq) == 0) seq = static_cast<std::uint16_t>(last_seq + 1);
+      last_seq = seq;
+      last_radio = f.radio_frames;
+      xbee.send_switches(f.switches, seq, 90);
+    }
+    mcu.report(t, f);
+
+    plant->truth(gt);
+    std::fprintf(truth, "%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%d,%d\n",
+                 1e-9 * static_cast<double>(gpt::rt::monotonic_ns()), t, gt.r_contact ? 1 : 0, gt.ur_contact ? 1 : 0,
+                 gt.tension_N, gt.pelvis_x_m, gt.pelvis_v_m_s, gt.grf_r_N, gt.grf_ur_N, gt.brake_torque_Nm,
+                 gt.motor_torque_Nm, gt.brake_applied_A, gt.motor_applied_A, gt.wearable_switches,
+                 mcu.plugged() ? 1 : 0, xbee.plugged() ? 1 : 0);
+    if (!quiet && t >= next_progress) {
+      std::printf("gpt-plant: t %.1f s  radio frames %u  mcu reports %u, set-points %u  brake %.3f A motor %+.3f A\n", t,
+                  xbee.frames_sent(), mcu.reports_sent(), mcu.setpoints(), gt.brake_applied_A, gt.motor_applied_A);
+      std::fflush(stdout);
+      next_progress += 1.0;
+    }
+  }
+  std::fclose(truth);
+  xbee.remove();
+  mcu.remove();
+  std::printf("gpt-plant: done: radio frames %u, mcu reports %u, set-points received %u (bad frames from the host %u), "
+              "bytes corrupted %llu\n",
+              xbee.frames_sent(), mcu.reports_sent(), mcu.setpoints(),
+              mcu.rx_counters().bad_cobs + mcu.rx_counters().bad_crc + mcu.rx_counters().bad_type,
+              static_cast<unsigned long long>(xbee.bytes_corrupted() + mcu.bytes_corrupted()));
+  return rc;
+}
