@@ -8,12 +8,14 @@
 // Links (symlinks to ptys): DIR/xbee (the wearable's radio, XBee API
 // frames), DIR/mcu (the microcontroller protocol: encoder, sonar, load
 // cell, set-points), DIR/can (an slcan CiA 402 drive, where built in).
-// Clock: plant time 0 is the moment the host (gptd) completes the mcu
-// handshake, which gptd does just before its control loop starts; until
-// then the person stands still. The operator script is in the daemon's
-// time: with --daemon-t0-file (tools/hil writes the daemon's loop origin
-// there, CLOCK_MONOTONIC seconds, as soon as gptd logs it) the cues are
-// given at the daemon's script times; without it, at plant time. One loop at the control period (1 ms):
+// Clock: the scenario's times (operator script, faults, wire faults) are
+// the daemon's. With --daemon-t0-file (tools/hil writes the daemon's loop
+// origin there, CLOCK_MONOTONIC seconds, as soon as gptd logs it) plant time
+// is CLOCK_MONOTONIC − that origin, i.e. the daemon's t_s; gpt-plant waits
+// for the file after the handshake, the plant standing still meanwhile.
+// Without it, plant time 0 is the moment the host completes the mcu
+// handshake (gptd does that while starting its devices, a little before its
+// loop starts). One loop at the control period (1 ms):
 // host bytes → set-points of the actuator link applied to the plant
 // (zero-order hold) → the scenario's operator script cues the simulated
 // person (the side channel: the person hears the operator; the daemon
@@ -97,7 +99,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 3600.0));
   app.add_option("--encoder-offset", encoder_offset, "added to the microcontroller's 32-bit encoder counter");
   app.add_option("--daemon-t0-file", t0_file,
-                 "file that will hold the daemon's loop t0 (CLOCK_MONOTONIC s): script cues in daemon time");
+                 "file that will hold the daemon's loop t0 (CLOCK_MONOTONIC s): plant time = daemon time");
   app.add_flag("--quiet", quiet, "no progress lines");
   try {
     app.parse(argc, argv);
@@ -192,23 +194,44 @@ int main(int argc, char** argv) {
     mcu.remove();
     return g_stop ? 0 : 5;
   }
-  const std::int64_t t0_ns = gpt::rt::monotonic_ns();
+  std::int64_t t0_ns = gpt::rt::monotonic_ns();
+  if (!t0_file.empty()) {
+    // The daemon's loop origin: plant time = daemon time.
+    bool have = false;
+    const double t0_end = mono_s() + wait_host_s;
+    while (!g_stop && !have && mono_s() < t0_end) {
+      mcu.poll(0.0);
+      if (std::FILE* tf = std::fopen(t0_file.c_str(), "r")) {
+        double d0 = 0.0;
+        if (std::fscanf(tf, "%lf", &d0) == 1 && d0 > 0.0) {
+          t0_ns = static_cast<std::int64_t>(d0 * 1e9);
+          have = true;
+        }
+        std::fclose(tf);
+      }
+      if (!have) usleep(1000);
+    }
+    if (!have) {
+      std::fprintf(stderr, "gpt-plant: %s: no daemon t0 within %g s\n", t0_file.c_str(), wait_host_s);
+      std::fclose(truth);
+      xbee.remove();
+      mcu.remove();
+      return g_stop ? 0 : 5;
+    }
+  }
   std::printf("gpt-plant: host connected; plant t = 0 at CLOCK_MONOTONIC %.6f s\n", 1e-9 * static_cast<double>(t0_ns));
   std::fflush(stdout);
 
   const gpt::plant::FaultTimeline faults(sc.faults);
   std::size_t next_cue = 0;
-  // Daemon time = plant time - cue_offset_s once the daemon's t0 is known.
-  double cue_offset_s = 0.0;
-  bool have_daemon_t0 = t0_file.empty();
-  double next_t0_poll = 0.0;
   std::uint32_t last_radio = 0;
   double radio_t0_s = -1.0;
   std::uint16_t last_seq = 0;
   gpt::SensorFrame f{};
   gpt::GroundTruth gt{};
   const auto period_ns = static_cast<std::int64_t>(period_s * 1e9);
-  std::int64_t k = 0;
+  // The first deadline after now (the daemon's t0 may be a little past).
+  std::int64_t k = std::max<std::int64_t>(0, (gpt::rt::monotonic_ns() - t0_ns) / period_ns);
   double next_progress = 1.0;
   int rc = 0;
   for (;;) {
@@ -235,19 +258,7 @@ int main(int argc, char** argv) {
 
     mcu.poll(t);
     (void)plant->write(act.outputs(t));
-    if (!have_daemon_t0 && t >= next_t0_poll) {
-      next_t0_poll = t + 0.01;
-      if (std::FILE* tf = std::fopen(t0_file.c_str(), "r")) {
-        double d0 = 0.0;
-        if (std::fscanf(tf, "%lf", &d0) == 1 && d0 > 0.0) {
-          cue_offset_s = d0 - 1e-9 * static_cast<double>(t0_ns);
-          have_daemon_t0 = true;
-          if (!quiet) std::printf("gpt-plant: daemon t0 %.6f s: script cues %+.3f s after plant time\n", d0, cue_offset_s);
-        }
-        std::fclose(tf);
-      }
-    }
-    while (have_daemon_t0 && next_cue < sc.script.size() && sc.script[next_cue].t_s + cue_offset_s <= t) {
+    while (next_cue < sc.script.size() && sc.script[next_cue].t_s <= t) {
       gpt::OperatorCue c{};
       if (cue_of(sc.script[next_cue].kind, c)) plant->cue(c, t);
       ++next_cue;
