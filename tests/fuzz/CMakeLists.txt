@@ -2,3 +2,5 @@
 # by ctest with label fuzz (short) and fuzz-long (opt-in).
 gpt_add_fuzzer(NAME fuzz_config SOURCES fuzz_config.cpp LIBRARIES gpt_config CORPUS config)
 gpt_add_fuzzer(NAME fuzz_scenario SOURCES fuzz_scenario.cpp LIBRARIES gpt_assembly gpt_plant CORPUS scenario)
+gpt_add_fuzzer(NAME fuzz_xbee SOURCES fuzz_xbee.cpp LIBRARIES gpt_xbee_codec CORPUS xbee)
+gpt_add_fuzzer(NAME fuzz_mcu SOURCES fuzz_mcu.cpp LIBRARIES gpt_mcu_protocol CORPUS mcu)
