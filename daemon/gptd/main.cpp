@@ -329,8 +329,9 @@ int main(int argc, char** argv) {
   {
     std::size_t which = 0;
     if (const auto s = devices.start(&which); s != gpt::BackendStatus::kOk) {
-      std::fprintf(stderr, "gptd: device %s: failed to start: %s\n", devices.device(which).name(),
-                   gpt::to_string(s));
+      const std::string why = devices.device(which).detail();
+      std::fprintf(stderr, "gptd: device %s: failed to start: %s%s%s\n", devices.device(which).name(),
+                   gpt::to_string(s), why.empty() ? "" : ": ", why.c_str());
       return kExitBackend;
     }
   }
@@ -467,8 +468,8 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < devices.size(); ++i) {
         gpt::Device& d = devices.device(i);
         if (d.state() != gpt::LifecycleState::kActive)
-          spdlog::warn("device {}: {} (last error: {}, {} failures)", d.name(), gpt::to_string(d.state()),
-                       gpt::to_string(d.last_error()), d.failures());
+          spdlog::warn("device {}: {} (last error: {}, {} failures){}{}", d.name(), gpt::to_string(d.state()),
+                       gpt::to_string(d.last_error()), d.failures(), d.detail().empty() ? "" : ": ", d.detail());
       }
       if (down == 0) spdlog::info("devices: all active again");
       devices_down = down;

@@ -229,6 +229,7 @@ const std::vector<std::string> kColumns = {
     "t_s",           "state",          "r_stance",          "ur_stance",          "switches",
     "link_age_s",    "theta_rad",      "omega_rad_s",       "force_des_N",        "brake_cmd_A",
     "motor_cmd_A",   "faults",         "load_cell_N", "sonar_m", "encoder_counts", "walking_angle_rad", "haptic",
+    "dev_frames",    "dev_bad_frames", "dev_gaps",    "dev_reconnects",
     "true_r_contact",    "true_ur_contact",    "true_tension_N",
     "true_pelvis_x_m", "true_pelvis_v_m_s", "true_grf_r_N", "true_grf_ur_N",      "true_brake_torque_Nm",
     "true_motor_torque_Nm"};

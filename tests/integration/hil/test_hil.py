@@ -175,3 +175,17 @@ def test_unplug_replug_and_corrupted_storm(tmp_path):
     t_unplug = float(out[0]["plant_t_s"])
     late = [r for r in out if float(r["plant_t_s"]) > t_unplug + 0.11]
     assert late and all(float(r["brake_applied_A"]) == 0.0 and float(r["motor_applied_A"]) == 0.0 for r in late)
+
+
+def test_missing_link_names_the_path(tmp_path):
+    """gptd on config/hil.yaml without gpt-plant: exit 4, the device and its path named."""
+    need_tools()
+    cfg = tmp_path / "hil.yaml"
+    with open(os.path.join(SOURCE_DIR, "config", "hil.yaml")) as f:
+        text = f.read().replace("/tmp/gpt-hil/", str(tmp_path / "nowhere") + "/")
+    cfg.write_text(text)
+    p = subprocess.run([os.path.join(BUILD_DIR, "bin", "gptd"), "--config", str(cfg), "--duration", "1",
+                        "--dds-domain", "224"], capture_output=True, text=True, env=env(), timeout=60)
+    assert p.returncode == 4, p.stdout + p.stderr
+    assert "device wearable: failed to start: disconnected" in p.stderr, p.stderr
+    assert str(tmp_path / "nowhere" / "xbee") in p.stderr and "No such file" in p.stderr, p.stderr

@@ -131,7 +131,9 @@ TEST(RecordingSchema, ReaderNamesFileAndLineOfWhatItCannotRead) {
     std::ofstream f(p);
     f << header(false) << "\n";
     std::string line = "0.1,Walking";
-    for (std::size_t i = 2; i < 17; ++i) line += ",0";
+    std::size_t plain = 0;
+    for (const Column& c : columns()) plain += c.sim_only ? 0 : 1;
+    for (std::size_t i = 2; i < plain; ++i) line += ",0";
     f << line << "\n";
   }
   try {

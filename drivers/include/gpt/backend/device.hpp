@@ -88,6 +88,10 @@ class Device {
   /// Any thread: the driver's counters, with `reconnects` = activations
   /// after a failure.
   DeviceCounters counters() const noexcept;
+  /// Service thread: what the last configure/activate/recover failure was,
+  /// in words with the path and errno text ("open /dev/ttyUSB0: No such file
+  /// or directory"); empty when the driver keeps none.
+  virtual std::string detail() const { return {}; }
 
   BackendStatus configure();
   BackendStatus activate();

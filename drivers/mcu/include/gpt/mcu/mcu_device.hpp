@@ -63,6 +63,7 @@ class McuDevice : public Device {
   const char* name() const noexcept override { return c_.name.c_str(); }
   std::uint32_t provides() const noexcept override { return c_.provides; }
   const std::string& open_error() const noexcept { return open_error_; }
+  std::string detail() const override { return open_error_; }
   /// The microcontroller's answer to the last handshake.
   const HelloReply& hello() const noexcept { return hello_; }
   /// Setpoints sent so far (any thread).

@@ -70,6 +70,7 @@ class XbeeDevice : public Device {
   std::uint32_t provides() const noexcept override { return kProvidesSwitches; }
   /// Text of the last open failure (service thread).
   const std::string& open_error() const noexcept { return open_error_; }
+  std::string detail() const override { return open_error_; }
   /// Battery of the newest payload that carried one (percent, 0xFF unknown).
   std::uint8_t battery_pct() const noexcept { return battery_.load(std::memory_order_relaxed); }
   /// Parser counters in detail (any thread; approximate while running).
