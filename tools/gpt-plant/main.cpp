@@ -225,8 +225,7 @@ int main(int argc, char** argv) {
   const gpt::plant::FaultTimeline faults(sc.faults);
   std::size_t next_cue = 0;
   std::uint32_t last_radio = 0;
-  double radio_t0_s = -1.0;
-  std::uint16_t last_seq = 0;
+  long long first_slot = 0, last_seq_n = 0;
   gpt::SensorFrame f{};
   gpt::GroundTruth gt{};
   const auto period_ns = static_cast<std::int64_t>(period_s * 1e9);
@@ -270,12 +269,17 @@ int main(int argc, char** argv) {
     }
     if (f.radio_frames != last_radio && f.switches_stamp_s >= 0.0) {
       // The wearable numbers its frames at the radio rate; frames the radio
-      // model lost show as gaps.
-      if (radio_t0_s < 0.0) radio_t0_s = f.switches_stamp_s;
-      auto seq = static_cast<std::uint16_t>(
-          std::llround((f.switches_stamp_s - radio_t0_s - sc.sensors.radio_latency_s) * sc.sensors.radio_rate_Hz));
-      if (last_radio != 0 && static_cast<std::uint16_t>(seq - last_seq) == 0) seq = static_cast<std::uint16_t>(last_seq + 1);
-      last_seq = seq;
+      // model lost show as gaps. The sending slot is estimated from the
+      // arrival less the mean latency; the latency's jitter can put a frame
+      // one slot off, so the number never goes back and never repeats
+      // (a slot guessed early adds at most one spurious gap for the run).
+      const double slot_f = (f.switches_stamp_s - sc.sensors.radio_latency_s) * sc.sensors.radio_rate_Hz;
+      long long slot = std::llround(slot_f);
+      if (last_radio == 0) first_slot = slot;
+      slot -= first_slot;
+      const long long seq_n = last_radio == 0 ? 0 : std::max(last_seq_n + 1, slot);
+      last_seq_n = seq_n;
+      const auto seq = static_cast<std::uint16_t>(seq_n & 0xFFFF);
       last_radio = f.radio_frames;
       xbee.send_switches(f.switches, seq, 90);
     }

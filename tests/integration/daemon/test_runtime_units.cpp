@@ -200,15 +200,16 @@ TEST(RecorderCsv, RowUsesFixedFormatsAndStateNames) {
   s.frame.encoder_counts = -123;
   s.frame.encoder_stamp_s = 1.23;
   s.op.walking_angle_rad = 0.35;    // no sonar (stamp < 0) and no haptic flag: empty fields
+  s.devices = gpt::DeviceCounters{7, 2, 3, 1};  // link counters: frames, bad, gaps, reconnects
   char buf[1024];
   int n = format_csv_row(s, false, buf, sizeof buf);
   EXPECT_EQ(std::string(buf, static_cast<std::size_t>(n)),
             "1.234000,ResistingTimer,1,0,2097,0.012500,-3.500000,12.000000,56.000000,0.114600,0.750000,5,54.250000,,-123,"
-            "0.350000,\n");
+            "0.350000,,7,2,3,1\n");
   n = format_csv_row(s, true, buf, sizeof buf);
   EXPECT_EQ(std::string(buf, static_cast<std::size_t>(n)),
             "1.234000,ResistingTimer,1,0,2097,0.012500,-3.500000,12.000000,56.000000,0.114600,0.750000,5,54.250000,,"
-            "-123,0.350000,,1,0,55.500000,2.250000,1.100000,100.000000,-20.000000,0.900000,0.057000\n");
+            "-123,0.350000,,7,2,3,1,1,0,55.500000,2.250000,1.100000,100.000000,-20.000000,0.900000,0.057000\n");
   // a too-small buffer never overflows and stays terminated
   char small[16];
   n = format_csv_row(s, true, small, sizeof small);

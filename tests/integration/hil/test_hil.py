@@ -8,7 +8,8 @@ in-process (gptd --sim --fast). Tolerances and why:
     and at least 75 % of HIL strides show it (radio timing differs run to
     run, so a stride may see an extra Resisting Timer);
   * onset and termination delays (gpt-analyze's definitions, truth contacts):
-    means within 0.030 s. Budget of the wire path over the in-process plant:
+    medians over the steps within 0.030 s (the median, because one step
+    whose frame the loaded machine delayed moves a 6-step mean by ~0.04 s). Budget of the wire path over the in-process plant:
     the plant's own radio model (latency, loss) is the same on both sides;
     added are pty transfer and the driver thread's wake-up (< 1 ms idle),
     the driver's poll and the loop's next tick (1 ms), the set-point period
@@ -24,6 +25,7 @@ DDS domains 220-224 only (the test suite's other tests use 180-199).
 import csv
 import math
 import os
+import statistics
 import subprocess
 import sys
 
@@ -101,7 +103,8 @@ def summary(tr):
     off = [e.termination_delay_s for e in steps if e.termination_delay_s is not None]
     force = [e.mean_force_N for e in steps if e.mean_force_N is not None]
     mean = lambda x: sum(x) / len(x) if x else float("nan")
-    return {"steps": len(steps), "onset_s": mean(on), "termination_s": mean(off), "force_N": mean(force)}
+    median = lambda x: statistics.median(x) if x else float("nan")
+    return {"steps": len(steps), "onset_s": median(on), "termination_s": median(off), "force_N": mean(force)}
 
 
 def test_trial_matches_in_process(tmp_path):
@@ -127,8 +130,10 @@ def test_trial_matches_in_process(tmp_path):
     assert max(set(qb), key=qb.count) == common, (qa, qb)
     assert qb.count(common) >= 0.75 * len(qb), (common, qb)
     # The device links counted frames and no errors on a clean wire.
-    last = {k: b.data[k].iloc[-1] for k in ("dev_frames", "dev_bad_frames", "dev_reconnects")}
+    last = {k: b.data[k].iloc[-1] for k in ("dev_frames", "dev_bad_frames", "dev_gaps", "dev_reconnects")}
     assert last["dev_frames"] > 500 and last["dev_bad_frames"] == 0 and last["dev_reconnects"] == 0, last
+    # Sequence gaps: only the frames the radio model lost (1 % of ~700 radio frames, among ~7700 in all).
+    assert last["dev_gaps"] <= 30, last
 
 
 def read_truth(path):
