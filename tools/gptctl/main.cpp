@@ -72,9 +72,16 @@ void print_event(const gpt_dds_Event& e, bool json) {
   std::fflush(stdout);
 }
 
-void print_status(const gpt_dds_Status& s, bool json) {
+void print_status(const gpt_dds_Status& s, bool json, const gpt_dds_Telemetry* t) {
   if (json) {
-    print_json(gpt::dds::status_json<nlohmann::ordered_json>(s));
+    auto j = gpt::dds::status_json<nlohmann::ordered_json>(s);
+    if (t != nullptr) {
+      j["dev_frames"] = t->dev_frames;
+      j["dev_bad_frames"] = t->dev_bad_frames;
+      j["dev_gaps"] = t->dev_gaps;
+      j["dev_reconnects"] = t->dev_reconnects;
+    }
+    print_json(j);
   } else {
     std::printf("daemon          %s (%s)\n", s.daemon_id, s.running ? "running" : "stopping");
     std::printf("state           %s\n", gpt::dds::state_name(s.state));
@@ -94,6 +101,11 @@ void print_status(const gpt_dds_Status& s, bool json) {
     std::printf("software        %s, %s\n", s.software_version, s.dds_version);
     std::printf("commands        %llu accepted, %llu rejected\n", static_cast<unsigned long long>(s.commands_accepted),
                 static_cast<unsigned long long>(s.commands_rejected));
+    if (t != nullptr)
+      std::printf("device links    %u frames, %u bad, %u missing (sequence gaps), %u reconnects\n", t->dev_frames,
+                  t->dev_bad_frames, t->dev_gaps, t->dev_reconnects);
+    else
+      std::printf("device links    (no telemetry)\n");
   }
   std::fflush(stdout);
 }
@@ -199,12 +211,14 @@ int run_command(const Options& o, const gpt_dds_Command& cmd) {
 }
 
 int run_status(const Options& o) {
-  gpt::dds::Client cl(o.domain, gpt::dds::kClientStatus);
+  gpt::dds::Client cl(o.domain, gpt::dds::kClientStatus | gpt::dds::kClientTelemetry);
   gpt_dds_Status st;
   if (!cl.wait_status(o.timeout_s, st)) {
     return no_daemon(o);
   }
-  print_status(st, o.json);
+  // The device links' counters travel in telemetry: the newest sample, if one comes soon.
+  const auto tel = cl.take_telemetry(64, o.timeout_s < 0.5 ? o.timeout_s : 0.5);
+  print_status(st, o.json, tel.empty() ? nullptr : &tel.back());
   return 0;
 }
 
