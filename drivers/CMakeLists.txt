@@ -5,3 +5,4 @@ target_include_directories(gpt_backend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(gpt_backend PUBLIC Threads::Threads PRIVATE gpt_warnings)
 add_library(gpt::backend ALIAS gpt_backend)
 add_subdirectory(mock)
+add_subdirectory(canopen)

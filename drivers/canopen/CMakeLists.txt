@@ -1,0 +1,6 @@
+# CANopen (CiA 301 / CiA 402) for a torque drive: pure codecs, the master,
+# the drive emulator and the slcan adapter emulation (no I/O).
+add_library(gpt_canopen STATIC
+  src/cia301.cpp src/cia402.cpp src/master.cpp src/drive_emulator.cpp src/slcan.cpp src/slcan_server.cpp)
+target_include_directories(gpt_canopen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gpt_canopen PRIVATE gpt_warnings)

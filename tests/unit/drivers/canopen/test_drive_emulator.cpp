@@ -1,0 +1,133 @@
+// The drive emulator's SDO server, PDO mapping rules and timing.
+#include <gtest/gtest.h>
+
+#include "gpt/canopen/drive_emulator.hpp"
+
+using namespace gpt::canopen;
+
+namespace {
+struct Drive {
+  DriveEmulator d;
+  Outbox out;
+  Drive() : d(DriveEmulatorConfig{}) { d.poll(0.0, out); }
+  std::optional<SdoMessage> sdo(const CanFrame& rq) {
+    out.clear();
+    d.on_frame(rq, 0.0, out);
+    CanFrame f;
+    while (out.pop(f))
+      if (auto m = decode_sdo(f)) return m;
+    return std::nullopt;
+  }
+  std::uint32_t abort_of(const CanFrame& rq) {
+    auto m = sdo(rq);
+    return m && m->kind == SdoKind::kAbort ? m->value : 0;
+  }
+};
+}  // namespace
+
+TEST(DriveEmulator, SendsBootUpThenAnswersSdo) {
+  DriveEmulator d;
+  Outbox out;
+  d.poll(0.0, out);
+  CanFrame f;
+  ASSERT_TRUE(out.pop(f));
+  EXPECT_EQ(f, heartbeat(1, NmtState::kBootUp));
+  EXPECT_EQ(d.nmt_state(), NmtState::kPreOperational);
+  EXPECT_EQ(d.state(), cia402::State::kSwitchOnDisabled);
+  d.on_frame(sdo_upload(1, 0x1000, 0), 0.0, out);
+  ASSERT_TRUE(out.pop(f));
+  EXPECT_EQ(f, sdo_upload_ok(1, 0x1000, 0, 0x00020192, 4));
+}
+
+TEST(DriveEmulator, SdoAbortCodes) {
+  Drive t;
+  EXPECT_EQ(t.abort_of(sdo_upload(1, 0x2000, 0)), static_cast<std::uint32_t>(kAbortNoObject));
+  EXPECT_EQ(t.abort_of(sdo_upload(1, 0x1017, 1)), static_cast<std::uint32_t>(kAbortNoSubindex));
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x6041, 0, 0, 2)), static_cast<std::uint32_t>(kAbortReadOnly));
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1017, 0, 5, 4)), static_cast<std::uint32_t>(kAbortLengthHigh));
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x6075, 0, 5, 2)), static_cast<std::uint32_t>(kAbortLengthLow));
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x6060, 0, 3, 1)), static_cast<std::uint32_t>(kAbortRange));
+  // Mapping while the PDO is valid, then the rules once it is off.
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 0, 0, 1)), static_cast<std::uint32_t>(kAbortDeviceState));
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1800, 1, 0x80000181, 4)), 0u);
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 1, pdo_map(0x6064, 0, 32), 4)), static_cast<std::uint32_t>(kAbortDeviceState))
+      << "entries change only while sub-index 0 is 0";
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 0, 0, 1)), 0u);
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 1, pdo_map(0x1000, 0, 32), 4)), 0u);
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 0, 1, 1)), static_cast<std::uint32_t>(kAbortNotMappable));
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 1, pdo_map(0x6071, 0, 16), 4)), 0u);
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 0, 1, 1)), static_cast<std::uint32_t>(kAbortNotMappable))
+      << "an RPDO object in a TPDO";
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 1, pdo_map(0x6064, 0, 16), 4)), 0u);
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 0, 1, 1)), static_cast<std::uint32_t>(kAbortNotMappable))
+      << "wrong length";
+  for (int i = 1; i <= 3; ++i)
+    EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, static_cast<std::uint8_t>(i), pdo_map(0x6064, 0, 32), 4)), 0u);
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 4, pdo_map(0x606C, 0, 32), 4)), 0u);
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 0, 4, 1)), static_cast<std::uint32_t>(kAbortPdoLength));
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1A00, 0, 2, 1)), 0u);
+  EXPECT_EQ(t.abort_of(sdo_download(1, 0x1800, 2, 245, 1)), static_cast<std::uint32_t>(kAbortRange));
+  // A segmented download initiate is not supported.
+  CanFrame seg = sdo_download(1, 0x1008, 0, 0, 4);
+  seg.data[0] = 0x21;
+  EXPECT_EQ(t.abort_of(seg), static_cast<std::uint32_t>(kAbortCommand));
+}
+
+TEST(DriveEmulator, HeartbeatAtTheProducerTime) {
+  Drive t;
+  ASSERT_TRUE(t.sdo(sdo_download(1, 0x1017, 0, 10, 2)));
+  int beats = 0;
+  for (int ms = 1; ms <= 100; ++ms) {
+    t.out.clear();
+    t.d.poll(ms / 1000.0, t.out);
+    CanFrame f;
+    while (t.out.pop(f))
+      if (auto hb = decode_heartbeat(f)) {
+        ++beats;
+        EXPECT_EQ(hb->state, NmtState::kPreOperational);
+      }
+  }
+  EXPECT_GE(beats, 9);
+  EXPECT_LE(beats, 10);
+}
+
+TEST(DriveEmulator, ShortRpdoIsNotProcessed) {
+  Drive t;
+  t.d.on_frame(nmt(NmtCommand::kStart, 1), 0.0, t.out);
+  ASSERT_EQ(t.d.nmt_state(), NmtState::kOperational);
+  t.out.clear();
+  CanFrame r;
+  r.id = 0x201;
+  r.dlc = 2;  // mapping needs 4 bytes
+  t.d.on_frame(r, 0.0, t.out);
+  CanFrame f;
+  ASSERT_TRUE(t.out.pop(f));
+  const auto e = decode_emcy(f);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->code, 0x8210);
+  EXPECT_EQ(t.d.rpdos(), 0u);
+}
+
+TEST(DriveEmulator, StoppedNodeAnswersOnlyNmt) {
+  Drive t;
+  t.d.on_frame(nmt(NmtCommand::kStop, 0), 0.0, t.out);  // broadcast
+  EXPECT_EQ(t.d.nmt_state(), NmtState::kStopped);
+  EXPECT_FALSE(t.sdo(sdo_upload(1, 0x1000, 0)));
+  t.d.on_frame(nmt(NmtCommand::kEnterPreOperational, 1), 0.0, t.out);
+  EXPECT_TRUE(t.sdo(sdo_upload(1, 0x1000, 0)));
+  t.d.on_frame(nmt(NmtCommand::kStart, 2), 0.0, t.out);  // another node
+  EXPECT_EQ(t.d.nmt_state(), NmtState::kPreOperational);
+}
+
+TEST(DriveEmulator, ResetCommunicationRestoresDefaultsAndBootsAgain) {
+  Drive t;
+  ASSERT_TRUE(t.sdo(sdo_download(1, 0x1017, 0, 77, 2)));
+  EXPECT_EQ(*t.d.object(0x1017, 0), 77u);
+  t.d.on_frame(nmt(NmtCommand::kResetCommunication, 1), 0.0, t.out);
+  t.out.clear();
+  t.d.poll(0.001, t.out);
+  CanFrame f;
+  ASSERT_TRUE(t.out.pop(f));
+  EXPECT_EQ(f, heartbeat(1, NmtState::kBootUp));
+  EXPECT_EQ(*t.d.object(0x1017, 0), 0u);
+}
