@@ -284,3 +284,24 @@ void Master::cycle(double now_s, Outbox& out) noexcept {
 }
 
 }  // namespace gpt::canopen
+
+namespace gpt::canopen {
+
+void Master::stop(Outbox& out) noexcept {
+  if (phase_ != Phase::kIdle && phase_ != Phase::kConfiguring) {
+    CanFrame r;
+    r.id = kCobRpdo1 + c_.node;
+    r.dlc = 4;
+    put_le(r, 0, 2, cia402::kCwShutdown);
+    put_le(r, 2, 2, 0);
+    out.push(r);
+    out.push(sync_frame());
+  }
+  out.push(nmt(NmtCommand::kEnterPreOperational, c_.node));
+  cw_ = cia402::kCwShutdown;
+  torque_ = torque_sent_ = 0;
+  enable_ = false;
+  if (phase_ != Phase::kFault) phase_ = Phase::kIdle;
+}
+
+}  // namespace gpt::canopen

@@ -104,6 +104,11 @@ class Master {
   /// SDO phase is over.
   void cycle(double now_s, Outbox& out) noexcept;
 
+  /// Leave the drive idle: RPDO1 with "shutdown" and zero torque, SYNC (it
+  /// applies them), then NMT enter pre-operational (no more PDOs). Phase
+  /// kIdle unless faulted.
+  void stop(Outbox& out) noexcept;
+
   /// Ask for Operation enabled (true) or Switched on (false).
   void set_enable(bool on) noexcept { enable_ = on; }
   /// Target torque, per mille of the drive's rated torque (0x6071); sent
