@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "gpt/canopen/canopen_device.hpp"
 #include "gpt/drivers/mock_device.hpp"
 #include "gpt/yamlcheck/reader.hpp"
 
@@ -11,7 +12,7 @@ namespace gpt::gptd {
 
 namespace {
 
-const std::vector<std::string> kTypes{"mock"};
+const std::vector<std::string> kTypes{"mock", "canopen"};
 
 std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
   yamlcheck::ErrorList errs;
@@ -22,6 +23,7 @@ std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
     if (!r.get_enum("type", type, kTypes)) continue;
     switch (type) {
       case 0: out.push_back(std::make_unique<drivers::MockDevice>(drivers::read_mock(r))); break;
+      case 1: out.push_back(std::make_unique<canopen::CanopenDevice>(canopen::read_canopen(r))); break;
       default: break;
     }
     r.finish();
@@ -32,7 +34,7 @@ std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
 
 }  // namespace
 
-const char* device_types() noexcept { return "mock"; }
+const char* device_types() noexcept { return "mock, canopen"; }
 
 Rig make_sim_rig(const plant::Scenario& scenario, double period_s, double rtol) {
   auto plant = std::make_unique<plant::VirtualPlant>(scenario, period_s, rtol);

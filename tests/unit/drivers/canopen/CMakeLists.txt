@@ -7,3 +7,6 @@ gpt_add_gtest(NAME gpt_canopen_test
 # device component with unplug and replug (label unit: a few seconds).
 gpt_add_gtest(NAME gpt_can_link_test SOURCES test_can_link.cpp
   LIBS gpt_canopen_io gpt_driver_mock LABELS unit TIMEOUT 120)
+
+gpt_add_gtest(NAME gpt_canopen_config_test SOURCES test_canopen_config.cpp
+  LIBS gpt_assembly LABELS unit TIMEOUT 60)

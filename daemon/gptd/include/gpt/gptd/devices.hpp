@@ -7,7 +7,8 @@
 //   daemon.backend: rig   one component per `devices:` entry, each entry
 //                         validated strictly by its own driver's loader
 //                         (unknown keys are errors, with file:line:column).
-// Device types: mock (gpt/drivers/mock_device.hpp).
+// Device types: mock (gpt/drivers/mock_device.hpp), canopen (a CiA 402
+// drive over slcan or SocketCAN, gpt/canopen/canopen_device.hpp).
 // Setup time only: throws yamlcheck::LoadError for a bad `devices:` section,
 // std::invalid_argument for a set that cannot work (two devices provide the
 // same sensor, nothing drives the brake), std::runtime_error when the plant
