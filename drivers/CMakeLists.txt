@@ -9,3 +9,4 @@ add_subdirectory(serial)
 
 add_subdirectory(xbee)
 add_subdirectory(canopen)
+add_subdirectory(daq)

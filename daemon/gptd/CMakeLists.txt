@@ -4,7 +4,7 @@
 add_library(gpt_assembly STATIC src/devices.cpp src/script.cpp)
 target_include_directories(gpt_assembly PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gpt_assembly
-  PUBLIC gpt_runtime gpt_config gpt_plant gpt_driver_mock gpt_canopen_io gpt_core gpt_yamlcheck
+  PUBLIC gpt_runtime gpt_config gpt_plant gpt_driver_mock gpt_canopen_io gpt_daq gpt_core gpt_yamlcheck
   PRIVATE gpt_warnings)
 
 add_executable(gptd main.cpp)

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gpt/canopen/canopen_device.hpp"
+#include "gpt/daq/comedi_device.hpp"
 #include "gpt/drivers/mock_device.hpp"
 #include "gpt/yamlcheck/reader.hpp"
 
@@ -12,7 +13,7 @@ namespace gpt::gptd {
 
 namespace {
 
-const std::vector<std::string> kTypes{"mock", "canopen"};
+const std::vector<std::string> kTypes{"mock", "canopen", "comedi"};
 
 std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
   yamlcheck::ErrorList errs;
@@ -24,6 +25,7 @@ std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
     switch (type) {
       case 0: out.push_back(std::make_unique<drivers::MockDevice>(drivers::read_mock(r))); break;
       case 1: out.push_back(std::make_unique<canopen::CanopenDevice>(canopen::read_canopen(r))); break;
+      case 2: out.push_back(std::make_unique<daq::ComediDevice>(daq::read_comedi(r))); break;
       default: break;
     }
     r.finish();
@@ -34,7 +36,7 @@ std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
 
 }  // namespace
 
-const char* device_types() noexcept { return "mock, canopen"; }
+const char* device_types() noexcept { return "mock, canopen, comedi"; }
 
 Rig make_sim_rig(const plant::Scenario& scenario, double period_s, double rtol) {
   auto plant = std::make_unique<plant::VirtualPlant>(scenario, period_s, rtol);

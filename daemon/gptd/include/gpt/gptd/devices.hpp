@@ -8,7 +8,8 @@
 //                         validated strictly by its own driver's loader
 //                         (unknown keys are errors, with file:line:column).
 // Device types: mock (gpt/drivers/mock_device.hpp), canopen (a CiA 402
-// drive over slcan or SocketCAN, gpt/canopen/canopen_device.hpp).
+// drive over slcan or SocketCAN, gpt/canopen/canopen_device.hpp), comedi
+// (DAQ analog outputs and input, gpt/daq/comedi_device.hpp).
 // Setup time only: throws yamlcheck::LoadError for a bad `devices:` section,
 // std::invalid_argument for a set that cannot work (two devices provide the
 // same sensor, nothing drives the brake), std::runtime_error when the plant
