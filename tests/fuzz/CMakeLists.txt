@@ -2,3 +2,5 @@
 # by ctest with label fuzz (short) and fuzz-long (opt-in).
 gpt_add_fuzzer(NAME fuzz_config SOURCES fuzz_config.cpp LIBRARIES gpt_config CORPUS config)
 gpt_add_fuzzer(NAME fuzz_scenario SOURCES fuzz_scenario.cpp LIBRARIES gpt_assembly gpt_plant CORPUS scenario)
+gpt_add_fuzzer(NAME fuzz_slcan SOURCES fuzz_slcan.cpp LIBRARIES gpt_canopen CORPUS slcan)
+gpt_add_fuzzer(NAME fuzz_canopen SOURCES fuzz_canopen.cpp LIBRARIES gpt_canopen CORPUS canopen)
