@@ -2,6 +2,7 @@
 #include "gpt/canopen/drive_emulator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace gpt::canopen {
 
@@ -389,6 +390,25 @@ void DriveEmulator::on_frame(const CanFrame& f, double now_s, Outbox& out) noexc
       apply_rpdo(f, out);
     }
   }
+}
+
+namespace {
+std::int32_t wrap32(double v) noexcept {
+  // Increments wrap like a 32-bit counter (the drive's 0x6064 is i32).
+  if (!std::isfinite(v)) return 0;
+  const double m = std::fmod(std::nearbyint(v), 4294967296.0);
+  const double w = m < -2147483648.0 ? m + 4294967296.0 : (m >= 2147483648.0 ? m - 4294967296.0 : m);
+  return static_cast<std::int32_t>(w);
+}
+constexpr double kTwoPi = 6.283185307179586;
+}  // namespace
+
+std::int32_t DriveMount::position(double angle_rad) const noexcept {
+  return wrap32(direction * angle_rad / kTwoPi * counts_per_rev);
+}
+
+std::int32_t DriveMount::velocity(double speed_rad_s) const noexcept {
+  return wrap32(direction * speed_rad_s / kTwoPi * counts_per_rev);
 }
 
 }  // namespace gpt::canopen

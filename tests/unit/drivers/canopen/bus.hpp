@@ -13,6 +13,7 @@ struct Bus {
   double t_s = 0.0;
   bool cut = false;          ///< the cable is unplugged: nothing passes
   bool master_quiet = false; ///< the master sends nothing (its thread stalled)
+  bool drop_tpdo = false;    ///< the drive's process data is lost (heartbeats still pass)
   std::vector<CanFrame> to_master;  ///< every frame the master received
 
   Bus(MasterConfig mc, DriveEmulatorConfig dc) : master(mc), drive(dc) {}
@@ -54,6 +55,7 @@ struct Bus {
     CanFrame f;
     while (d.pop(f)) {
       if (cut) continue;
+      if (drop_tpdo && (f.id & 0x780) >= 0x180 && (f.id & 0x780) <= 0x480 && f.id < 0x500) continue;
       to_master.push_back(f);
       master.on_frame(f, t_s, m != nullptr ? *m : sink);
     }

@@ -27,11 +27,24 @@ namespace {
 
 double mono_s() { return static_cast<double>(rt::monotonic_ns()) * 1e-9; }
 
-std::string link_path(const char* what) {
-  const auto dir = std::filesystem::temp_directory_path() / ("gpt-can-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / what).string();
+std::filesystem::path test_dir() {
+  return std::filesystem::temp_directory_path() / ("gpt-can-test-" + std::to_string(::getpid()));
 }
+
+std::string link_path(const char* what) {
+  std::filesystem::create_directories(test_dir());
+  return (test_dir() / what).string();
+}
+
+/// Removes the links' directory after the last test.
+class CleanUp : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(test_dir(), ec);
+  }
+};
+const auto* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
 
 /// The emulated drive on a pty, served by its own thread every 0.5 ms.
 class PeerDrive {

@@ -3,6 +3,8 @@
 
 #include "gpt/canopen/drive_emulator.hpp"
 
+#include <cmath>
+
 using namespace gpt::canopen;
 
 namespace {
@@ -130,4 +132,17 @@ TEST(DriveEmulator, ResetCommunicationRestoresDefaultsAndBootsAgain) {
   ASSERT_TRUE(t.out.pop(f));
   EXPECT_EQ(f, heartbeat(1, NmtState::kBootUp));
   EXPECT_EQ(*t.d.object(0x1017, 0), 0u);
+}
+
+TEST(DriveMount, ShaftToIncrementsAndCurrentBack) {
+  DriveMount m;  // 4000 counts/rev, same direction
+  EXPECT_EQ(m.position(2 * 3.141592653589793), 4000);
+  EXPECT_EQ(m.velocity(-3.141592653589793), -2000);
+  EXPECT_EQ(m.position(std::nan("")), 0);
+  // 2^31 counts and beyond wrap like the drive's 32-bit counter.
+  EXPECT_EQ(m.position(2147483648.0 / 4000 * 2 * 3.141592653589793), static_cast<std::int32_t>(-2147483647 - 1));
+  DriveMount rev{8000, -1};
+  EXPECT_EQ(rev.position(3.141592653589793), -4000);
+  DriveEmulator d;
+  EXPECT_EQ(rev.motor_current_A(d), 0.0);  // not enabled: no current
 }

@@ -214,3 +214,13 @@ TEST(CanopenMaster, RefusesADeviceThatIsNotADrive) {
   EXPECT_EQ(b.master.fault(), MasterFault::kNotADrive);
   EXPECT_EQ(b.master.fault_code(), 0x00000191u);
 }
+
+TEST(CanopenMaster, LostProcessDataIsAFaultEvenWithHeartbeats) {
+  Bus b(mcfg(), dcfg());
+  bring_up(b);
+  enable(b);
+  b.drop_tpdo = true;
+  ASSERT_TRUE(b.run_until([&] { return b.master.faulted(); }, 300));
+  EXPECT_EQ(b.master.fault(), MasterFault::kPdoLost);
+  EXPECT_GT(b.master.heartbeats(), 0u);
+}

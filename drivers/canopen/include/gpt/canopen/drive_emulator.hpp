@@ -132,4 +132,22 @@ class DriveEmulator {
   std::uint32_t syncs_ = 0;
 };
 
+/// How an emulated drive sits on the plant's shaft: its encoder's
+/// increments per revolution, and whether its positive direction is gptd's
+/// (the cable unwinding, +1) or the opposite (-1). The same two numbers as
+/// the canopen device's drive_counts_per_rev and direction.
+struct DriveMount {
+  int counts_per_rev = 4000;  ///< DCM50207's encoder, 4000 counts/rev (§2.2.1)
+  int direction = 1;
+  /// Plant shaft angle / speed (gptd's sign) → 0x6064 / 0x606C.
+  std::int32_t position(double angle_rad) const noexcept;
+  std::int32_t velocity(double speed_rad_s) const noexcept;
+  /// The current the drive applies, in gptd's sign (+ unwinds the cable).
+  double motor_current_A(const DriveEmulator& d) const noexcept { return direction * d.current_A(); }
+  /// Both feedback values at once.
+  void feed(DriveEmulator& d, double angle_rad, double speed_rad_s) const noexcept {
+    d.set_feedback(position(angle_rad), velocity(speed_rad_s));
+  }
+};
+
 }  // namespace gpt::canopen
