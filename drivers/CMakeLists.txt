@@ -8,5 +8,6 @@ add_subdirectory(mock)
 add_subdirectory(serial)
 
 add_subdirectory(xbee)
+add_subdirectory(mcu)
 add_subdirectory(canopen)
 add_subdirectory(daq)
