@@ -94,19 +94,9 @@ CanopenDevice::~CanopenDevice() {
   if (transport_) transport_->close();
 }
 
-CanopenStats CanopenDevice::raw_stats() const noexcept {
+CanopenStats CanopenDevice::stats() const noexcept {
   CanopenStats s{};
   (void)latest_.read(s, 64);
-  return s;
-}
-
-CanopenStats CanopenDevice::stats() const noexcept {
-  CanopenStats s = raw_stats();
-  s.frames += carried_frames_.load();
-  s.bad_frames += carried_bad_.load();
-  s.gaps += carried_gaps_.load();
-  s.emcy += carried_emcy_.load();
-  s.adapter_errors += carried_adapter_.load();
   return s;
 }
 
@@ -133,7 +123,7 @@ template <typename P>
 bool CanopenDevice::wait_for(P pred, double timeout_s) {
   const double until = mono_s() + timeout_s;
   for (;;) {
-    const CanopenStats s = raw_stats();
+    const CanopenStats s = stats();
     if (pred(s)) return true;
     if (s.link_lost || s.phase == Phase::kFault || mono_s() > until) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -141,11 +131,12 @@ bool CanopenDevice::wait_for(P pred, double timeout_s) {
 }
 
 // The drive's own I/O thread: the master, the bus, the SYNC clock.
-void CanopenDevice::io_loop() {
+void CanopenDevice::io_loop(CanopenStats base) {
   CanTransport& tr = *transport_;
   Master m(c_.master());
   Outbox out;
-  CanopenStats st{};
+  CanopenStats st = base;
+  const std::uint32_t tr_bad0 = tr.bad_frames(), tr_adapter0 = tr.adapter_errors();
   bool lost = false;
   auto flush = [&] {
     CanFrame f;
@@ -165,10 +156,10 @@ void CanopenDevice::io_loop() {
     st.position = m.feedback().position;
     st.velocity = m.feedback().velocity;
     st.updates = m.feedback().updates;
-    st.bad_frames = m.bad_frames() + tr.bad_frames();
-    st.emcy = m.emcy_count();
-    st.last_emcy_code = m.last_emcy().code;
-    st.adapter_errors = tr.adapter_errors();
+    st.bad_frames = base.bad_frames + m.bad_frames() + (tr.bad_frames() - tr_bad0);
+    st.emcy = base.emcy + m.emcy_count();
+    if (m.emcy_count() != 0) st.last_emcy_code = m.last_emcy().code;
+    st.adapter_errors = base.adapter_errors + (tr.adapter_errors() - tr_adapter0);
     st.torque_sent = m.torque_sent();
     latest_.write(st);
   };
@@ -211,14 +202,17 @@ void CanopenDevice::io_loop() {
 
 BackendStatus CanopenDevice::do_configure() {
   stop_thread();
-  // Carry the counters of the previous connection over.
-  const CanopenStats prev = raw_stats();
-  carried_frames_.fetch_add(prev.frames);
-  carried_bad_.fetch_add(prev.bad_frames);
-  carried_gaps_.fetch_add(prev.gaps);
-  carried_emcy_.fetch_add(prev.emcy);
-  carried_adapter_.fetch_add(prev.adapter_errors);
-  latest_.reset();
+  // A fresh snapshot (phase idle) that keeps the counters of the earlier
+  // connections; the new I/O thread counts on from it, so they never go back.
+  const CanopenStats prev = stats();
+  CanopenStats base{};
+  base.frames = prev.frames;
+  base.bad_frames = prev.bad_frames;
+  base.gaps = prev.gaps;
+  base.emcy = prev.emcy;
+  base.last_emcy_code = prev.last_emcy_code;
+  base.adapter_errors = prev.adapter_errors;
+  latest_.write(base);  // no I/O thread runs now: this thread is the one writer
   if (!transport_ || own_transport_) {
     if (c_.link == CanopenConfig::Link::kSlcan) {
       SlcanConfig sc;
@@ -240,7 +234,7 @@ BackendStatus CanopenDevice::do_configure() {
   torque_.store(0);
   read_updates_ = 0;
   stop_.store(false);
-  io_ = std::thread([this] { io_loop(); });
+  io_ = std::thread([this, base] { io_loop(base); });
   // Bring-up: every SDO may take its timeout, then NMT start and the 402 steps.
   const double budget = 30 * c_.sdo_timeout_s + c_.bringup_timeout_s + 0.5;
   if (wait_for([](const CanopenStats& s) { return s.phase == Phase::kReady; }, budget)) {
@@ -321,7 +315,7 @@ BackendStatus CanopenDevice::do_write(const ActuatorCommand& cmd) noexcept {
 DeviceCounters CanopenDevice::do_counters() const noexcept {
   const CanopenStats s = stats();
   DeviceCounters c;
-  c.frames = s.frames;
+  c.frames = s.frames;  // summed over connections by the I/O thread
   c.bad_frames = s.bad_frames;
   c.gaps = s.gaps;
   return c;

@@ -135,8 +135,8 @@ class CanopenDevice : public Device {
   DeviceCounters do_counters() const noexcept override;
 
  private:
-  void io_loop();
-  CanopenStats raw_stats() const noexcept;
+  /// The I/O thread; its counters continue from `base` (earlier connections).
+  void io_loop(CanopenStats base);
   void stop_thread() noexcept;
   /// Service thread: wait until pred(stats) or the I/O thread gives up.
   template <typename P>
@@ -153,9 +153,6 @@ class CanopenDevice : public Device {
   std::uint32_t read_updates_ = 0;     // [control thread]
   std::int32_t read_counts_ = 0;       // [control thread]
   double read_stamp_s_ = -1.0;         // [control thread]
-  // Counters carried over reconnects (the I/O thread restarts from zero).
-  std::atomic<std::uint32_t> carried_frames_{0}, carried_bad_{0}, carried_gaps_{0}, carried_emcy_{0},
-      carried_adapter_{0};
   std::string error_text_;
 };
 
