@@ -15,6 +15,8 @@
 
 namespace gpt::daq {
 
+static_assert(std::atomic<double>::is_always_lock_free, "the control thread hands currents over through atomics");
+
 namespace {
 comedi_t* as_dev(void* p) noexcept { return static_cast<comedi_t*>(p); }
 
