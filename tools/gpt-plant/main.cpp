@@ -2,12 +2,13 @@
 // the rig's real wire protocols on pseudo-terminals (DESIGN §4; docs/hil.md).
 //
 //   gpt-plant --scenario FILE --link-dir DIR [--truth FILE] [--duration S]
-//             [--resisted-side left|right] [--api-mode 1|2] [--actuators mcu]
+//             [--resisted-side left|right] [--api-mode 1|2] [--actuators mcu|can]
 //             [--wait-for-host S] [--encoder-offset N] [--daemon-t0-file FILE] [--quiet]
 //
 // Links (symlinks to ptys): DIR/xbee (the wearable's radio, XBee API
 // frames), DIR/mcu (the microcontroller protocol: encoder, sonar, load
-// cell, set-points), DIR/can (an slcan CiA 402 drive, where built in).
+// cell, set-points), DIR/can (with --actuators can: an slcan adapter with a
+// CiA 402 torque drive that drives the motor; the brake stays on DIR/mcu).
 // Clock: plant time 0 is the moment the host (gptd) completes the mcu
 // handshake, which gptd does just before its control loop starts; until
 // then the person stands still. The operator script is in the daemon's
@@ -40,6 +41,7 @@
 #include <memory>
 #include <string>
 
+#include "gpt/emulator/can_link.hpp"
 #include "gpt/emulator/links.hpp"
 #include "gpt/plant/scenario.hpp"
 #include "gpt/plant/sensors.hpp"
@@ -91,7 +93,9 @@ int main(int argc, char** argv) {
   app.add_option("--resisted-side", side, "which shoe is resisted (wearable payload: bits 0-5 left)")
       ->check(CLI::IsMember({"left", "right"}));
   app.add_option("--api-mode", api_mode, "the radio's XBee API mode (AP): 1 or 2")->check(CLI::Range(1, 2));
-  app.add_option("--actuators", actuators, "which link carries the set-points to the plant")
+  app.add_option("--actuators", actuators,
+                 "mcu: brake and motor set-points from the microcontroller link; can: the motor from a CiA 402 "
+                 "drive on LINK-DIR/can (slcan), the brake from the microcontroller")
       ->check(CLI::IsMember({"mcu", "can"}));
   app.add_option("--wait-for-host", wait_host_s, "seconds to wait for the host's handshake on the mcu link")
       ->check(CLI::Range(0.1, 3600.0));
@@ -103,10 +107,6 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
-  }
-  if (actuators == "can") {
-    std::fprintf(stderr, "gpt-plant: --actuators can: no CAN drive emulator is built into this gpt-plant\n");
-    return 2;
   }
 
   gpt::plant::Scenario sc;
@@ -151,7 +151,17 @@ int main(int argc, char** argv) {
   const double report_Hz = std::min(std::max(sc.sensors.encoder_rate_Hz, 50.0), 1000.0);
   gpt::emulator::McuLink mcu((dir / "mcu").string(), caps, report_Hz, encoder_offset, sc.seed * 7919 + 2);
   gpt::emulator::ActuatorLink& act = mcu;
-  for (gpt::emulator::WireLink* l : {static_cast<gpt::emulator::WireLink*>(&xbee), static_cast<gpt::emulator::WireLink*>(&mcu)}) {
+  // --actuators can: the motor's current comes from a CiA 402 drive on
+  // DIR/can (node 1, 4000 increments/rev, the plant's direction); the brake
+  // stays on the microcontroller link.
+  std::unique_ptr<gpt::emulator::CanLink> can;
+  if (actuators == "can")
+    can = std::make_unique<gpt::emulator::CanLink>((dir / "can").string(), gpt::canopen::DriveEmulatorConfig{},
+                                                   gpt::canopen::DriveMount{}, sc.rig.encoder_counts_per_rev,
+                                                   sc.seed * 7919 + 3);
+  for (gpt::emulator::WireLink* l : {static_cast<gpt::emulator::WireLink*>(&xbee), static_cast<gpt::emulator::WireLink*>(&mcu),
+                                     static_cast<gpt::emulator::WireLink*>(can.get())}) {
+    if (l == nullptr) continue;
     if (!l->open()) {
       std::fprintf(stderr, "gpt-plant: link %s: %s\n", l->path().c_str(), l->error().c_str());
       return 4;
@@ -232,9 +242,15 @@ int main(int argc, char** argv) {
     const double corrupt = wc != nullptr ? wc->value : 0.0;
     xbee.set_corruption(corrupt);
     mcu.set_corruption(corrupt);
+    if (can) can->set_corruption(corrupt);
 
     mcu.poll(t);
-    (void)plant->write(act.outputs(t));
+    gpt::ActuatorCommand u = act.outputs(t);
+    if (can) {
+      can->poll(t);
+      u.motor_current_A = can->outputs(t).motor_current_A;
+    }
+    (void)plant->write(u);
     if (!have_daemon_t0 && t >= next_t0_poll) {
       next_t0_poll = t + 0.01;
       if (std::FILE* tf = std::fopen(t0_file.c_str(), "r")) {
@@ -269,6 +285,7 @@ int main(int argc, char** argv) {
       xbee.send_switches(f.switches, seq, 90);
     }
     mcu.report(t, f);
+    if (can) can->report(t, f);
 
     plant->truth(gt);
     std::fprintf(truth, "%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%d,%d\n",
@@ -286,6 +303,11 @@ int main(int argc, char** argv) {
   std::fclose(truth);
   xbee.remove();
   mcu.remove();
+  if (can) {
+    can->remove();
+    std::printf("gpt-plant: can: frames from the host %u, adapter errors %u, RPDO deadline expiries %u\n",
+                can->frames_from_host(), can->adapter_errors(), can->drive().rpdo_timeouts());
+  }
   std::printf("gpt-plant: done: radio frames %u, mcu reports %u, set-points received %u (bad frames from the host %u), "
               "bytes corrupted %llu\n",
               xbee.frames_sent(), mcu.reports_sent(), mcu.setpoints(),
