@@ -283,10 +283,6 @@ void Master::cycle(double now_s, Outbox& out) noexcept {
   out.push(sync_frame());
 }
 
-}  // namespace gpt::canopen
-
-namespace gpt::canopen {
-
 void Master::stop(Outbox& out) noexcept {
   if (phase_ != Phase::kIdle && phase_ != Phase::kConfiguring) {
     CanFrame r;
