@@ -9,3 +9,5 @@ add_subdirectory(serial)
 
 add_subdirectory(xbee)
 add_subdirectory(mcu)
+add_subdirectory(canopen)
+add_subdirectory(daq)

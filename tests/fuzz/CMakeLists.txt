@@ -4,3 +4,5 @@ gpt_add_fuzzer(NAME fuzz_config SOURCES fuzz_config.cpp LIBRARIES gpt_config COR
 gpt_add_fuzzer(NAME fuzz_scenario SOURCES fuzz_scenario.cpp LIBRARIES gpt_assembly gpt_plant CORPUS scenario)
 gpt_add_fuzzer(NAME fuzz_xbee SOURCES fuzz_xbee.cpp LIBRARIES gpt_xbee_codec CORPUS xbee)
 gpt_add_fuzzer(NAME fuzz_mcu SOURCES fuzz_mcu.cpp LIBRARIES gpt_mcu_protocol CORPUS mcu)
+gpt_add_fuzzer(NAME fuzz_slcan SOURCES fuzz_slcan.cpp LIBRARIES gpt_canopen CORPUS slcan)
+gpt_add_fuzzer(NAME fuzz_canopen SOURCES fuzz_canopen.cpp LIBRARIES gpt_canopen CORPUS canopen)

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "gpt/canopen/canopen_device.hpp"
+#include "gpt/daq/comedi_device.hpp"
 #include "gpt/drivers/mock_device.hpp"
 #include "gpt/mcu/mcu_device.hpp"
 #include "gpt/xbee/xbee_device.hpp"
@@ -13,7 +15,7 @@ namespace gpt::gptd {
 
 namespace {
 
-const std::vector<std::string> kTypes{"mock", "xbee", "mcu"};
+const std::vector<std::string> kTypes{"mock", "xbee", "mcu", "canopen", "comedi"};
 
 std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
   yamlcheck::ErrorList errs;
@@ -28,6 +30,8 @@ std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
         out.push_back(std::make_unique<xbee::XbeeDevice>(xbee::read_xbee(r, cfg.params.gait.link_timeout_s)));
         break;
       case 2: out.push_back(std::make_unique<mcu::McuDevice>(mcu::read_mcu(r, cfg.params.gait.link_timeout_s))); break;
+      case 3: out.push_back(std::make_unique<canopen::CanopenDevice>(canopen::read_canopen(r))); break;
+      case 4: out.push_back(std::make_unique<daq::ComediDevice>(daq::read_comedi(r))); break;
       default: break;
     }
     r.finish();
@@ -38,7 +42,7 @@ std::vector<std::unique_ptr<Device>> load(const config::Config& cfg) {
 
 }  // namespace
 
-const char* device_types() noexcept { return "mock, xbee, mcu"; }
+const char* device_types() noexcept { return "mock, xbee, mcu, canopen, comedi"; }
 
 Rig make_sim_rig(const plant::Scenario& scenario, double period_s, double rtol) {
   auto plant = std::make_unique<plant::VirtualPlant>(scenario, period_s, rtol);
