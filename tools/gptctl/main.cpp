@@ -106,13 +106,13 @@ void print_status(const gpt_dds_Status& s, bool json) {
         "{\"daemon_id\":%s,\"software_version\":%s,\"dds_version\":%s,\"device_profile\":%s,\"backend\":%s,"
         "\"config_digest\":%s,\"rt_status\":%s,\"degraded\":%s,\"state\":%s,\"state_id\":%u,\"faults\":%u,"
         "\"trial\":%u,\"in_trial\":%s,\"running\":%s,\"control_rate_Hz\":%s,\"telemetry_rate_Hz\":%s,"
-        "\"max_force_N\":%s,\"last_trial_file\":%s,\"commands_accepted\":%llu,\"commands_rejected\":%llu,"
+        "\"max_force_N\":%s,\"min_force_N\":%s,\"last_trial_file\":%s,\"commands_accepted\":%llu,\"commands_rejected\":%llu,"
         "\"recording_error\":%s}\n",
         json_str(s.daemon_id).c_str(), json_str(s.software_version).c_str(), json_str(s.dds_version).c_str(),
         json_str(s.device_profile).c_str(), json_str(s.backend).c_str(), json_str(s.config_digest).c_str(),
         json_str(s.rt_status).c_str(), s.degraded ? "true" : "false", json_str(gpt::dds::state_name(s.state)).c_str(),
         s.state, s.faults, s.trial, s.in_trial ? "true" : "false", s.running ? "true" : "false",
-        json_num(s.control_rate_Hz).c_str(), json_num(s.telemetry_rate_Hz).c_str(), json_num(s.max_force_N).c_str(),
+        json_num(s.control_rate_Hz).c_str(), json_num(s.telemetry_rate_Hz).c_str(), json_num(s.max_force_N).c_str(), json_num(s.min_force_N).c_str(),
         json_str(s.last_trial_file).c_str(), static_cast<unsigned long long>(s.commands_accepted),
         static_cast<unsigned long long>(s.commands_rejected), json_str(s.recording_error).c_str());
   } else {
@@ -131,6 +131,7 @@ void print_status(const gpt_dds_Status& s, bool json) {
     std::printf("real time       %s%s\n", s.rt_status, s.degraded ? " [DEGRADED]" : "");
     std::printf("control rate    %g Hz, telemetry %g Hz, max force %g N\n", s.control_rate_Hz, s.telemetry_rate_Hz,
                 s.max_force_N);
+    std::printf("min force       %.2f N (brake dead zone: a Start below it is warned)\n", s.min_force_N);
     std::printf("software        %s, %s\n", s.software_version, s.dds_version);
     std::printf("commands        %llu accepted, %llu rejected\n", static_cast<unsigned long long>(s.commands_accepted),
                 static_cast<unsigned long long>(s.commands_rejected));

@@ -13,6 +13,17 @@ double power_model_current_A(const PowerModel& m, double torque_Nm) noexcept {
   return i > 0.0 ? i : 0.0;  // §3.3.3: lower bound of 0 A on the brake command
 }
 
+double min_controllable_force_N(const BrakeParams& b, double radius_m) noexcept {
+  if (!(radius_m > 0.0)) return 0.0;
+  const PowerModel& m = b.model == BrakeModel::kGptPower ? b.gpt : b.rising;
+  constexpr double kStep_N = 0.01;
+  const double f_max = b.max_torque_Nm / radius_m;
+  for (double f = kStep_N; f <= f_max; f += kStep_N) {
+    if (power_model_current_A(m, f * radius_m) > b.dead_zone_current_A) return f;
+  }
+  return f_max;
+}
+
 double brake_torque_for_force_Nm(double force_N, double radius_m, bool compensate,
                                  double walking_angle_rad) noexcept {
   if (!std::isfinite(force_N) || !std::isfinite(radius_m)) return 0.0;

@@ -190,6 +190,10 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   in.display_reel_recent = (t - m.last_display_reel_s) <= kDisplayReelGrace_s;
   in.device_fault = (frame.backend_flags & kBackendDeviceFault) != 0;
   in.tick_gap = dt_s > p.supervisor.max_tick_gap_s;
+  // The load cell (§2.2.2) where the rig has one: only a finite, fresh sample counts.
+  in.tension_fresh = fin(frame.load_cell_N) && fin(frame.load_cell_stamp_s) && frame.load_cell_stamp_s >= 0.0 &&
+                     t - frame.load_cell_stamp_s <= p.supervisor.load_cell_timeout_s;
+  in.tension_N = in.tension_fresh ? frame.load_cell_N : 0.0;
   const State state_before = m.supervisor.state();
   const Decision d = m.supervisor.step(in, cmd, ev);
   if (display && cmd.kind == CommandKind::kStart && state_before == State::kIdle && d.state != State::kIdle) {
@@ -313,5 +317,6 @@ std::int32_t Controller::trial_subject() const noexcept { return impl_->supervis
 HapticKind Controller::haptic() const noexcept { return impl_->supervisor.haptic(); }
 
 OperatorSettings Controller::operator_settings() const noexcept { return impl_->supervisor.runtime(); }
+double Controller::min_force_N() const noexcept { return impl_->supervisor.min_force_N(); }
 
 }  // namespace gpt::core

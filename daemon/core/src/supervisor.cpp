@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "gpt/core/brake_controller.hpp"
 #include "gpt/core/command_check.hpp"
 
 namespace gpt::core {
@@ -32,7 +33,10 @@ void push(double* hist, int& n, int& next, int cap, double v) noexcept {
 }
 }  // namespace
 
-Supervisor::Supervisor(const Params& p) noexcept : p_(p) { reset(); }
+Supervisor::Supervisor(const Params& p) noexcept
+    : p_(p), min_force_N_(min_controllable_force_N(p.brake, p.spool.radius_m)) {
+  reset();
+}
 
 void Supervisor::reset() noexcept {
   rt_ = initial_settings(p_);
@@ -69,6 +73,7 @@ void Supervisor::reset() noexcept {
   single_next_ = double_next_ = 0;
   bound_latch_ = false;
   episode_since_s_ = 0.0;
+  reel_tension_since_s_ = reel_pulled_since_s_ = reel_slow_since_s_ = -1.0;
 }
 
 bool Supervisor::is_walking() const noexcept {
@@ -90,6 +95,10 @@ void Supervisor::set_state(State s, double t_s, EventSink& ev, std::uint32_t rea
     const double reel_speed = last_omega_rad_s_ < 0.0 ? -last_omega_rad_s_ : 0.0;
     coast_limit_rad_s_ = reel_speed + p_.supervisor.motor_error_speed_rad_s;
   }
+  if (reel_to && !reel_from) {
+    reel_tension_since_s_ = reel_pulled_since_s_ = -1.0;
+    reel_slow_since_s_ = t_s;  // the shaft starts from rest: it must reach the stall speed in reel_stall_s
+  }
   if (s == State::kResisting && from != State::kResistingTimer) {
     restart_ramp_ = true;  // §3.3.3
     ++resisted_steps_;     // gentle start counts resisted steps
@@ -105,6 +114,50 @@ void Supervisor::set_state(State s, double t_s, EventSink& ev, std::uint32_t rea
 bool Supervisor::brake_on(double t_s) const noexcept {
   if (state_ == State::kResisting || state_ == State::kResistingTimer) return true;
   return state_ == State::kNonResisting && releasing_ && t_s < release_end_s_ + kTimeEps_s;
+}
+
+bool Supervisor::tethered_evidence(const SupervisorInput& in) const noexcept {
+  const SupervisorParams& s = p_.supervisor;
+  if (!tether_on()) return false;
+  if (in.tension_fresh && in.tension_N > s.tether_tension_N) return true;
+  return !in.encoder_stale && finite(in.omega_rad_s) && in.omega_rad_s > s.tether_speed_rad_s;
+}
+
+// [control thread] Debounced over tether_window_s on the frame clock (as the
+// runaway window): the period that led to the first tick counts.
+std::uint32_t Supervisor::reel_tether_stop(const SupervisorInput& in) noexcept {
+  const SupervisorParams& s = p_.supervisor;
+  if (!tether_on()) return kReasonNone;
+  const double t = in.t_s;
+  const auto held = [&](bool cond, double& since) {
+    if (!cond) {
+      since = -1.0;
+      return false;
+    }
+    if (since < 0.0) since = t - in.dt_s;
+    return t - since + kTimeEps_s >= s.tether_window_s;
+  };
+  if (held(in.tension_fresh && in.tension_N > s.reel_max_tension_N, reel_tension_since_s_)) return kReasonReelTension;
+  const bool motion = !in.encoder_stale && finite(in.omega_rad_s);
+  if (held(motion && in.omega_rad_s > s.tether_speed_rad_s, reel_pulled_since_s_)) return kReasonReelPulled;
+  if (state_ != State::kReeling) return kReasonNone;  // Manual Reel: the operator judges a slow cable
+  // An operator's slow reel speed must not look like a stall.
+  const double half_v = 0.5 * rt_.reel_speed_rad_s;
+  const double stall_below = s.reel_stall_speed_rad_s < half_v ? s.reel_stall_speed_rad_s : half_v;
+  if (motion && -in.omega_rad_s >= stall_below) {
+    reel_slow_since_s_ = -1.0;
+  } else if (reel_slow_since_s_ < 0.0) {
+    reel_slow_since_s_ = t - in.dt_s;
+  }
+  if (reel_slow_since_s_ >= 0.0 && t - reel_slow_since_s_ + kTimeEps_s >= s.reel_stall_s) return kReasonReelStall;
+  return kReasonNone;
+}
+
+void Supervisor::warn_min_force(double force_N, std::uint32_t seq, double t_s, EventSink& ev) const noexcept {
+  if (!(force_N > 0.0) || !(force_N < min_force_N_)) return;  // 0 N (the 0 % BL condition) is silent
+  const double mN = min_force_N_ * 1000.0 + 0.5;
+  ev.push(Event{EventKind::kWarning, t_s, Side::kResisted, static_cast<std::uint8_t>(WarningCode::kForceBelowMinimum),
+                0, seq, static_cast<std::uint32_t>(mN)});
 }
 
 // [control thread]
@@ -145,6 +198,11 @@ void Supervisor::track_phase(const GaitStatus& g, double t_s) noexcept {
   phase_since_s_ = t_s;
 }
 
+bool Supervisor::episode_over(double t_s) const noexcept {
+  const SupervisorParams& s = p_.supervisor;
+  return t_s - episode_since_s_ + kTimeEps_s >= s.single_stance_cap_s + s.double_support_cap_s;
+}
+
 double Supervisor::single_stance_bound_s() const noexcept {
   const SupervisorParams& s = p_.supervisor;
   if (single_n_ < kMinHistory) return s.single_stance_cap_s;
@@ -181,6 +239,11 @@ bool Supervisor::handle_command(const SupervisorInput& in, const OperatorCommand
                                cmd.kind == CommandKind::kManualReelStart;
   // A device that is down must come back before anything drives the outputs again.
   if (why == RejectReason::kNone && enables_outputs && (faults_ & kFaultBackend) != 0) why = RejectReason::kDeviceFault;
+  // DESIGN §9.10: never reel a person who is still clipped to the cable.
+  if (why == RejectReason::kNone && cmd.kind == CommandKind::kReel && tethered_evidence(in)) why = RejectReason::kTethered;
+  if (why == RejectReason::kNone && cmd.kind == CommandKind::kManualReelStart && tether_on() &&
+      in.tension_fresh && in.tension_N > p_.supervisor.reel_max_tension_N)
+    why = RejectReason::kTethered;
   if (why != RejectReason::kNone) {
     reject(cmd, why, t, ev);
     return false;
@@ -203,9 +266,10 @@ bool Supervisor::handle_command(const SupervisorInput& in, const OperatorCommand
       single_n_ = double_n_ = 0;  // the bounds learn this person's strides afresh
       single_next_ = double_next_ = 0;
       bound_latch_ = false;
-      faults_ &= ~(kFaultReelTimeout | kFaultLoopStall);
+      faults_ &= ~(kFaultReelTimeout | kFaultLoopStall | kFaultTethered);
       set_state(display ? State::kResisting : State::kNonResisting, t, ev);
       if (display) restart_ramp_ = true;
+      warn_min_force(cmd.force_N, cmd.seq, t, ev);
       break;
     }
     case CommandKind::kStop:
@@ -223,13 +287,15 @@ bool Supervisor::handle_command(const SupervisorInput& in, const OperatorCommand
       break;
     case CommandKind::kReel:
       reel_start_s_ = t;
-      faults_ &= ~kFaultReelTimeout;
+      faults_ &= ~(kFaultReelTimeout | kFaultTethered);
       set_state(State::kReeling, t, ev);
       break;
     case CommandKind::kManualReelStart:
+      faults_ &= ~kFaultTethered;
       set_state(State::kManualReel, t, ev);
       break;
     case CommandKind::kSetParam:
+      if (cmd.param == ParamId::kForce_N) warn_min_force(cmd.value, cmd.seq, t, ev);
       pending_ = true;  // takes effect from the next tick
       pending_id_ = cmd.param;
       pending_value_ = cmd.value;
@@ -335,7 +401,12 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
         break;
       case State::kResisting:
         if (!gpt) break;
-        if (!g.link_ok || (!g.r_on && !g.ur_on)) {
+        if (episode_over(t)) {
+          // A resisted stance is one single stance + one double support: no
+          // gait, however it flickers, holds the brake longer (DESIGN §9.7).
+          begin_release(t, kReasonEpisodeBound, ev);
+          bound_latch_ = true;
+        } else if (!g.link_ok || (!g.r_on && !g.ur_on)) {
           timer_entry_s_ = t;
           timer_entry_stamp_s_ = in.radio_stamp_s;
           set_state(State::kResistingTimer, t, ev);
@@ -348,15 +419,16 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
           bound_latch_ = true;
         } else if (phase_ == kPhaseDouble && t - phase_since_s_ + kTimeEps_s >= double_support_bound_s()) {
           begin_release(t, kReasonDoubleSupportBound, ev);  // the person stopped (DESIGN §9.7)
-        } else if (t - episode_since_s_ + kTimeEps_s >=
-                   p_.supervisor.single_stance_cap_s + p_.supervisor.double_support_cap_s) {
-          begin_release(t, kReasonEpisodeBound, ev);  // a resisted stance is one single stance + one double support
-          bound_latch_ = true;
         }
         break;
       case State::kResistingTimer: {
         const bool fresh = g.link_ok && in.radio_stamp_s > timer_entry_stamp_s_;
-        if (fresh && g.pattern_fault) {
+        if (episode_over(t)) {
+          // The episode clock runs on through the Resisting Timer: a gait that
+          // alternates Resisting and the timer cannot renew it.
+          begin_release(t, kReasonEpisodeBound, ev);
+          bound_latch_ = true;
+        } else if (fresh && g.pattern_fault) {
           begin_release(t, kReasonSwitchPattern, ev);
         } else if (fresh && g.r_on) {
           set_state(State::kResisting, t, ev);  // brake was held: no ramp restart
@@ -379,11 +451,19 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
         } else if (t - reel_start_s_ + kTimeEps_s >= p_.supervisor.reel_timeout_s) {
           faults_ |= kFaultReelTimeout;
           set_state(State::kIdle, t, ev);
+        } else if (const std::uint32_t why = reel_tether_stop(in); why != kReasonNone) {
+          faults_ |= kFaultTethered;  // DESIGN §9.10
+          set_state(State::kIdle, t, ev, why);
         }
         break;
       }
       case State::kManualReel:
-        if (in.encoder_stale) set_state(State::kIdle, t, ev);
+        if (in.encoder_stale) {
+          set_state(State::kIdle, t, ev);
+        } else if (const std::uint32_t why = reel_tether_stop(in); why != kReasonNone) {
+          faults_ |= kFaultTethered;  // the same force bound as Reeling
+          set_state(State::kIdle, t, ev, why);
+        }
         break;
       default:
         break;

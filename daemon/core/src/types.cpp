@@ -46,6 +46,7 @@ const char* reject_words(std::uint8_t r) noexcept {
     case 4: return "unknown command or parameter";
     case 5: return "Motor Error latched (restart the daemon)";
     case 6: return "a device is down (wait until it is back)";
+    case 7: return "the person is still attached (unclip the harness first)";
     case 16: return "duplicate sequence number";
     case 17: return "stale sequence number";
     case 18: return "malformed command (sender or seq)";
@@ -64,8 +65,17 @@ const char* to_string(RejectReason r) noexcept {
     case RejectReason::kUnknownCommand: return "UnknownCommand";
     case RejectReason::kMotorErrorLatched: return "MotorErrorLatched";
     case RejectReason::kDeviceFault: return "DeviceFault";
+    case RejectReason::kTethered: return "Tethered";
   }
   return "Unknown";
+}
+
+const char* warning_words(std::uint8_t code) noexcept {
+  switch (code) {
+    case 0: return "none";
+    case 1: return "force below the smallest controllable force (brake dead zone)";
+    default: return "unknown warning";
+  }
 }
 
 const char* to_string(HapticKind h) noexcept {
@@ -94,6 +104,9 @@ const char* transition_reason_name(std::uint32_t r) noexcept {
     case kReasonDeviceFault: return "device_fault";
     case kReasonReleaseDone: return "release_done";
     case kReasonEpisodeBound: return "episode_bound";
+    case kReasonReelTension: return "reel_tension";
+    case kReasonReelPulled: return "reel_pulled";
+    case kReasonReelStall: return "reel_stall";
     default: return "unknown";
   }
 }

@@ -16,6 +16,7 @@
 #include <mutex>
 #include <random>
 
+#include "gpt/core/brake_controller.hpp"
 #include "gpt/core/command_check.hpp"
 #include "gpt/dds/qos.hpp"
 
@@ -389,6 +390,14 @@ struct Bridge::Impl {
           std::snprintf(ev.text + n, sizeof ev.text - static_cast<std::size_t>(n), ")");
         break;
       }
+      case core::EventKind::kWarning:
+        if (e.a == static_cast<std::uint8_t>(core::WarningCode::kForceBelowMinimum)) {
+          std::snprintf(ev.text, sizeof ev.text, "warning: force below the smallest controllable force %.2f N (brake dead zone)",
+                        static_cast<double>(e.bits) / 1000.0);
+        } else {
+          std::snprintf(ev.text, sizeof ev.text, "warning: %s", core::warning_words(e.a));
+        }
+        break;
       default: break;
     }
     write_event(ev);
@@ -639,6 +648,7 @@ Bridge::Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, r
   st.running = true;
   st.control_rate_Hz = opt.params.control_rate_Hz;
   st.max_force_N = opt.params.supervisor.max_force_N;
+  st.min_force_N = core::min_controllable_force_N(opt.params.brake, opt.params.spool.radius_m);
   m.publish_status();
 }
 

@@ -22,6 +22,7 @@ const char* event_kind_name(std::uint8_t k) noexcept {
     case EventKind::kTrialSaved: return "TrialSaved";
     case EventKind::kEventsDropped: return "EventsDropped";
     case EventKind::kRecordingFailed: return "RecordingFailed";
+    case EventKind::kWarning: return "Warning";
   }
   return "?";
 }

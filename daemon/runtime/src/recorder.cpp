@@ -343,6 +343,10 @@ void Recorder::log_events(const TelemetrySample& s) {
       case core::EventKind::kFaultCleared:
         spdlog::info("t={:.3f} s fault cleared: {}", s.t_s, fault_names(e.bits));
         break;
+      case core::EventKind::kWarning:
+        spdlog::warn("t={:.3f} s warning: {} ({:.2f} N)", s.t_s, core::warning_words(e.a),
+                     static_cast<double>(e.bits) / 1000.0);
+        break;
       case core::EventKind::kHeelStrike:
       case core::EventKind::kToeOff:
         spdlog::trace("t={:.3f} s {} {}", e.t_s, e.side == core::Side::kResisted ? "R" : "UR",

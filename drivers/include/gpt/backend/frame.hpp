@@ -56,7 +56,8 @@ struct SensorFrame {
   double sonar_m = 0.0;
   double sonar_stamp_s = -1.0;
 
-  // Load cell (validation only, never used by the controller, §2.2.2).
+  // Load cell (§2.2.2): the seed validated forces with it; the core uses it
+  // only for the tether check before and during a reel (DESIGN §9.10).
   double load_cell_N = 0.0;
   double load_cell_stamp_s = -1.0;
 

@@ -29,6 +29,14 @@ namespace gpt::core {
 double power_model_current_A(const PowerModel& m, double torque_Nm) noexcept;
 
 /// τ = F·r (§2.2.3), times cos α when compensate (§3.7). Non-finite → 0.
+/// The smallest cable force the brake can control: the first force (in
+/// steps of 0.01 N up to the rated maximum torque) whose model current — eq.
+/// 3.3.2, or the rising branch eq. 2.3.1 on the force display — exceeds
+/// brake.dead_zone_current_A. Below it the person feels only the residual
+/// friction (5 N asks 0.0067 A of eq. 3.3.2, inside the 0.016 A dead zone).
+/// Setup time (a scan, no allocation).
+double min_controllable_force_N(const BrakeParams& b, double radius_m) noexcept;
+
 double brake_torque_for_force_Nm(double force_N, double radius_m, bool compensate,
                                  double walking_angle_rad) noexcept;
 

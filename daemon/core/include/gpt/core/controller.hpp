@@ -44,6 +44,8 @@ class Controller {
   HapticKind haptic() const noexcept;
   /// Operator-tunable values in force (config defaults + SetParam).
   OperatorSettings operator_settings() const noexcept;
+  /// The smallest controllable force of the brake (its dead zone), N.
+  double min_force_N() const noexcept;
 
  private:
   struct Impl;

@@ -60,6 +60,12 @@ struct BrakeParams {
   /// The end of the Resisting Timer still releases over t_r (§3.3.3): the
   /// foot is probably in the air then, so shorter is better.
   double release_time_s = 0.2;
+  /// Calibration dead zone: up to this coil current the particles add no
+  /// torque to the inherent friction τ_0 (eq. 3.3.2 itself puts τ_0 =
+  /// 0.11 N·m at i = 0.016 A; docs/plant.md "brake dead zone"). The smallest
+  /// controllable force is the force whose model current first exceeds it
+  /// (6.9 N on the GPT: τ_0 / r); a Start below it is accepted with a warning.
+  double dead_zone_current_A = 0.016;
 };
 
 struct MotorParams {
@@ -147,6 +153,34 @@ struct SupervisorParams {
   double single_stance_cap_s = 1.0;
   double double_support_min_s = 0.15;
   double double_support_cap_s = 0.5;
+  /// Tether check (DESIGN §9.10): the motor must not reel a person who is
+  /// still clipped to the cable. false = the seed's reel (§3.3.4: the
+  /// operator judges). Evidence, in Idle: the load cell (when it delivers,
+  /// fresh within load_cell_timeout_s) above tether_tension_N, or the shaft
+  /// unwinding faster than tether_speed_rad_s (someone pulls the cable out):
+  /// Reel and Manual Reel are refused (kTethered). During a reel: tension
+  /// above reel_max_tension_N, or the shaft unwinding faster than
+  /// tether_speed_rad_s against the reel torque, for tether_window_s; or
+  /// (Reeling only) a reel speed below reel_stall_speed_rad_s for
+  /// reel_stall_s — the cable does not come in: Idle with kFaultTethered.
+  bool tether_check = true;
+  /// A free cable end carries no tension; the plant's load cell has 0.3 N
+  /// noise. A person standing on a cable that the idle brake's friction holds
+  /// (0.131 N·m / r = 8.2 N at most) shows more.
+  double tether_tension_N = 2.0;
+  double tether_speed_rad_s = 1.0;
+  /// Reel force bound: the reel law (eq. 3.3.1) makes at most ≈ 0.143 N·m,
+  /// i.e. ≈ 9 N at the cable, less the 8.2 N of friction while the cable
+  /// runs; a free cable end needs none of it.
+  double reel_max_tension_N = 5.0;
+  double tether_window_s = 0.05;
+  /// A reel settles near v_des = 25.13 rad/s (eq. 3.3.1) within ≈ 0.1 s on the
+  /// calibrated plant; a reel held below 2 rad/s for 0.3 s pulls against
+  /// something that does not come (9.4 N on a standing person).
+  double reel_stall_speed_rad_s = 2.0;
+  double reel_stall_s = 0.3;
+  /// Load cell samples at 62.5 Hz (§2.2.2); older than this it is not used.
+  double load_cell_timeout_s = 0.1;
 };
 
 /// Force display (chapter 2) parameters.

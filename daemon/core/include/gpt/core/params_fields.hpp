@@ -87,6 +87,7 @@ void visit_params(P& p, V& v) {
     v.real("rate_limit_A_s", p.brake.rate_limit_A_s, above_upto(0, 1e6), "A/s", "safety stage (not in the seed)");
     v.flag("compensate_walking_angle", p.brake.compensate_walking_angle, "§3.7");
     v.real("release_time_s", p.brake.release_time_s, closed(0, 2), "s", "DESIGN §9.8 (0 = the seed's Stop)");
+    v.real("dead_zone_current_A", p.brake.dead_zone_current_A, closed(0, 1), "A", "eq. 3.3.2 at τ_0 = 0.11 N·m (§3.3.2)");
   });
   v.section("motor", [&] {
     v.real("kt_Nm_A", p.motor.kt_Nm_A, above_upto(0, 10), "N·m/A", "eq. 3.3.1");
@@ -118,6 +119,14 @@ void visit_params(P& p, V& v) {
     v.real("single_stance_cap_s", s.single_stance_cap_s, above_upto(0, 3600), "s", "DESIGN §9.7");
     v.real("double_support_min_s", s.double_support_min_s, closed(0, 3600), "s", "DESIGN §9.7");
     v.real("double_support_cap_s", s.double_support_cap_s, above_upto(0, 3600), "s", "DESIGN §9.7");
+    v.flag("tether_check", s.tether_check, "DESIGN §9.10 (false = the seed's reel, §3.3.4)");
+    v.real("tether_tension_N", s.tether_tension_N, above_upto(0, 100), "N", "DESIGN §9.10");
+    v.real("tether_speed_rad_s", s.tether_speed_rad_s, above_upto(0, 100), "rad/s", "DESIGN §9.10");
+    v.real("reel_max_tension_N", s.reel_max_tension_N, above_upto(0, 100), "N", "DESIGN §9.10 (eq. 3.3.1 makes ≈ 9 N)");
+    v.real("tether_window_s", s.tether_window_s, closed(0, 1), "s", "DESIGN §9.10");
+    v.real("reel_stall_speed_rad_s", s.reel_stall_speed_rad_s, closed(0, 100), "rad/s", "DESIGN §9.10 (v_des, eq. 3.3.1)");
+    v.real("reel_stall_s", s.reel_stall_s, above_upto(0, 60), "s", "DESIGN §9.10");
+    v.real("load_cell_timeout_s", s.load_cell_timeout_s, closed(0.005, 5), "s", "§2.2.2 (62.5 Hz)");
   });
   v.section("force_display", [&] {
     auto& f = p.force_display;
@@ -154,6 +163,10 @@ void check_params_consistency(const Params& p, Report&& report) {
     report("supervisor", "max_force_N", "max_force_N x spool.radius_m exceeds brake.max_torque_Nm");
   if (p.supervisor.double_support_min_s > p.supervisor.double_support_cap_s)
     report("supervisor", "double_support_min_s", "must not exceed supervisor.double_support_cap_s");
+  if (p.brake.dead_zone_current_A >= p.brake.max_current_A)
+    report("brake", "dead_zone_current_A", "must be below brake.max_current_A");
+  if (p.supervisor.reel_stall_speed_rad_s >= p.motor.reel_speed_rad_s)
+    report("supervisor", "reel_stall_speed_rad_s", "must be below motor.reel_speed_rad_s, or every reel would stall");
   if (p.supervisor.max_tick_gap_s * p.control_rate_Hz < 2.0)
     report("supervisor", "max_tick_gap_s", "must be at least two control periods (1 / control_rate_Hz)");
 }

@@ -42,14 +42,30 @@
 //     NonResisting, brake released (kReasonSingleStanceBound /
 //     kReasonDoubleSupportBound); Resisting is not entered again until the
 //     gait leaves Ron·URoff
-//   Resisting --episode (since the entry from NonResisting) longer than
-//     single_stance_cap_s + double_support_cap_s--> NonResisting, brake
-//     released (kReasonEpisodeBound): phases that keep changing cannot hold it
+//   Resisting/ResistingTimer --episode (since the entry into Resisting from
+//     NonResisting) longer than single_stance_cap_s + double_support_cap_s
+//     --> NonResisting, brake released (kReasonEpisodeBound), tried first:
+//     phases that keep changing, or a gait that flickers between Resisting
+//     and the Resisting Timer, cannot hold it
+// The whole table: gpt/core/transitions.hpp (checked against this code and
+// against the SPIN model daemon/core/model/supervisor.pml).
 //   Resisting/ResistingTimer --kFaultSwitchPattern--> NonResisting, brake
 //     released (kReasonSwitchPattern); NonResisting never enters Resisting
 //     while the fault is set
 //   gentle start: the k-th resisted step of a trial gets min(1, k/N) of the
 //     force, N = supervisor.gentle_start_steps
+//   tether check (DESIGN §9.10, supervisor.tether_check): Reel is refused
+//     (kTethered) while the load cell reads above tether_tension_N or the
+//     shaft unwinds faster than tether_speed_rad_s; Manual Reel while the
+//     load cell reads above reel_max_tension_N. Reeling/ManualReel
+//     --tension above reel_max_tension_N, or unwinding faster than
+//     tether_speed_rad_s, for tether_window_s--> Idle + kFaultTethered
+//     (kReasonReelTension / kReasonReelPulled); Reeling --reel speed below
+//     reel_stall_speed_rad_s for reel_stall_s--> Idle + kFaultTethered
+//     (kReasonReelStall)
+//   minimum force: a Start (or SetParam force_N) in (0, min_force_N()) is
+//     accepted with a kWarning event (kForceBelowMinimum, bits = the
+//     minimum in mN; min_controllable_force_N, brake_controller.hpp)
 // Command rules and bounds: gpt/core/command_check.hpp (one checker for every
 // front end); SetParam applies through the operator table
 // (gpt/core/operator_params.hpp).
@@ -81,6 +97,8 @@ struct SupervisorInput {
   bool display_reel_recent = false;  ///< force display reel commanded recently
   bool device_fault = false;     ///< a device component is not delivering (SensorFrame::backend_flags)
   bool tick_gap = false;         ///< this period exceeded supervisor.max_tick_gap_s
+  double tension_N = 0.0;        ///< load cell (SensorFrame::load_cell_N), when tension_fresh
+  bool tension_fresh = false;    ///< a finite load-cell sample within supervisor.load_cell_timeout_s
 };
 
 struct Decision {
@@ -117,6 +135,8 @@ class Supervisor {
   HapticKind haptic() const noexcept { return haptic_; }
   double stiffness_N_m() const noexcept { return stiffness_N_m_; }
   double damping_Ns_m() const noexcept { return damping_Ns_m_; }
+  /// The smallest controllable force (brake.dead_zone_current_A), N.
+  double min_force_N() const noexcept { return min_force_N_; }
 
  private:
   void set_state(State s, double t_s, EventSink& ev, std::uint32_t reason = kReasonNone) noexcept;
@@ -129,10 +149,22 @@ class Supervisor {
   void track_phase(const GaitStatus& g, double t_s) noexcept;
   double single_stance_bound_s() const noexcept;
   double double_support_bound_s() const noexcept;
+  /// The resisting episode (Resisting and the Resisting Timer since the entry
+  /// from NonResisting) has lasted single_stance_cap_s + double_support_cap_s.
+  bool episode_over(double t_s) const noexcept;
   bool handle_command(const SupervisorInput& in, const OperatorCommand& cmd, EventSink& ev) noexcept;
   void accept(const OperatorCommand& cmd, double t_s, EventSink& ev) noexcept;
   Decision decide(const SupervisorInput& in) noexcept;
   bool is_walking() const noexcept;
+  /// The tether check runs (GPT profile, supervisor.tether_check).
+  bool tether_on() const noexcept {
+    return p_.supervisor.tether_check && p_.profile == DeviceProfile::kGpt;
+  }
+  /// Idle: does the load cell or the shaft show the person still attached?
+  bool tethered_evidence(const SupervisorInput& in) const noexcept;
+  /// During a reel: the reason to stop it (kReasonNone: carry on).
+  std::uint32_t reel_tether_stop(const SupervisorInput& in) noexcept;
+  void warn_min_force(double force_N, std::uint32_t seq, double t_s, EventSink& ev) const noexcept;
 
   Params p_;
   OperatorSettings rt_{};
@@ -179,6 +211,11 @@ class Supervisor {
   int single_next_ = 0, double_next_ = 0;
   bool bound_latch_ = false;       ///< released by a bound: wait until the gait leaves Ron·URoff
   double episode_since_s_ = 0.0;   ///< entry into Resisting from NonResisting
+  // tether check (DESIGN §9.10)
+  double min_force_N_ = 0.0;
+  double reel_tension_since_s_ = -1.0;  ///< tension above the bound since (< 0: not)
+  double reel_pulled_since_s_ = -1.0;   ///< unwinding against the reel since
+  double reel_slow_since_s_ = -1.0;     ///< reel speed below the stall speed since
 };
 
 }  // namespace gpt::core

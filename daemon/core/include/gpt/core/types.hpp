@@ -76,6 +76,10 @@ enum class RejectReason : std::uint8_t {
   kUnknownCommand = 4,
   kMotorErrorLatched = 5,  ///< nothing but restart leaves Motor Error
   kDeviceFault = 6,        ///< a device is down: nothing may drive the outputs until it is back
+  /// Reel or Manual Reel while the load cell (tension above
+  /// supervisor.tether_tension_N) or the shaft (unwinding faster than
+  /// supervisor.tether_speed_rad_s) shows the person still attached (DESIGN §9.10).
+  kTethered = 7,
 };
 const char* to_string(RejectReason r) noexcept;
 /// A rejection in words for operators ("out of range"). Also names the DDS
@@ -99,8 +103,12 @@ enum FaultBit : std::uint32_t {
   /// heel and toe in an impossible order; gpt/core/gait_detector.hpp): no
   /// resistance until the pattern has been plausible for gait.plausible_strides strides.
   kFaultSwitchPattern = 1u << 9,
+  /// A reel stopped because the person is still attached: tension above
+  /// supervisor.reel_max_tension_N, the shaft pulled out against the reel, or
+  /// the reel stalled (DESIGN §9.10). Until the next Start or Reel.
+  kFaultTethered = 1u << 10,
 };
-inline constexpr int kFaultBitCount = 10;
+inline constexpr int kFaultBitCount = 11;
 /// Name of one fault bit as recordings and logs print it ("motor_runaway",
 /// ..., "switch_pattern"); "unknown" for a bit without a name.
 const char* fault_name(std::uint32_t bit) noexcept;
@@ -116,6 +124,9 @@ enum TransitionReason : std::uint32_t {
   kReasonDeviceFault = 5,        ///< a device went down while the brake was on: release, then Idle
   kReasonReleaseDone = 6,        ///< the release that a Stop or a device fault began has finished
   kReasonEpisodeBound = 7,       ///< a resisting episode longer than both stance caps together (DESIGN §9.7)
+  kReasonReelTension = 8,        ///< a reel stopped: load-cell tension above supervisor.reel_max_tension_N (DESIGN §9.10)
+  kReasonReelPulled = 9,         ///< a reel stopped: the shaft unwound against the reel torque (the person pulls)
+  kReasonReelStall = 10,         ///< Reeling stopped: the cable did not come in (stalled against the person)
 };
 /// "stop_release", "single_stance_bound", ...; "none" for 0.
 const char* transition_reason_name(std::uint32_t r) noexcept;
@@ -141,6 +152,8 @@ inline constexpr FaultInfo kFaults[] = {
     {kFaultLoopStall, "loop_stall", "loop stalled", "the control loop stalled (outputs were switched off)"},
     {kFaultSwitchPattern, "switch_pattern", "switch pattern against the gait",
      "a foot-switch pattern contradicts the gait (stuck or dead switch): no resistance until plausible"},
+    {kFaultTethered, "tethered", "person still attached",
+     "the reel stopped: the person is still attached (tension, a pull against the reel, or a stall)"},
 };
 
 /// Which limit of the safety stage acted this tick (ControlOutput::limits).
@@ -167,7 +180,20 @@ enum class EventKind : std::uint8_t {
   kFaultCleared = 4,     ///< bits = cleared fault bits
   kCommandAccepted = 5,  ///< seq, a = CommandKind
   kCommandRejected = 6,  ///< seq, a = CommandKind, b = RejectReason
+  // 7..10 are the DDS bridge's own event kinds (gpt/dds/names.hpp).
+  kWarning = 11,         ///< an accepted command with a caveat: a = WarningCode, seq, bits = its figure
 };
+
+/// Event::a of kWarning.
+enum class WarningCode : std::uint8_t {
+  kNone = 0,
+  /// Start (or SetParam force_N) below the smallest force the brake can
+  /// control (its calibration dead zone, brake.dead_zone_current_A):
+  /// bits = that minimum in mN. The person feels only the residual friction.
+  kForceBelowMinimum = 1,
+};
+/// "force below the smallest controllable force", ...
+const char* warning_words(std::uint8_t code) noexcept;
 
 struct Event {
   EventKind kind = EventKind::kStateChanged;

@@ -1,6 +1,6 @@
 // gpt/dds/names.hpp — stable numbers of the DDS interface (idl/gpt.idl) and
 // their names. Numbers 0..5 of Reason and 0..6 of EventKind are the core's
-// (gpt/core/types.hpp); the bridge adds the ones below. Never renumber.
+// (gpt/core/types.hpp), and so are Reason 7 and EventKind 11; the bridge adds the ones below. Never renumber.
 #pragma once
 
 #include <cstdint>
@@ -18,6 +18,7 @@ enum class Reason : std::uint8_t {
   kUnknownCommand = 4,
   kMotorErrorLatched = 5,
   kDeviceFault = 6,    ///< a device is down (core::RejectReason::kDeviceFault)
+  kTethered = 7,       ///< the person is still attached (core::RejectReason::kTethered)
   kDuplicateSeq = 16,  ///< this sender already used this sequence number
   kStaleSeq = 17,      ///< lower than the sender's last sequence number
   kMalformed = 18,     ///< empty/unterminated/non-printable sender, or seq 0
@@ -38,6 +39,7 @@ enum class EventKind : std::uint8_t {
   kTrialSaved = 8,     ///< text = file written
   kEventsDropped = 9,  ///< bits = events the daemon lost (per-tick overflow)
   kRecordingFailed = 10,  ///< text = what failed (file, operation, errno text)
+  kWarning = 11,       ///< core::EventKind::kWarning: a = core::WarningCode, bits = its figure, text = in words
 };
 
 /// Bridge-local SetParam parameter (Command::param), beside gpt::core::ParamId 1..6.
