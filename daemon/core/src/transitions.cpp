@@ -49,10 +49,7 @@ bool output_allowed(State s, BrakeMode b, MotorMode m) noexcept {
   return false;
 }
 
-namespace {
-
-/// The model's spelling of a state.
-const char* pml_state(State s) noexcept {
+const char* promela_state_name(State s) noexcept {
   switch (s) {
     case State::kIdle: return "IDLE";
     case State::kNonResisting: return "NONRES";
@@ -64,6 +61,10 @@ const char* pml_state(State s) noexcept {
   }
   return "?";
 }
+
+namespace {
+
+const char* pml_state(State s) noexcept { return promela_state_name(s); }
 
 constexpr const char* kBrakeNames[] = {"B_OFF", "B_RESIST", "B_RELEASE", "B_LOCK"};
 constexpr const char* kMotorNames[] = {"M_OFF", "M_FC", "M_REEL", "M_HAPTIC"};

@@ -41,7 +41,7 @@ void enter(Rig& r, State s) {
       return;
     case State::kReeling:
       r.theta_true = 20.0;  // cable out: 20 rad since the zero
-      r.run(0.02);
+      r.run(0.3);  // let the estimate of the jump decay: a shaft that unwinds refuses Reel (tether check)
       r.tick(r.cmd(CommandKind::kReel));
       r.run(0.01);
       break;
@@ -409,6 +409,7 @@ TEST(StateMachine, ReelTimeoutRaisesFault) {
   p.supervisor.reel_timeout_s = 0.5;
   Rig r(p);
   enter(r, State::kReeling);
+  r.omega_true = -25.13;  // the cable comes in (no stall), but not by the timeout: 20 rad take 0.8 s
   const ControlOutput& o = r.run(0.6);
   EXPECT_EQ(o.state, State::kIdle);
   EXPECT_TRUE(o.faults & kFaultReelTimeout);

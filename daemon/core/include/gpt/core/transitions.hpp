@@ -168,6 +168,9 @@ bool is_transition(State from, State to, std::uint32_t reason) noexcept;
 /// Does the table allow this output in this state?
 bool output_allowed(State s, BrakeMode b, MotorMode m) noexcept;
 
+/// The model's spelling of a state: IDLE, NONRES, RES, RT, REEL, MREEL, MERR.
+const char* promela_state_name(State s) noexcept;
+
 /// The table as Promela macros for daemon/core/model/supervisor.pml:
 /// IS_ROW(f, t, g) and OUT_OK(s, b, m) (setup / test time; allocates).
 std::string promela_table();
