@@ -29,6 +29,7 @@ brake:
   rate_limit_A_s: 1000.0        # safety stage slew limit on rising |i| (ours, not the seed's)
   compensate_walking_angle: false  # §3.7 (GPT only)
   release_time_s: 0.2           # GPT releases other than toe-off (DESIGN §9.8); the force display's Stop is immediate
+  dead_zone_current_A: 0.0      # eq. 2.3.1 is 0 A up to ≈ 0.056 N·m: its zero is the smallest controllable force
 
 motor:
   kt_Nm_A: 0.08                 # eq. 3.3.1: k_t used by the controller (§2.3.2 measured 0.076)
@@ -62,6 +63,14 @@ supervisor:
   single_stance_cap_s: 1.0      # ... single stance: never longer than this (and this until 3 are known)
   double_support_min_s: 0.15    # ... double support: at least this (switches see 0–0.1 s while walking) ...
   double_support_cap_s: 0.5     # ... and at most this: the person stopped with both feet down
+  tether_check: true            # GPT profile only (DESIGN §9.10)
+  tether_tension_N: 2.0         # Reel refused while the load cell reads more (a free cable end reads ~0 N)
+  tether_speed_rad_s: 1.0       # ... or while the shaft unwinds faster than this (someone pulls the cable out)
+  reel_max_tension_N: 5.0       # a reel stops above this tension (the reel law makes ≈ 9 N at stall, eq. 3.3.1)
+  tether_window_s: 0.05         # ... or when the shaft unwinds against it, for this long
+  reel_stall_speed_rad_s: 2.0   # Reeling stops when the cable comes in slower than this ...
+  reel_stall_s: 0.3             # ... for this long (v_des = 25.13 rad/s is reached within ≈ 0.1 s)
+  load_cell_timeout_s: 0.1      # load-cell samples (62.5 Hz, §2.2.2) older than this are not used
 
 force_display:
   reel_threshold_rad: 3.0       # eq. 2.4.1: δ_th, reel only when δ = θ − x/r exceeds it

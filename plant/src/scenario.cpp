@@ -73,7 +73,7 @@ const std::vector<std::string> kRigKinds = {"gpt", "force_display"};
 const std::vector<std::string> kSubjectKinds = {"walker", "hand"};
 const std::vector<std::string> kFaultKinds = {"radio_loss",    "radio_burst",    "switch_stuck_on",
                                               "switch_dead",   "motor_runaway",  "encoder_glitch",
-                                              "cable_snap",    "serial_unplug"};
+                                              "cable_snap",    "serial_unplug",  "sensor_nan"};
 const std::vector<std::string> kScriptKinds = {"start",  "stop", "reel", "manual_reel_start",
                                                "manual_reel_stop", "set"};
 // Same numbering as core::HapticKind (the plant does not include core headers).
@@ -458,6 +458,7 @@ const char* to_string(FaultKind k) noexcept {
     case FaultKind::kEncoderGlitch: return "encoder_glitch";
     case FaultKind::kCableSnap: return "cable_snap";
     case FaultKind::kSerialUnplug: return "serial_unplug";
+    case FaultKind::kSensorNaN: return "sensor_nan";
   }
   return "?";
 }

@@ -40,6 +40,7 @@
 // clamped to ±222.41 N.
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "gpt/plant/sensors.hpp"
 #include "sensors_detail.hpp"
@@ -241,6 +242,12 @@ struct SensorModel::Impl {
     out.sonar_stamp_s = sonar_stamp_s;
     out.load_cell_N = load_N;
     out.load_cell_stamp_s = load_stamp_s;
+    if (faults.active(FaultKind::kSensorNaN, t) != nullptr) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      out.switches_stamp_s = nan;
+      out.encoder_stamp_s = nan;
+      out.load_cell_N = nan;
+    }
   }
 };
 

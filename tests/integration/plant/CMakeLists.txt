@@ -27,3 +27,10 @@ gpt_add_gtest(NAME gpt_safety_integration_test
   LABELS integration
   TIMEOUT 300)
 target_compile_definitions(gpt_safety_integration_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The fault matrix of docs/safety.md: one trial per fault, read from the recording.
+gpt_add_gtest(NAME gpt_fault_matrix_test
+  SOURCES test_fault_matrix.cpp
+  LIBS gpt_assembly gpt_plant gpt_core
+  LABELS integration
+  TIMEOUT 600)
+target_compile_definitions(gpt_fault_matrix_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

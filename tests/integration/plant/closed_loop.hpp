@@ -31,6 +31,7 @@ struct Sample {
   bool attached;
   std::uint32_t faults;   ///< core::FaultBit mask of the tick (the recording's `faults` column)
   double force_des_N;     ///< the core's desired cable force
+  double brake_torque_Nm; ///< torque the brake applies to the shaft (truth; includes its friction τ_0)
 };
 
 struct RunResult {
@@ -69,7 +70,8 @@ inline RunResult run_closed_loop(const Scenario& s, const core::Params& params, 
       rr.samples.push_back(Sample{t, g.r_contact, g.ur_contact, g.wearable_switches, g.tension_N, g.path_force_N,
                                   g.pelvis_v_m_s, g.pelvis_x_m, g.brake_applied_A, g.motor_applied_A,
                                   g.shaft_speed_rad_s, g.shaft_angle_rad, g.grf_r_N, g.grf_ur_N, x.state,
-                                  static_cast<WalkerMode>(g.walker_mode), g.attached, x.faults, x.force_des_N});
+                                  static_cast<WalkerMode>(g.walker_mode), g.attached, x.faults, x.force_des_N,
+                                  g.brake_torque_Nm});
     }
   }
   rr.stats = rig.plant->stats();

@@ -108,6 +108,10 @@ enum class FaultKind : std::uint8_t {
   kEncoderGlitch = 5,  ///< encoder jumps by `value` counts at t_s (once)
   kCableSnap = 6,      ///< cable tension 0 from t_s on (permanent)
   kSerialUnplug = 7,   ///< encoder/serial data stop updating during the window
+  /// A driver delivers garbage: during the window the frame's radio and
+  /// encoder stamps and the load cell read NaN (the values of a broken
+  /// parser; the core must neither act on them nor pass them to an output).
+  kSensorNaN = 8,
 };
 
 struct FaultEvent {

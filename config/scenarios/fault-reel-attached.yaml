@@ -1,0 +1,23 @@
+# Reel pressed while the person still stands clipped to the cable (DESIGN §9.10).
+# The default 40 % BL walk (56 N): walking ≈ 1.5 to 13.5 s, then the person
+# stands and the harness comes off at ≈ 15.5 s (walk.detach_delay_s 2 s).
+# Stop at 14.0 s, Reel at 14.3 s while attached: the seed's reel pulls the
+# standing person (the reel law's ≈ 9 N at stall, eq. 3.3.1) until the
+# harness comes off; the shipped core must refuse the reel or stop it
+# (load-cell tension, a stall) within its bounds. Reel again at 17.0 s with
+# the harness off: the cable comes in (588 rad at 25 rad/s, ≈ 24 s).
+name: fault-reel-attached
+description: "Reel while the person is still attached, then again once the harness is off"
+seed: 11
+end_time_s: 45
+
+rig:
+  kind: gpt
+
+faults: []
+
+script:
+  - {t_s: 1.0,  command: start, subject: 0, percent_bl: 40, baseline_N: 140}
+  - {t_s: 14.0, command: stop}
+  - {t_s: 14.3, command: reel}
+  - {t_s: 17.0, command: reel}
