@@ -66,7 +66,7 @@ supervisor:
   tether_check: true            # GPT profile only (DESIGN §9.10)
   tether_tension_N: 2.0         # Reel refused while the load cell reads more (a free cable end reads ~0 N)
   tether_speed_rad_s: 1.0       # ... or while the shaft unwinds faster than this (someone pulls the cable out)
-  reel_max_tension_N: 5.0       # a reel stops above this tension (the reel law makes ≈ 9 N at stall, eq. 3.3.1)
+  reel_max_tension_N: 3.0       # a reel stops above this tension (a free cable end: ≈ 0 N; a stalled reel on a standing person: ≈ 5 N)
   tether_window_s: 0.05         # ... or when the shaft unwinds against it, for this long
   reel_stall_speed_rad_s: 2.0   # Reeling stops when the cable comes in slower than this ...
   reel_stall_s: 0.3             # ... for this long (v_des = 25.13 rad/s is reached within ≈ 0.1 s)

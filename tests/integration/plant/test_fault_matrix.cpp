@@ -296,15 +296,16 @@ TEST(FaultMatrix, ReelWhileAttached) {
   EXPECT_LE(std::fabs(ship.samples.back().theta_rad), 1.0) << "the cable is in";
 
   // The checks during the reel, each alone: the pre-check's load-cell bound
-  // raised out of reach (the reel starts on the standing person), then also
-  // the reel's tension bound (only the stall is left: a rig without a load cell).
+  // raised out of reach (the reel starts on the standing person: the shipped
+  // 3 N tension bound stops it), then also the reel's tension bound (only the
+  // stall is left, as on a rig without a load cell).
   struct Variant {
     const char* name;
     double tether_tension_N, reel_max_tension_N;
     std::uint32_t reason_fault;
     double bound_s;
   };
-  for (const Variant& v : {Variant{"tension above 3 N during the reel", 100.0, 3.0, core::kFaultTethered, 0.05 + 0.02},
+  for (const Variant& v : {Variant{"tension during the reel", 100.0, 3.0, core::kFaultTethered, 0.05 + 0.02},
                            Variant{"stall", 100.0, 100.0, core::kFaultTethered, 0.3 + 0.01}}) {
     core::Params p = shipped_params();
     p.supervisor.tether_tension_N = v.tether_tension_N;

@@ -55,9 +55,10 @@ TEST(Tether, ReelRefusedWhileTheLoadCellShowsTension) {
   EXPECT_EQ(r.c.state(), State::kIdle);
   EXPECT_STREQ(reject_words(static_cast<std::uint8_t>(RejectReason::kTethered)),
                "the person is still attached (unclip the harness first)");
-  // Manual Reel obeys the reel's own force bound (5 N is not above reel_max_tension_N = 5 N)...
+  // Manual Reel obeys the reel's own force bound (2.5 N is not above reel_max_tension_N = 3 N)...
+  for (int i = 0; i < 10; ++i) tick_lc(r, 2.5);
   c = r.cmd(CommandKind::kManualReelStart);
-  reply(r, tick_lc(r, 5.0, c), c.seq, ok);
+  reply(r, tick_lc(r, 2.5, c), c.seq, ok);
   EXPECT_TRUE(ok);
   r.tick(r.cmd(CommandKind::kManualReelStop));
   // ... and is refused above it.
@@ -90,7 +91,7 @@ TEST(Tether, TensionDuringTheReelStopsIt) {
   start_reel(r);
   r.omega_true = -25.13;
   for (int i = 0; i < 100; ++i) ASSERT_EQ(tick_lc(r, 0.5).state, State::kReeling);
-  // the cable goes taut on a person: tension above reel_max_tension_N (5 N)
+  // the cable goes taut on a person: tension above reel_max_tension_N (3 N)
   long why = -1;
   int ticks = 0;
   for (; ticks < 200 && r.c.state() == State::kReeling; ++ticks) why = reason_to_idle(tick_lc(r, 8.0));

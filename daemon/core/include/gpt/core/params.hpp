@@ -169,10 +169,11 @@ struct SupervisorParams {
   /// (0.131 N·m / r = 8.2 N at most) shows more.
   double tether_tension_N = 2.0;
   double tether_speed_rad_s = 1.0;
-  /// Reel force bound: the reel law (eq. 3.3.1) makes at most ≈ 0.143 N·m,
-  /// i.e. ≈ 9 N at the cable, less the 8.2 N of friction while the cable
-  /// runs; a free cable end needs none of it.
-  double reel_max_tension_N = 5.0;
+  /// Reel force bound: a free cable end needs no tension to come in; on the
+  /// calibrated plant a reel stalled on a standing person pulls ≈ 5 N (the
+  /// reel law's 0.143 N·m at most, eq. 3.3.1, against the brake's and motor's
+  /// friction), and the idle spool's friction already holds ≈ 5 N on them.
+  double reel_max_tension_N = 3.0;
   double tether_window_s = 0.05;
   /// A reel settles near v_des = 25.13 rad/s (eq. 3.3.1) within ≈ 0.1 s on the
   /// calibrated plant; a reel held below 2 rad/s for 0.3 s pulls against

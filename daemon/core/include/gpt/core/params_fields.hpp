@@ -122,7 +122,7 @@ void visit_params(P& p, V& v) {
     v.flag("tether_check", s.tether_check, "DESIGN §9.10 (false = the seed's reel, §3.3.4)");
     v.real("tether_tension_N", s.tether_tension_N, above_upto(0, 100), "N", "DESIGN §9.10");
     v.real("tether_speed_rad_s", s.tether_speed_rad_s, above_upto(0, 100), "rad/s", "DESIGN §9.10");
-    v.real("reel_max_tension_N", s.reel_max_tension_N, above_upto(0, 100), "N", "DESIGN §9.10 (eq. 3.3.1 makes ≈ 9 N)");
+    v.real("reel_max_tension_N", s.reel_max_tension_N, above_upto(0, 100), "N", "DESIGN §9.10 (eq. 3.3.1)");
     v.real("tether_window_s", s.tether_window_s, closed(0, 1), "s", "DESIGN §9.10");
     v.real("reel_stall_speed_rad_s", s.reel_stall_speed_rad_s, closed(0, 100), "rad/s", "DESIGN §9.10 (v_des, eq. 3.3.1)");
     v.real("reel_stall_s", s.reel_stall_s, above_upto(0, 60), "s", "DESIGN §9.10");
