@@ -9,7 +9,7 @@
 name: fault-reel-attached
 description: "Reel while the person is still attached, then again once the harness is off"
 seed: 11
-end_time_s: 45
+end_time_s: 48
 
 rig:
   kind: gpt

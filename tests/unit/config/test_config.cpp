@@ -167,14 +167,14 @@ TEST(Config, RoundTripThroughCanonicalYaml) {
 }  // namespace
 
 // config/gpt-seed.yaml: the shipped defaults with the safety additions of
-// DESIGN §9.7–§9.9 set to the seed's Fig. 3.6 (docs/control-core.md).
+// DESIGN §9.7–§9.10 set to the seed's Fig. 3.6 (docs/control-core.md).
 TEST(Config, SeedFileIsTheDefaultsWithTheSeedsBehaviour) {
   const Config file = gpt::config::load_file(std::string(GPT_SOURCE_DIR) + "/config/gpt-seed.yaml");
   const Config minimal = gpt::config::load_string(
       "brake: {release_time_s: 0.0}\n"
       "gait: {check_plausibility: false}\n"
       "supervisor: {gentle_start_steps: 1, single_stance_cap_s: 3600.0, double_support_min_s: 3600.0, "
-      "double_support_cap_s: 3600.0}\n",
+      "double_support_cap_s: 3600.0, tether_check: false}\n",
       "minimal.yaml");
   EXPECT_EQ(gpt::config::to_yaml(file), gpt::config::to_yaml(minimal));
   EXPECT_NE(gpt::config::digest(file), gpt::config::digest(gpt::config::defaults()));

@@ -366,6 +366,9 @@ TEST(ShippedScenarios, TrialTimingLeavesRoomForWalkDetachReelAndReturn) {
     for (const auto& f : s.faults) runaway |= f.kind == gp::FaultKind::kMotorRunaway;
     // A Stop during the walk is itself the fault under test there (DESIGN §9.8).
     const bool stop_mid_walk = s.name == "fault-stop-at-peak";
+    // A Reel before the harness is off is the fault under test there (DESIGN §9.10);
+    // its Stop and first Reel follow the walk as the plant measured it (13.5 s).
+    const bool reel_attached = s.name == "fault-reel-attached";
     const double walk_s = s.subject.reaction_time_s + 2.0 * s.walk.distance_m / s.subject.speed_m_s;
     const double reel_s = 1.2 * s.walk.distance_m / reel_speed_m_s(s);  // +20 %: spin-up, slow end
     const double back_s = s.walk.distance_m / s.walk.return_speed_m_s;
@@ -383,13 +386,14 @@ TEST(ShippedScenarios, TrialTimingLeavesRoomForWalkDetachReelAndReturn) {
         ++starts;
       } else if (c.kind == gp::ScriptKind::kStop) {
         ASSERT_GE(start, 0.0);
-        if (!stop_mid_walk) EXPECT_GE(c.t_s, start + walk_s) << "stop before the walk ends";
+        if (!stop_mid_walk && !reel_attached) EXPECT_GE(c.t_s, start + walk_s) << "stop before the walk ends";
         stop = c.t_s;
       } else if (c.kind == gp::ScriptKind::kReel) {
         ASSERT_GE(stop, 0.0);
-        EXPECT_GE(c.t_s, stop + 0.5);
-        EXPECT_GE(c.t_s, start + walk_s + s.walk.detach_delay_s)
-            << "reel before detaching";
+        if (!reel_attached) {
+          EXPECT_GE(c.t_s, stop + 0.5);
+          EXPECT_GE(c.t_s, start + walk_s + s.walk.detach_delay_s) << "reel before detaching";
+        }
         reel = c.t_s;
       }
     }

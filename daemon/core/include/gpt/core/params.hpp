@@ -223,8 +223,8 @@ struct Params {
 
 /// The seed's own Fig. 3.6 behaviour, for research and for tests of the
 /// loop's time base: the defaults with the safety additions of DESIGN
-/// §9.7–§9.9 switched off (one-step gentle start, immediate Stop release, no
-/// stance bounds, no switch-pattern check). config/gpt-seed.yaml ships it.
+/// §9.7–§9.10 switched off (one-step gentle start, immediate Stop release, no
+/// stance bounds, no switch-pattern check, no tether check). config/gpt-seed.yaml ships it.
 Params seed_behaviour_params();
 
 /// Defaults for the chapter-2 force display (brake B28D37H38, r = 1.27 cm).
