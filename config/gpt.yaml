@@ -25,7 +25,7 @@ brake:
   rate_limit_A_s: 1000.0        # safety stage slew limit on rising |i| (ours, not the seed's)
   compensate_walking_angle: false  # §3.7: divide the torque by cos α when α is known
   release_time_s: 0.2           # Stop / fault / stance-bound releases fall to 0 A over this (DESIGN §9.8; 0 = the seed's Stop)
-  dead_zone_current_A: 0.016    # eq. 3.3.2 at τ_0 = 0.11 N·m: a Start below 6.92 N (τ_0 / r) is warned
+  dead_zone_current_A: 0.016    # eq. 3.3.2 at τ_0 = 0.11 N·m: a Start below 6.91 N (≈ τ_0 / r) is warned
 
 motor:
   kt_Nm_A: 0.08                 # eq. 3.3.1: k_t used by the controller (§2.3.2 measured 0.076)

@@ -326,7 +326,7 @@ TEST(FaultMatrix, ReelWhileAttached) {
 
 namespace {
 
-// A Start below the smallest controllable force (6.92 N, the brake's dead
+// A Start below the smallest controllable force (6.91 N, the brake's dead
 // zone; gptctl status shows it): the brake current stays inside the dead
 // zone and the person feels the residual friction of a 0 N trial, which is
 // why the core warns (MinimumForce.* in tests/unit/core).

@@ -64,7 +64,7 @@ struct BrakeParams {
   /// torque to the inherent friction τ_0 (eq. 3.3.2 itself puts τ_0 =
   /// 0.11 N·m at i = 0.016 A; docs/plant.md "brake dead zone"). The smallest
   /// controllable force is the force whose model current first exceeds it
-  /// (6.9 N on the GPT: τ_0 / r); a Start below it is accepted with a warning.
+  /// (6.91 N on the GPT: ≈ τ_0 / r); a Start below it is accepted with a warning.
   double dead_zone_current_A = 0.016;
 };
 
