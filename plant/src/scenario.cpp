@@ -30,7 +30,7 @@
 //     - { t_s (REQUIRED), duration_s (>= 0, 0 = until the end),
 //         kind (REQUIRED): radio_loss|radio_burst|switch_stuck_on|switch_dead|
 //                          motor_runaway|encoder_glitch|cable_snap|serial_unplug|
-//                          radio_unplug|wire_corrupt (the last acts only on gpt-plant's wires),
+//                          radio_unplug|wire_corrupt|sensor_nan (wire_corrupt acts only on gpt-plant's wires),
 //         value (radio_loss: loss probability [0,1]; wire_corrupt: probability a
 //                byte is corrupted [0,1]; motor_runaway: A, < 0 = reel
 //                direction; encoder_glitch: counts, integer, != 0),
@@ -80,7 +80,7 @@ const std::vector<std::string> kSubjectKinds = {"walker", "hand"};
 const std::vector<std::string> kFaultKinds = {"radio_loss",    "radio_burst",    "switch_stuck_on",
                                               "switch_dead",   "motor_runaway",  "encoder_glitch",
                                               "cable_snap",    "serial_unplug",  "radio_unplug",
-                                              "wire_corrupt"};
+                                              "wire_corrupt",  "sensor_nan"};
 const std::vector<std::string> kScriptKinds = {"start",  "stop", "reel", "manual_reel_start",
                                                "manual_reel_stop", "set"};
 // Same numbering as core::HapticKind (the plant does not include core headers).
@@ -492,6 +492,7 @@ const char* to_string(FaultKind k) noexcept {
     case FaultKind::kSerialUnplug: return "serial_unplug";
     case FaultKind::kRadioUnplug: return "radio_unplug";
     case FaultKind::kWireCorrupt: return "wire_corrupt";
+    case FaultKind::kSensorNaN: return "sensor_nan";
   }
   return "?";
 }

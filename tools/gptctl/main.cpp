@@ -98,6 +98,7 @@ void print_status(const gpt_dds_Status& s, bool json, const gpt_dds_Telemetry* t
     std::printf("real time       %s%s\n", s.rt_status, s.degraded ? " [DEGRADED]" : "");
     std::printf("control rate    %g Hz, telemetry %g Hz, max force %g N\n", s.control_rate_Hz, s.telemetry_rate_Hz,
                 s.max_force_N);
+    std::printf("min force       %.2f N (brake dead zone: a Start below it is warned)\n", s.min_force_N);
     std::printf("software        %s, %s\n", s.software_version, s.dds_version);
     std::printf("commands        %llu accepted, %llu rejected\n", static_cast<unsigned long long>(s.commands_accepted),
                 static_cast<unsigned long long>(s.commands_rejected));

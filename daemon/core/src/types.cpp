@@ -48,6 +48,7 @@ const char* reject_words(std::uint8_t r) noexcept {
     case 6: return "a device is down (wait until it is back)";
     case 7: return "beyond what the motor alone can hold (the brake is disconnected)";
     case 8: return "needs an actuator that is disconnected from the shaft";
+    case 9: return "the person is still attached (unclip the harness first)";
     case 16: return "duplicate sequence number";
     case 17: return "stale sequence number";
     case 18: return "malformed command (sender or seq)";
@@ -68,8 +69,17 @@ const char* to_string(RejectReason r) noexcept {
     case RejectReason::kDeviceFault: return "DeviceFault";
     case RejectReason::kBeyondMotorAlone: return "BeyondMotorAlone";
     case RejectReason::kActuatorDisconnected: return "ActuatorDisconnected";
+    case RejectReason::kTethered: return "Tethered";
   }
   return "Unknown";
+}
+
+const char* warning_words(std::uint8_t code) noexcept {
+  switch (code) {
+    case 0: return "none";
+    case 1: return "force below the smallest controllable force (brake dead zone)";
+    default: return "unknown warning";
+  }
 }
 
 const char* to_string(HapticKind h) noexcept {
@@ -98,6 +108,9 @@ const char* transition_reason_name(std::uint32_t r) noexcept {
     case kReasonDeviceFault: return "device_fault";
     case kReasonReleaseDone: return "release_done";
     case kReasonEpisodeBound: return "episode_bound";
+    case kReasonReelTension: return "reel_tension";
+    case kReasonReelPulled: return "reel_pulled";
+    case kReasonReelStall: return "reel_stall";
     default: return "unknown";
   }
 }

@@ -61,6 +61,7 @@ Json status_json(const gpt_dds_Status& s) {
       {"control_rate_Hz", num<Json>(s.control_rate_Hz)},
       {"telemetry_rate_Hz", num<Json>(s.telemetry_rate_Hz)},
       {"max_force_N", num<Json>(s.max_force_N)},
+      {"min_force_N", num<Json>(s.min_force_N)},
       {"last_trial_file", str(s.last_trial_file)},
       {"commands_accepted", s.commands_accepted},
       {"commands_rejected", s.commands_rejected},

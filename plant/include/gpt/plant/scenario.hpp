@@ -133,6 +133,10 @@ enum class FaultKind : std::uint8_t {
   kSerialUnplug = 7,   ///< encoder/serial data stop updating during the window (gpt-plant: the mcu line is closed)
   kRadioUnplug = 8,    ///< the radio's serial line is gone during the window (in-process: no frames; gpt-plant: the xbee line is closed)
   kWireCorrupt = 9,    ///< gpt-plant only: each byte on every wire link is corrupted with probability `value`
+  /// A driver delivers garbage: during the window the frame's radio and
+  /// encoder stamps and the load cell read NaN (the values of a broken
+  /// parser; the core must neither act on them nor pass them to an output).
+  kSensorNaN = 10,
 };
 
 struct FaultEvent {
