@@ -175,7 +175,7 @@ void parse_log(const std::string& log, RunResult& r) {
   if (!t0.empty()) r.t0_mono_s = std::atof(t0.c_str());
   r.rt = after(log, "control thread: ");
   const std::string ov = after(log, "loop: overruns ");
-  if (ov.empty() || std::sscanf(ov.c_str(), "%llu, missed cycles %llu, backend errors %llu", &r.overruns, &r.missed,
+  if (ov.empty() || std::sscanf(ov.c_str(), "%llu, missed cycles %llu, device errors %llu", &r.overruns, &r.missed,
                                 &r.backend_errors) != 3) {
     r.problem = "no 'loop: overruns' line in gptd's log";
     return;
