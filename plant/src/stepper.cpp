@@ -127,9 +127,50 @@ void Stepper::set_state(const StateVec& x) noexcept {
   force_reinit_ = true;
 }
 
+// [control thread] Classical RK4 with equal steps of at most rk4_h_s_ over
+// [t_, t1]; the input is held, as for CVODE. Fails on a non-finite state
+// (the explicit method is unstable when the step is too long for the
+// stiff shaft mode, see the header comment).
+bool Stepper::advance_rk4(double t1, const ModelInput& u) noexcept {
+  auto& m = *impl_;
+  const double span = t1 - t_;
+  const auto n = static_cast<long>(std::ceil(span / rk4_h_s_ * (1.0 - 1e-12)));
+  const double h = span / static_cast<double>(n < 1 ? 1 : n);
+  double k1[kStateCount], k2[kStateCount], k3[kStateCount], k4[kStateCount], xt[kStateCount];
+  double* x = x_.data();
+  double t = t_;
+  for (long i = 0; i < (n < 1 ? 1 : n); ++i) {
+    derivative(t, x, u, *m.p, k1);
+    for (int j = 0; j < kStateCount; ++j) xt[j] = x[j] + 0.5 * h * k1[j];
+    derivative(t + 0.5 * h, xt, u, *m.p, k2);
+    for (int j = 0; j < kStateCount; ++j) xt[j] = x[j] + 0.5 * h * k2[j];
+    derivative(t + 0.5 * h, xt, u, *m.p, k3);
+    for (int j = 0; j < kStateCount; ++j) xt[j] = x[j] + h * k3[j];
+    derivative(t + h, xt, u, *m.p, k4);
+    for (int j = 0; j < kStateCount; ++j) x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+    t = t_ + static_cast<double>(i + 1) * h;
+    m.acc.rhs_evals += 4;
+    ++m.acc.steps;
+  }
+  t_ = t1;
+  for (int j = 0; j < kStateCount; ++j) {
+    if (!std::isfinite(x[j])) {
+      ++m.acc.failures;
+      return false;
+    }
+  }
+  return true;
+}
+
 // [control thread]
 bool Stepper::advance(double t1, const ModelInput& u, bool discontinuity) noexcept {
   auto& m = *impl_;
+  if (rk4_h_s_ > 0.0) {
+    m.u = &u;
+    ++m.acc.periods;
+    force_reinit_ = false;
+    return !(t1 > t_) || advance_rk4(t1, u);
+  }
   m.u = &u;
   ++m.acc.periods;
   if (!(t1 > t_)) return true;

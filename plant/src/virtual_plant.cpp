@@ -197,6 +197,7 @@ const TruthSample& VirtualPlant::truth_sample() const noexcept { return impl_->t
 const ModelParams& VirtualPlant::model_params() const noexcept { return impl_->p; }
 const Walker& VirtualPlant::walker() const noexcept { return impl_->walker; }
 StepperStats VirtualPlant::stats() const noexcept { return impl_->stepper.stats(); }
+void VirtualPlant::use_fixed_step_rk4(double h_s) noexcept { impl_->stepper.set_fixed_step_rk4(h_s); }
 ActuatorCommand VirtualPlant::applied_command() const noexcept {
   return ActuatorCommand{impl_->u.brake_cmd_A, impl_->u.motor_cmd_A};
 }

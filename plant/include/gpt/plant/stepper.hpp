@@ -42,6 +42,14 @@ class Stepper {
   /// the input or state was changed discontinuously at the current time.
   /// Returns false if the integrator failed even after a re-init.
   bool advance(double t1_s, const ModelInput& u, bool discontinuity) noexcept;
+  /// Reference stepping for benchmarks (docs/performance.md, figure 2):
+  /// h_s > 0 replaces CVODE by the classical fixed-step 4th-order
+  /// Runge–Kutta method with at most h_s per step (each period is split into
+  /// equal steps); 0 goes back to CVODE. Setup time only.
+  void set_fixed_step_rk4(double h_s) noexcept {
+    rk4_h_s_ = h_s > 0.0 ? h_s : 0.0;
+    force_reinit_ = true;  // CVODE restarts from the current state if chosen again
+  }
   /// [control thread] Overwrite the state (a discontinuity; next advance re-inits).
   void set_state(const StateVec& x) noexcept;
 
@@ -55,6 +63,8 @@ class Stepper {
   StateVec x_{};
   double t_ = 0.0;
   bool force_reinit_ = false;
+  double rk4_h_s_ = 0.0;
+  bool advance_rk4(double t1_s, const ModelInput& u) noexcept;
 };
 
 }  // namespace gpt::plant

@@ -55,6 +55,9 @@ class VirtualPlant : public gpt::Device, public gpt::SimLink {
   const ModelParams& model_params() const noexcept;
   const Walker& walker() const noexcept;
   StepperStats stats() const noexcept;
+  /// Benchmarks only: step the model with fixed-step RK4 of at most h_s
+  /// instead of CVODE (Stepper::set_fixed_step_rk4). Setup time only.
+  void use_fixed_step_rk4(double h_s) noexcept;
   /// The command the plant actually applies (after clamp and runaway fault).
   ActuatorCommand applied_command() const noexcept;
   /// The switch mask the wearable reads (before the radio), for delay analysis.
