@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace gpt::yamlcheck {
 
@@ -139,17 +140,25 @@ void Reader::issue_at(const YAML::Node& n, const std::string& p, const std::stri
 
 void Reader::error(const std::string& message, const char* key) {
   if (key && has(key)) {
-    issue_at(node_[key], sub(key), message);
+    issue_at(at(key), sub(key), message);
   } else {
     issue_at(node_, key ? sub(key) : path_, message);
   }
 }
 
-bool Reader::has(const char* key) const { return node_.IsMap() && node_[key].IsDefined(); }
+bool Reader::has(const char* key) const { return node_.IsMap() && at(key).IsDefined(); }
+
+// yaml-cpp's non-const operator[] inserts a (key, undefined value) pair for a
+// key the mapping lacks, and even a found key costs a node for the
+// comparison; those nodes live as long as the whole document. Every loader
+// asks for every key it knows, so a scenario of N script commands held
+// ~100 dead nodes per command (~5 KB) until loading ended. The const
+// operator[] only reads.
+YAML::Node Reader::at(const char* key) const { return std::as_const(node_)[key]; }
 
 YAML::Node Reader::lookup(const char* key, bool required) {
   used_.insert(key);
-  YAML::Node n = node_[key];
+  YAML::Node n = at(key);
   if (!n.IsDefined()) {
     if (required) issue_at(node_, sub(key), "required key is missing");
     return YAML::Node(YAML::NodeType::Undefined);
@@ -285,7 +294,7 @@ bool Reader::get_enum(const char* key, int& out, const std::vector<std::string>&
   }
   std::string list;
   for (const auto& nm : names) list += (list.empty() ? "" : ", ") + nm;
-  issue_at(node_[key], sub(key), "'" + s + "' is not one of: " + list);
+  issue_at(at(key), sub(key), "'" + s + "' is not one of: " + list);
   return false;
 }
 bool Reader::opt_enum(const char* key, int& out, const std::vector<std::string>& names) {

@@ -114,6 +114,7 @@ class Reader {
 
  private:
   YAML::Node lookup(const char* key, bool required);
+  YAML::Node at(const char* key) const;  ///< read-only lookup (adds nothing to the document)
   void issue_at(const YAML::Node& n, const std::string& path, const std::string& msg);
   std::string sub(const char* key) const;
   bool check_range(const YAML::Node& n, const std::string& p, double v, Range r);
