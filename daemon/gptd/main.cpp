@@ -8,6 +8,7 @@
 // shutdown), control (the only SCHED_FIFO thread), recorder/logger, status
 // line (--status), watchdog supervisor (when $WATCHDOG_USEC is set). Exit
 // codes: see kExit* below and docs/daemon.md.
+#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
 
@@ -85,6 +86,26 @@ void print_stats(const gpt::runtime::ControlLoop& loop, const gpt::runtime::Sess
                ex.min_s * 1e6, ex.mean_s * 1e6, ex.p50_s * 1e6, ex.p99_s * 1e6, ex.p999_s * 1e6, ex.max_s * 1e6);
   spdlog::info("loop: overruns {}, missed cycles {}, device errors {}", st.overruns(), st.missed_cycles(),
                session.device_errors());
+}
+
+struct ResidentMemory {
+  double rss_MB = 0.0;   ///< VmRSS now
+  double peak_MB = 0.0;  ///< VmHWM: the most ever resident
+};
+
+/// The process's resident memory from /proc/self/status (Linux), for the exit log.
+ResidentMemory resident_memory() {
+  ResidentMemory m;
+  if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    while (std::fgets(line, sizeof line, f)) {
+      double kB = 0.0;
+      if (std::sscanf(line, "VmRSS: %lf kB", &kB) == 1) m.rss_MB = kB / 1024.0;
+      if (std::sscanf(line, "VmHWM: %lf kB", &kB) == 1) m.peak_MB = kB / 1024.0;
+    }
+    std::fclose(f);
+  }
+  return m;
 }
 
 struct ParamPrinter : gpt::core::KeyPath {
@@ -345,10 +366,16 @@ int main(int argc, char** argv) {
   }
 
   // --- rings, recorder
-  gpt::runtime::TelemetryRing rec_ring(1u << 14);
-  gpt::runtime::TelemetryRing status_ring(256);
+  // Real time: 16 s of samples ride out a disk stall without a drop. Virtual
+  // time: the loop waits for the recorder, so the ring only has to cover the
+  // recorder's 2 ms naps at the fastest production rate (a few samples per
+  // µs). Every slot is constructed (touched) up front, and a page fault costs
+  // tens of µs on a virtual machine: 12.8 MB of ring was most of a --fast
+  // run's start-up and of its RSS.
+  gpt::runtime::TelemetryRing rec_ring(fast ? 1u << 12 : 1u << 14);
+  gpt::runtime::TelemetryRing status_ring(status ? 256 : 2);
   gpt::runtime::CommandMailbox mailbox;
-  gpt::runtime::TelemetryRing dds_ring(1u << 12);
+  std::unique_ptr<gpt::runtime::TelemetryRing> dds_ring;  // only with DDS
   std::unique_ptr<gpt::dds::Bridge> bridge;
   if (!no_dds) {
     gpt::dds::BridgeOptions bo;
@@ -364,7 +391,8 @@ int main(int argc, char** argv) {
       // flood of other commands never delays a Stop by more than one tick.
       gpt::runtime::CommandRing& commands = mailbox.add_producer();
       gpt::runtime::CommandRing& stops = mailbox.add_producer();
-      bridge = std::make_unique<gpt::dds::Bridge>(bo, dds_ring, commands, &stops);
+      dds_ring = std::make_unique<gpt::runtime::TelemetryRing>(1u << 12);
+      bridge = std::make_unique<gpt::dds::Bridge>(bo, *dds_ring, commands, &stops);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gptd: DDS: %s\n", e.what());
       devices.stop();
@@ -408,6 +436,11 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  // Loading a long scenario builds a large yaml-cpp tree (about 3 KB per
+  // script command) that is gone by now: hand the freed heap back to the
+  // system before the run (and before mlockall pins it).
+  malloc_trim(0);
+
   gpt::runtime::LoopOptions lo;
   lo.period_s = period_s;
   lo.fast = fast;
@@ -427,14 +460,19 @@ int main(int argc, char** argv) {
 
   gpt::runtime::Session session(devices, *controller, std::move(script), rig.sim, &mailbox);
   gpt::runtime::ControlLoop loop(session, lo, rec_ring, status ? &status_ring : nullptr);
-  if (bridge) loop.add_telemetry_ring(dds_ring);
+  if (bridge) loop.add_telemetry_ring(*dds_ring);
 
   // Signals are taken synchronously by the main thread only.
   sigset_t sigs;
   sigemptyset(&sigs);
   sigaddset(&sigs, SIGINT);
   sigaddset(&sigs, SIGTERM);
+  // The control thread's last act: wake the main thread, which would
+  // otherwise notice the end of a --fast run only at its next 100 ms poll.
+  const int loop_done_sig = SIGRTMIN;
+  sigaddset(&sigs, loop_done_sig);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
+  const pthread_t main_thread = pthread_self();
 
   std::unique_ptr<gpt::runtime::StatusLine> status_line;
   if (status) status_line = std::make_unique<gpt::runtime::StatusLine>(
@@ -448,7 +486,10 @@ int main(int argc, char** argv) {
   std::atomic<bool> producer_done{false};
   std::thread rec_thread([&] { recorder->run(producer_done); });
   if (bridge) bridge->start();
-  std::thread ctl_thread([&] { loop.run(); });
+  std::thread ctl_thread([&] {
+    loop.run();
+    pthread_kill(main_thread, loop_done_sig);
+  });
 
   // READY=1 only once the backend is active and the loop has ticked.
   while (!loop.finished() && loop.ticks() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -504,6 +545,10 @@ int main(int argc, char** argv) {
   spdlog::info("recorder: {} samples, {} trials completed, {} failed, {} recorder drops{}", recorder->samples_seen(),
                recorder->trials_completed(), recorder->trials_failed(), rec_ring.dropped(),
                record_dir.empty() ? "" : ", files in " + record_dir);
+  {
+    const ResidentMemory m = resident_memory();
+    spdlog::info("memory: resident {:.1f} MB, peak {:.1f} MB", m.rss_MB, m.peak_MB);
+  }
   if (!recorder->error().empty()) spdlog::error("recording failed: {} (exit code {})", recorder->error(), kExitOther);
   if (loop.stalled()) spdlog::warn("control loop was stalled on purpose (--test-stall-after)");
   spdlog::info("gptd stopped ({})", gpt::runtime::to_string(loop.end_reason()));

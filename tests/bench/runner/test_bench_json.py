@@ -60,7 +60,7 @@ def test_measured_here(run):
     alloc = [r for r in by["1"] if r["name"].startswith("allocations per step")]
     assert alloc and alloc[0]["ours"] == 0, alloc
     assert any(isinstance(r["ours"], float) and r["ours"] > 1 for r in by["2"])
-    assert len([r for r in by["5"] if isinstance(r["ours"], float)]) == 6
+    assert len([r for r in by["5"] if isinstance(r["ours"], float)]) == 9  # peak RSS x 6, resident at the end x 3
     assert len([r for r in by["6"] if isinstance(r["ours"], float)]) == 4
 
 
