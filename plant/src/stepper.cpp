@@ -121,6 +121,11 @@ Stepper::Stepper(const ModelParams& p, double t0, const StateVec& x0, double rto
 
 Stepper::~Stepper() = default;
 
+void Stepper::set_run_ahead(double max_step_s) noexcept {
+  run_ahead_s_ = max_step_s > 0.0 ? max_step_s : 0.0;
+  CVodeSetMaxStep(impl_->mem, run_ahead_s_);  // 0: no limit (CVODE's default)
+}
+
 // [control thread]
 void Stepper::set_state(const StateVec& x) noexcept {
   x_ = x;
@@ -183,7 +188,7 @@ bool Stepper::advance(double t1, const ModelInput& u, bool discontinuity) noexce
   };
   if (discontinuity || force_reinit_) reinit();
   force_reinit_ = false;
-  CVodeSetStopTime(m.mem, t1);
+  if (!(run_ahead_s_ > 0.0)) CVodeSetStopTime(m.mem, t1);
   double tret = t_;
   int flag = CVode(m.mem, t1, m.y, &tret, CV_NORMAL);
   if (flag < 0) {

@@ -35,6 +35,13 @@ struct VirtualPlant::Impl {
         sensors(s.sensors, s.rig, faults, s.seed),
         walker(s, s.seed),
         stepper(p, 0.0, initial_state(s), rtol) {
+    // CVODE may run one period past a boundary (internal steps ≤ 2 periods):
+    // one BDF step per 2 ms instead of one per period halves the plant's cost
+    // (docs/performance.md, figure 2), while small command changes (the
+    // 60 ms brake ramp, §3.3.3, moves ~2 mA per period; the reel law, eq.
+    // 3.3.1) reach the plant at most one period late. Jumps above
+    // kBrakeJumpA / kMotorJumpA still re-initialise at the period start.
+    stepper.set_run_ahead(2.0 * dt);
     u.x_attach_m = s.walk.start_x_m;
     u.theta_attach_rad = 0.0;
     u.attached = true;

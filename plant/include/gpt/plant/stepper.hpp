@@ -1,7 +1,9 @@
 // gpt/plant/stepper.hpp — CVODE (BDF, dense direct linear solver) advancing
 // the model of gpt/plant/model.hpp from one control-period boundary to the
-// next. A stop time is set before every period (SUNDIALS 6.4.1 clears it once
-// reached, NOTES); the integrator is re-initialised only when the caller
+// next. Either a stop time is set before every period (SUNDIALS 6.4.1
+// clears it once reached, NOTES), or, with set_run_ahead(), CVODE steps
+// across boundaries with a bounded step and the state at each boundary is
+// its interpolant; the integrator is re-initialised only when the caller
 // reports a discontinuity (input jump, mode change, fault, attach/detach).
 //
 // Why BDF + dense: the regularised Coulomb friction (ω_ε = 0.01 rad/s) makes
@@ -42,6 +44,13 @@ class Stepper {
   /// the input or state was changed discontinuously at the current time.
   /// Returns false if the integrator failed even after a re-init.
   bool advance(double t1_s, const ModelInput& u, bool discontinuity) noexcept;
+  /// Let CVODE step across period boundaries, with internal steps of at most
+  /// max_step_s (0: a stop time at every boundary, each period one step at
+  /// least). The state at t1 is then CVODE's interpolant; an input change
+  /// the caller does not report as a discontinuity takes effect at CVODE's
+  /// next internal step, i.e. up to max_step_s − (t1 − t0) late. Reported
+  /// discontinuities re-initialise at the period start as before. Setup time.
+  void set_run_ahead(double max_step_s) noexcept;
   /// Reference stepping for benchmarks (docs/performance.md, figure 2):
   /// h_s > 0 replaces CVODE by the classical fixed-step 4th-order
   /// Runge–Kutta method with at most h_s per step (each period is split into
@@ -64,6 +73,7 @@ class Stepper {
   double t_ = 0.0;
   bool force_reinit_ = false;
   double rk4_h_s_ = 0.0;
+  double run_ahead_s_ = 0.0;
   bool advance_rk4(double t1_s, const ModelInput& u) noexcept;
 };
 
