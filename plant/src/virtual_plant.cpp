@@ -86,6 +86,9 @@ struct VirtualPlant::Impl {
     if (const FaultEvent* f = faults.active(FaultKind::kMotorRunaway, t0)) motor += f->value;
     const double brake = std::max(0.0, std::isfinite(cmd.brake_current_A) ? cmd.brake_current_A : 0.0);
     if (std::fabs(brake - u.brake_cmd_A) > kBrakeJumpA) disc = true;
+    // The start and the end of a brake ramp (§3.3.3) restart CVODE at the
+    // period start, so they reach the plant on time even when CVODE ran ahead.
+    if ((u.brake_cmd_A > 0.0) != (brake > 0.0)) disc = true;
     if (std::fabs(motor - u.motor_cmd_A) > kMotorJumpA) disc = true;
     if (u.brake_cmd_A < kOvershootFromA && brake - u.brake_cmd_A > kOvershootStepA) {
       u.overshoot0 = p.overshoot_amp * std::min(1.0, (brake - u.brake_cmd_A) / 0.1);
