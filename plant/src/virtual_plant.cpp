@@ -35,6 +35,13 @@ struct VirtualPlant::Impl {
         sensors(s.sensors, s.rig, faults, s.seed),
         walker(s, s.seed),
         stepper(p, 0.0, initial_state(s), rtol) {
+    // CVODE may run one period past a boundary (internal steps ≤ 2 periods):
+    // one BDF step per 2 ms instead of one per period halves the plant's cost
+    // (docs/performance.md, figure 2), while small command changes (the
+    // 60 ms brake ramp, §3.3.3, moves ~2 mA per period; the reel law, eq.
+    // 3.3.1) reach the plant at most one period late. Jumps above
+    // kBrakeJumpA / kMotorJumpA still re-initialise at the period start.
+    stepper.set_run_ahead(2.0 * dt);
     u.x_attach_m = s.walk.start_x_m;
     u.theta_attach_rad = 0.0;
     u.attached = true;
@@ -79,6 +86,9 @@ struct VirtualPlant::Impl {
     if (const FaultEvent* f = faults.active(FaultKind::kMotorRunaway, t0)) motor += f->value;
     const double brake = std::max(0.0, std::isfinite(cmd.brake_current_A) ? cmd.brake_current_A : 0.0);
     if (std::fabs(brake - u.brake_cmd_A) > kBrakeJumpA) disc = true;
+    // The start and the end of a brake ramp (§3.3.3) restart CVODE at the
+    // period start, so they reach the plant on time even when CVODE ran ahead.
+    if ((u.brake_cmd_A > 0.0) != (brake > 0.0)) disc = true;
     if (std::fabs(motor - u.motor_cmd_A) > kMotorJumpA) disc = true;
     if (u.brake_cmd_A < kOvershootFromA && brake - u.brake_cmd_A > kOvershootStepA) {
       u.overshoot0 = p.overshoot_amp * std::min(1.0, (brake - u.brake_cmd_A) / 0.1);
@@ -197,6 +207,7 @@ const TruthSample& VirtualPlant::truth_sample() const noexcept { return impl_->t
 const ModelParams& VirtualPlant::model_params() const noexcept { return impl_->p; }
 const Walker& VirtualPlant::walker() const noexcept { return impl_->walker; }
 StepperStats VirtualPlant::stats() const noexcept { return impl_->stepper.stats(); }
+void VirtualPlant::use_fixed_step_rk4(double h_s) noexcept { impl_->stepper.set_fixed_step_rk4(h_s); }
 ActuatorCommand VirtualPlant::applied_command() const noexcept {
   return ActuatorCommand{impl_->u.brake_cmd_A, impl_->u.motor_cmd_A};
 }
