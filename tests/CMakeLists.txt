@@ -16,7 +16,7 @@ function(gpt_add_gtest)
 endfunction()
 
 # Each area owns one CMakeLists.txt below; they are independent.
-foreach(dir unit/core unit/config unit/plant unit/gptd unit/recording integration/plant integration/daemon integration/dds bench analysis)
+foreach(dir unit/core unit/config unit/plant unit/gptd unit/recording integration/plant integration/daemon integration/dds integration/security bench analysis)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

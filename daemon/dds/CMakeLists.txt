@@ -3,13 +3,16 @@
 idlc_generate(TARGET gpt_dds_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/gpt.idl
   DEFAULT_EXTENSIBILITY final)
 
-add_library(gpt_dds STATIC src/bridge.cpp src/client.cpp src/names.cpp src/qos.cpp)
+# OpenSSL: the daemon names a command's sender by the GUID prefix its
+# identity certificate yields (src/security.cpp, docs/security.md).
+find_package(OpenSSL REQUIRED)
+add_library(gpt_dds STATIC src/bridge.cpp src/client.cpp src/names.cpp src/qos.cpp src/security.cpp)
 target_include_directories(gpt_dds PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   # header-only parts of the runtime (SpscRing, TelemetrySample, mailbox)
   ${PROJECT_SOURCE_DIR}/daemon/runtime/include)
 target_link_libraries(gpt_dds PUBLIC gpt_dds_types CycloneDDS::ddsc gpt_core gpt_backend gpt_rt Threads::Threads
-  PRIVATE gpt_warnings)
+  PRIVATE gpt_warnings OpenSSL::Crypto)
 
 install(FILES idl/gpt.idl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt/dds)
 install(DIRECTORY include/gpt/dds DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt)

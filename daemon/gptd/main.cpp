@@ -171,6 +171,17 @@ int main(int argc, char** argv) {
   bool no_dds = false;
   app.add_option("--dds-domain", dds_domain, "DDS domain id (0..230, default 0)")->check(CLI::Range(0u, 230u));
   app.add_flag("--no-dds", no_dds, "run without DDS");
+  std::string dds_security_dir, dds_interface;
+  bool dds_insecure = false;
+  auto* sec_opt = app.add_option("--dds-security", dds_security_dir,
+                                 "DDS Security on: DIR made by tools/dds-security (identity gptd; commands only from "
+                                 "operator console identities; docs/security.md)");
+  auto* insec_opt = app.add_flag("--dds-insecure", dds_insecure,
+                                 "DDS Security off, explicitly (warns at every start); the default with --sim");
+  sec_opt->excludes(insec_opt);
+  app.add_option("--dds-interface", dds_interface,
+                 "network interface for DDS (default: loopback only, lo; the process's CYCLONEDDS_URI is used only "
+                 "with --sim and no DDS option)");
   app.add_flag("--status", status,
                "live panel on stderr: redrawn in place on a terminal, one plain line per second otherwise");
   bool print_params_flag = false;
@@ -339,6 +350,38 @@ int main(int argc, char** argv) {
   if (!no_dds) {
     gpt::dds::BridgeOptions bo;
     bo.domain_id = dds_domain;
+    // Closed by default (docs/security.md): a rig joins DDS on loopback only
+    // unless an interface is named, and with DDS Security unless it is turned
+    // off explicitly; --sim alone keeps the process's CYCLONEDDS_URI and runs
+    // without security, saying so.
+    if (dds_security_dir.empty() && !dds_insecure && !use_sim) {
+      std::fprintf(stderr,
+                   "gptd: DDS Security: give --dds-security DIR (made by tools/dds-security) or, to run without it, "
+                   "--dds-insecure (docs/security.md)\n");
+      devices.stop();
+      return kExitUsage;
+    }
+    try {
+      if (!dds_security_dir.empty()) {
+        bo.identities = std::make_shared<const gpt::dds::IdentityTable>(dds_security_dir);
+        spdlog::info("DDS Security on: identities in {} ({} known), network interface {}", dds_security_dir,
+                     bo.identities->identities().size(), dds_interface.empty() ? "lo" : dds_interface);
+      } else {
+        spdlog::warn("DDS Security is OFF: anyone who reaches DDS domain {} can command the device "
+                     "(run with --dds-security DIR; docs/security.md)",
+                     dds_domain);
+      }
+      if (!dds_security_dir.empty() || !dds_interface.empty() || !use_sim) {
+        gpt::dds::NetworkOptions no;
+        no.interface = dds_interface;
+        no.security_dir = dds_security_dir;
+        bo.dds_config = gpt::dds::domain_config_xml(no);
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gptd: DDS: %s\n", e.what());
+      devices.stop();
+      return kExitBadInput;
+    }
     bo.telemetry_rate_Hz = std::min(cfg.daemon.telemetry_rate_Hz, cfg.params.control_rate_Hz);
     bo.params = cfg.params;
     bo.software_version = GPT_VERSION_STRING;

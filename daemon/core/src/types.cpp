@@ -50,7 +50,9 @@ const char* reject_words(std::uint8_t r) noexcept {
     case 17: return "stale sequence number";
     case 18: return "malformed command (sender or seq)";
     case 19: return "busy (command ring full)";
-    case 20: return "rate limited (too many commands from this writer)";
+    case 20: return "rate limited (too many commands from this participant)";
+    case 21: return "not authorized (not an operator identity)";
+    case 22: return "too many consoles or sender names";
     default: return "unknown reason";
   }
 }

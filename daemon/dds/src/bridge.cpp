@@ -102,7 +102,7 @@ Reason precheck_command(const gpt_dds_Command& c, const gpt_dds_Status* status) 
   return static_cast<Reason>(core::check_command_fields(to_core(c, p.profile), p));
 }
 
-Reason CommandValidator::check_fields(const gpt_dds_Command& c, core::State state) const noexcept {
+Reason CommandValidator::check_fields(const gpt_dds_Command& c, const core::State* state) const noexcept {
   using core::CommandKind;
   if (!sender_ok(c.sender) || c.seq == 0) return Reason::kMalformed;
   if (c.kind < static_cast<std::uint8_t>(CommandKind::kStart) || c.kind > static_cast<std::uint8_t>(CommandKind::kSetParam))
@@ -115,72 +115,93 @@ Reason CommandValidator::check_fields(const gpt_dds_Command& c, core::State stat
   }
   if (!finite_all(c)) return Reason::kNotFinite;
   // The core's own rules (gpt/core/command_check.hpp) against the latest known state.
-  const core::RejectReason why = core::check_command(to_core(c, params_.profile), state, params_);
+  const core::OperatorCommand oc = to_core(c, params_.profile);
+  const core::RejectReason why =
+      state != nullptr ? core::check_command(oc, *state, params_) : core::check_command_fields(oc, params_);
   return static_cast<Reason>(why);
 }
 
-Reason CommandValidator::check_seq(const gpt_dds_Command& c, std::uint64_t writer) noexcept {
-  ++clock_;
+Reason CommandValidator::check_seq(const gpt_dds_Command& c, std::uint64_t source) noexcept {
   SenderSeq* slot = nullptr;
-  SenderSeq* lru = &senders_[0];
+  SenderSeq* free_slot = nullptr;
+  std::size_t names_of_source = 0;
   for (auto& s : senders_) {
-    if (s.used != 0 && s.writer == writer && std::strncmp(s.name, c.sender, sizeof s.name) == 0) {
+    if (!s.used) {
+      if (free_slot == nullptr) free_slot = &s;
+      continue;
+    }
+    if (s.source != source) continue;
+    ++names_of_source;
+    if (std::strncmp(s.name, c.sender, sizeof s.name) == 0) {
       slot = &s;
       break;
     }
-    if (s.used < lru->used) lru = &s;
   }
   if (slot != nullptr) {
-    slot->used = clock_;
     if (c.seq == slot->last_seq) return Reason::kDuplicateSeq;
     if (c.seq < slot->last_seq) return Reason::kStaleSeq;
     slot->last_seq = c.seq;
     return Reason::kNone;
   }
-  // New sender: take a free slot or forget the least recently used one.
-  std::memset(lru->name, 0, sizeof lru->name);
-  std::memcpy(lru->name, c.sender, sizeof lru->name - 1);
-  lru->writer = writer;
-  lru->last_seq = c.seq;
-  lru->used = clock_;
+  // A new sender name: nobody is forgotten to make room for it.
+  if (free_slot == nullptr || names_of_source >= kMaxNamesPerSource) return Reason::kTooMany;
+  std::memset(free_slot->name, 0, sizeof free_slot->name);
+  std::memcpy(free_slot->name, c.sender, sizeof free_slot->name - 1);
+  free_slot->source = source;
+  free_slot->last_seq = c.seq;
+  free_slot->used = true;
   return Reason::kNone;
 }
 
-bool CommandValidator::take_token(std::uint64_t writer, double now_s) noexcept {
+Reason CommandValidator::take_token(std::uint64_t source, double now_s) noexcept {
   Bucket* b = nullptr;
-  Bucket* lru = &buckets_[0];
+  Bucket* free_b = nullptr;
   for (auto& k : buckets_) {
-    if (k.used != 0 && k.writer == writer) {
+    if (k.used && k.source == source) {
       b = &k;
       break;
     }
-    if (k.used < lru->used) lru = &k;
+    if (!k.used && free_b == nullptr) free_b = &k;
   }
-  if (b == nullptr) {  // a new writer starts with a full bucket
-    b = lru;
-    b->writer = writer;
+  if (b == nullptr) {  // a new source starts with a full bucket
+    if (free_b == nullptr) return Reason::kTooMany;
+    b = free_b;
+    b->used = true;
+    b->source = source;
     b->tokens = kBurst;
     b->t_s = now_s;
   }
-  b->used = clock_;
   b->tokens = std::min(kBurst, b->tokens + std::max(0.0, now_s - b->t_s) * kRate_Hz);
   b->t_s = now_s;
-  if (b->tokens < 1.0) return false;
+  if (b->tokens < 1.0) return Reason::kRateLimited;
   b->tokens -= 1.0;
-  return true;
+  return Reason::kNone;
 }
 
-Reason CommandValidator::check(const gpt_dds_Command& c, core::State state, std::uint64_t writer,
-                               double now_s) noexcept {
+void CommandValidator::forget(std::uint64_t source) noexcept {
+  for (auto& s : senders_)
+    if (s.used && s.source == source) s = SenderSeq{};
+  for (auto& k : buckets_)
+    if (k.used && k.source == source) k = Bucket{};
+}
+
+std::size_t CommandValidator::senders_in_use() const noexcept {
+  std::size_t n = 0;
+  for (const auto& s : senders_) n += s.used ? 1 : 0;
+  return n;
+}
+
+Reason CommandValidator::check(const gpt_dds_Command& c, core::State state, std::uint64_t source, double now_s,
+                               bool judge_state) noexcept {
   if (!sender_ok(c.sender) || c.seq == 0) return Reason::kMalformed;
-  const Reason s = check_seq(c, writer);
+  const Reason s = check_seq(c, source);
   if (s != Reason::kNone) return s;
   const bool stop_lane = c.kind == static_cast<std::uint8_t>(core::CommandKind::kStop) ||
                          c.kind == static_cast<std::uint8_t>(core::CommandKind::kManualReelStop);
-  const Reason f = check_fields(c, state);
-  // Only commands that would reach the control thread spend the writer's
+  const Reason f = check_fields(c, judge_state ? &state : nullptr);
+  // Only commands that would reach the control thread spend the source's
   // tokens: invalid ones are answered here and go no further.
-  if (f == Reason::kNone && now_s >= 0.0 && !stop_lane && !take_token(writer, now_s)) return Reason::kRateLimited;
+  if (f == Reason::kNone && now_s >= 0.0 && !stop_lane) return take_token(source, now_s);
   return f;
 }
 
@@ -192,12 +213,33 @@ struct Bridge::Impl {
     std::uint32_t seq = 0;
     std::uint8_t kind = 0;
     char sender[49] = {};
-    std::uint64_t writer = 0;  ///< DDS publication handle of the sender's writer
+    std::uint64_t source = 0;  ///< the sending participant (Peer::source)
+    char from[49] = {};        ///< its authenticated identity ("" = security off)
     bool in_stop_lane = false;
     bool used = false;
   };
   static constexpr std::size_t kPending = 128;
   static constexpr int kTakeBatch = 16;
+
+  /// One sending participant: who it is, and its queue of ordinary commands.
+  static constexpr std::size_t kPeers = CommandValidator::kMaxSources;
+  static constexpr std::size_t kPeerQueue = 64;
+  struct Peer {
+    bool used = false;
+    std::uint8_t guid[16] = {};
+    std::uint64_t source = 0;  ///< the validator's number for it; never reused
+    char name[49] = {};        ///< authenticated identity, or "guid:<32 hex digits>"
+    bool may_command = true;   ///< security on: an operator console identity
+    gpt_dds_Command q[kPeerQueue];
+    std::size_t head = 0, count = 0;
+  };
+  /// Publication handle → peer, for the writers seen (both command topics).
+  static constexpr std::size_t kWriterRefs = 256;
+  struct WriterRef {
+    dds_instance_handle_t handle = 0;
+    dds_entity_t reader = 0;
+    int peer = -1;
+  };
 
   BridgeOptions opt;
   runtime::TelemetryRing& tel_in;
@@ -206,9 +248,17 @@ struct Bridge::Impl {
   CommandValidator validator;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
 
+  Entity domain;  ///< the daemon's own domain (opt.dds_config), or none
   Entity participant;
-  dds_entity_t tel_writer = 0, ev_writer = 0, st_writer = 0, cmd_reader = 0;
-  dds_entity_t waitset = 0, guard = 0, readcond = 0;
+  dds_entity_t tel_writer = 0, ev_writer = 0, st_writer = 0, cmd_reader = 0, stop_reader = 0;
+  dds_entity_t waitset = 0, guard = 0, readcond = 0, stopcond = 0;
+
+  // command-thread state
+  std::unique_ptr<Peer[]> peers{new Peer[kPeers]};
+  WriterRef writer_refs[kWriterRefs];
+  std::uint64_t next_source = 1;
+  std::size_t rr = 0;  ///< round-robin start
+  std::chrono::steady_clock::time_point last_sweep{};
 
   std::thread pub_thread, cmd_thread;
   std::atomic<bool> stop_req{false};
@@ -239,7 +289,7 @@ struct Bridge::Impl {
   gpt_dds_Telemetry tel{};
 
   std::atomic<std::uint64_t> c_tel_in{0}, c_tel_pub{0}, c_ev_pub{0}, c_cmd_rx{0}, c_cmd_posted{0}, c_rej_bridge{0},
-      c_acks{0}, c_write_err{0}, c_accepted{0}, c_rejected{0};
+      c_acks{0}, c_write_err{0}, c_accepted{0}, c_rejected{0}, c_stops{0};
 
   Impl(const BridgeOptions& o, runtime::TelemetryRing& t, runtime::CommandRing& c, runtime::CommandRing* s)
       : opt(o), tel_in(t), cmd_out(c), stop_out(s), validator(o.params) {}
@@ -302,14 +352,22 @@ struct Bridge::Impl {
   }
 
   /// Does `writer` have a command in the ordinary ring that the core has not answered yet?
-  bool writer_has_queued(std::uint64_t writer) {
+  bool source_has_queued(std::uint64_t source) {
     std::lock_guard<std::mutex> lk(pend_mu);
     for (const auto& p : pending)
-      if (p.used && p.writer == writer && !p.in_stop_lane) return true;
+      if (p.used && p.source == source && !p.in_stop_lane) return true;
     return false;
   }
 
-  void add_pending(std::uint32_t internal_seq, const gpt_dds_Command& c, std::uint64_t writer, bool in_stop_lane) {
+  bool source_has_pending(std::uint64_t source) {
+    std::lock_guard<std::mutex> lk(pend_mu);
+    for (const auto& p : pending)
+      if (p.used && p.source == source) return true;
+    return false;
+  }
+
+  void add_pending(std::uint32_t internal_seq, const gpt_dds_Command& c, std::uint64_t source, bool in_stop_lane,
+                   const char* from) {
     std::lock_guard<std::mutex> lk(pend_mu);
     Pending* slot = nullptr;
     for (auto& p : pending)
@@ -326,7 +384,8 @@ struct Bridge::Impl {
     slot->kind = c.kind;
     std::memcpy(slot->sender, c.sender, sizeof slot->sender);
     slot->sender[sizeof slot->sender - 1] = '\0';
-    slot->writer = writer;
+    slot->source = source;
+    std::snprintf(slot->from, sizeof slot->from, "%s", from);
     slot->in_stop_lane = in_stop_lane;
     slot->used = true;
   }
@@ -343,11 +402,15 @@ struct Bridge::Impl {
     if (e.kind == core::EventKind::kCommandAccepted || e.kind == core::EventKind::kCommandRejected) {
       const bool accepted = e.kind == core::EventKind::kCommandAccepted;
       Pending p;
-      char detail[64] = "";
+      char detail[128] = "";
       if (!accepted && e.b == static_cast<std::uint8_t>(core::RejectReason::kNotAllowedInState))
         std::snprintf(detail, sizeof detail, "(%s)", state_name(static_cast<std::uint8_t>(s.state)));
       if ((e.seq & ~kInternalSeqMask) == kInternalSeqTag && take_pending(e.seq, e.a, p)) {
         c_acks.fetch_add(1, std::memory_order_relaxed);
+        if (p.from[0] != '\0') {
+          const std::size_t n = std::strlen(detail);
+          std::snprintf(detail + n, sizeof detail - n, "%s[from %s]", n > 0 ? " " : "", p.from);
+        }
         ack_event(accepted, p.sender, p.seq, e.a, e.b, e.t_s, detail);
       } else {
         ack_event(accepted, "", e.seq, e.a, e.b, e.t_s, detail);  // another producer (script, console)
@@ -521,41 +584,140 @@ struct Bridge::Impl {
   }
 
   // ---- command thread ----
-  void handle_command(const gpt_dds_Command& c, std::uint64_t writer) {
+  static bool stop_kind(std::uint8_t k) noexcept {
+    return k == static_cast<std::uint8_t>(core::CommandKind::kStop) ||
+           k == static_cast<std::uint8_t>(core::CommandKind::kManualReelStop);
+  }
+
+  /// The peer that wrote through publication `h` (seen on `reader`): its
+  /// participant GUID from the matched-publication data, named by the
+  /// identity table when security is on. -1 with `why` when there is none.
+  int resolve(dds_instance_handle_t h, dds_entity_t reader, Reason& why) {
+    for (const auto& w : writer_refs)
+      if (w.peer >= 0 && w.handle == h) return w.peer;
+    std::uint8_t guid[16] = {};
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, h);
+    if (ep != nullptr) {
+      std::memcpy(guid, ep->participant_key.v, sizeof guid);
+      dds_builtintopic_free_endpoint(ep);
+    } else if (opt.identities) {
+      why = Reason::kNotAuthorized;  // a writer we cannot tie to an authenticated participant
+      return -1;
+    } else {
+      std::memcpy(guid, &h, sizeof h);  // unsecured: the writer alone
+    }
+    int pi = -1, free_pi = -1;
+    for (std::size_t i = 0; i < kPeers; ++i) {
+      if (peers[i].used && std::memcmp(peers[i].guid, guid, sizeof guid) == 0) {
+        pi = static_cast<int>(i);
+        break;
+      }
+      if (!peers[i].used && free_pi < 0) free_pi = static_cast<int>(i);
+    }
+    if (pi < 0) {
+      if (free_pi < 0) {
+        why = Reason::kTooMany;
+        return -1;
+      }
+      pi = free_pi;
+      Peer& p = peers[static_cast<std::size_t>(pi)];
+      p.used = true;
+      std::memcpy(p.guid, guid, sizeof guid);
+      p.source = next_source++;
+      p.head = p.count = 0;
+      const Identity* id = opt.identities ? opt.identities->lookup(guid) : nullptr;
+      if (id != nullptr) {
+        set_string(p.name, id->name);
+        p.may_command = id->role == Role::kConsole;
+      } else {
+        char hex[33];
+        for (int k = 0; k < 16; ++k) std::snprintf(hex + 2 * k, 3, "%02x", guid[k]);
+        std::snprintf(p.name, sizeof p.name, "%s:%s", opt.identities ? "unknown" : "guid", hex);
+        p.may_command = !opt.identities;
+      }
+    }
+    for (auto& w : writer_refs)
+      if (w.peer < 0) {
+        w.handle = h;
+        w.reader = reader;
+        w.peer = pi;
+        break;
+      }
+    return pi;
+  }
+
+  /// Forget writers that are no longer matched and peers that have none
+  /// left, nothing queued and nothing in flight (about once a second).
+  void sweep() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_sweep < std::chrono::seconds(1)) return;
+    last_sweep = now;
+    bool has_writer[kPeers] = {};
+    for (auto& w : writer_refs) {
+      if (w.peer < 0) continue;
+      dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(w.reader, w.handle);
+      if (ep == nullptr) {
+        w = WriterRef{};
+        continue;
+      }
+      dds_builtintopic_free_endpoint(ep);
+      has_writer[w.peer] = true;
+    }
+    for (std::size_t i = 0; i < kPeers; ++i) {
+      Peer& p = peers[i];
+      if (!p.used || has_writer[i] || p.count > 0 || source_has_pending(p.source)) continue;
+      validator.forget(p.source);
+      p.used = false;
+    }
+  }
+
+  void handle_command(const gpt_dds_Command& c, int pi, Reason pre) {
     c_cmd_rx.fetch_add(1, std::memory_order_relaxed);
     const auto st = static_cast<core::State>(state.load(std::memory_order_acquire));
     const double now_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    Reason r = validator.check(c, st, writer, now_s);
+    Peer* peer = pi >= 0 ? &peers[static_cast<std::size_t>(pi)] : nullptr;
+    Reason r = pre;
+    if (r == Reason::kNone && peer != nullptr && !peer->may_command) r = Reason::kNotAuthorized;
+    // A command behind this participant's unanswered ones is judged by the
+    // core after them (the state they lead to is not known yet).
+    const bool in_flight = peer != nullptr && source_has_queued(peer->source);
+    if (r == Reason::kNone) r = validator.check(c, st, peer != nullptr ? peer->source : 0, now_s, !in_flight);
     char sender[49];
     sanitize_sender(c.sender, sender);
-    char detail[64] = "";
+    char detail[96] = "";
+    int n = 0;
     if (r == Reason::kNotAllowedInState || r == Reason::kMotorErrorLatched)
-      std::snprintf(detail, sizeof detail, "(%s)", state_name(static_cast<std::uint8_t>(st)));
+      n = std::snprintf(detail, sizeof detail, "(%s)", state_name(static_cast<std::uint8_t>(st)));
+    // Under DDS Security the authenticated identity is named in the text.
+    if (opt.identities && peer != nullptr && n >= 0 && static_cast<std::size_t>(n) < sizeof detail)
+      std::snprintf(detail + n, sizeof detail - static_cast<std::size_t>(n), "%s[from %s]", n > 0 ? " " : "",
+                    peer->name);
 
     if (r == Reason::kNone && c.kind == static_cast<std::uint8_t>(core::CommandKind::kSetParam) &&
         c.param == kParamTelemetryRate_Hz) {
       rate_Hz.store(c.value, std::memory_order_relaxed);
-      char d[64];
-      std::snprintf(d, sizeof d, "telemetry_rate_Hz = %g", c.value);
+      char d[160];
+      std::snprintf(d, sizeof d, "telemetry_rate_Hz = %g%s%s", c.value, detail[0] ? " " : "", detail);
       ack_event(true, sender, c.seq, c.kind, 0, last_t_s.load(std::memory_order_relaxed), d);
       publish_status();
       return;
     }
     if (r == Reason::kNone) {
+      const std::uint64_t source = peer != nullptr ? peer->source : 0;
       core::OperatorCommand oc = to_core(c, opt.params.profile);
       internal_counter = (internal_counter + 1) & kInternalSeqMask;
       if (internal_counter == 0) internal_counter = 1;
       oc.seq = kInternalSeqTag | internal_counter;
-      // Stop and ManualReelStop take their own lane, unless this writer still
-      // has commands queued in the ordinary ring: a writer's commands reach
-      // the core in the order it sent them (a Start then a Stop must not
-      // become a Stop then a Start). The ordinary ring keeps its last
+      // Stop and ManualReelStop take their own lane, unless this participant
+      // still has commands queued in the ordinary ring: a console's commands
+      // reach the core in the order it sent them (a Start then a Stop must
+      // not become a Stop then a Start). The ordinary ring keeps its last
       // kStopHeadroom slots for them, so a Stop is never refused as busy.
-      const bool stop_kind = oc.kind == core::CommandKind::kStop || oc.kind == core::CommandKind::kManualReelStop;
-      const bool lane = stop_kind && stop_out != nullptr && !writer_has_queued(writer);
+      const bool is_stop = stop_kind(c.kind);
+      const bool lane = is_stop && stop_out != nullptr && !source_has_queued(source);
       runtime::CommandRing& ring = lane ? *stop_out : cmd_out;
-      const bool room = stop_kind || cmd_out.size() + kStopHeadroom < cmd_out.capacity();
-      add_pending(oc.seq, c, writer, lane);  // before the push: the core may answer at once
+      const bool room = is_stop || cmd_out.size() + kStopHeadroom < cmd_out.capacity();
+      add_pending(oc.seq, c, source, lane, opt.identities && peer != nullptr ? peer->name : "");  // before the push: the core may answer at once
       if (room && ring.try_push(oc)) {
         c_cmd_posted.fetch_add(1, std::memory_order_relaxed);
         return;
@@ -578,19 +740,98 @@ struct Bridge::Impl {
     }
   }
 
-  void command_loop() {
+  /// Every Stop / ManualReelStop waiting on gpt_stop, at once.
+  bool drain_stop() {
     gpt_dds_Command buf[kTakeBatch];
     void* ptrs[kTakeBatch];
     dds_sample_info_t info[kTakeBatch];
     for (int i = 0; i < kTakeBatch; ++i) ptrs[i] = &buf[i];
-    while (!stop_req.load(std::memory_order_acquire)) {
-      (void)dds_waitset_wait(waitset, nullptr, 0, DDS_MSECS(500));
-      for (;;) {
-        const dds_return_t n = dds_take(cmd_reader, ptrs, info, kTakeBatch, kTakeBatch);
-        if (n <= 0) break;
-        for (dds_return_t i = 0; i < n; ++i)
-          if (info[i].valid_data) handle_command(buf[i], info[i].publication_handle);
+    bool any = false;
+    for (;;) {
+      const dds_return_t n = dds_take(stop_reader, ptrs, info, kTakeBatch, kTakeBatch);
+      if (n <= 0) break;
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!info[i].valid_data) continue;
+        any = true;
+        c_stops.fetch_add(1, std::memory_order_relaxed);
+        Reason why = Reason::kNone;
+        const int pi = resolve(info[i].publication_handle, stop_reader, why);
+        // gpt_stop carries Stop and ManualReelStop only.
+        if (why == Reason::kNone && !stop_kind(buf[i].kind)) why = Reason::kUnknownCommand;
+        // This participant's own earlier commands go first (a Start then a
+        // Stop stays a Start then a Stop); nobody else's are in front.
+        if (pi >= 0) {
+          (void)intake();
+          Peer& p = peers[static_cast<std::size_t>(pi)];
+          while (p.count > 0) serve_one(pi);
+        }
+        handle_command(buf[i], pi, why);
       }
+    }
+    return any;
+  }
+
+  /// Take what gpt_commands holds into the senders' queues (a full queue:
+  /// that sender's command is answered busy at once).
+  bool intake() {
+    gpt_dds_Command buf[kTakeBatch];
+    void* ptrs[kTakeBatch];
+    dds_sample_info_t info[kTakeBatch];
+    for (int i = 0; i < kTakeBatch; ++i) ptrs[i] = &buf[i];
+    const dds_return_t n = dds_take(cmd_reader, ptrs, info, kTakeBatch, kTakeBatch);
+    if (n <= 0) return false;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!info[i].valid_data) continue;
+      Reason why = Reason::kNone;
+      const int pi = resolve(info[i].publication_handle, cmd_reader, why);
+      if (pi < 0) {
+        handle_command(buf[i], pi, why);
+        continue;
+      }
+      Peer& p = peers[static_cast<std::size_t>(pi)];
+      if (p.count == kPeerQueue) {
+        handle_command(buf[i], pi, Reason::kBusy);
+        continue;
+      }
+      p.q[(p.head + p.count) % kPeerQueue] = buf[i];
+      ++p.count;
+    }
+    return true;
+  }
+
+  void serve_one(int pi) {
+    Peer& p = peers[static_cast<std::size_t>(pi)];
+    const gpt_dds_Command c = p.q[p.head];
+    p.head = (p.head + 1) % kPeerQueue;
+    --p.count;
+    handle_command(c, pi, Reason::kNone);
+  }
+
+  /// One queued command of every peer in turn, gpt_stop drained between them.
+  bool serve_round() {
+    bool any = false;
+    for (std::size_t k = 0; k < kPeers; ++k) {
+      const std::size_t i = (rr + k) % kPeers;
+      Peer& p = peers[i];
+      if (!p.used || p.count == 0) continue;
+      serve_one(static_cast<int>(i));
+      any = true;
+      (void)drain_stop();
+    }
+    rr = (rr + 1) % kPeers;
+    return any;
+  }
+
+  void command_loop() {
+    while (!stop_req.load(std::memory_order_acquire)) {
+      (void)dds_waitset_wait(waitset, nullptr, 0, DDS_MSECS(200));
+      for (;;) {
+        bool work = drain_stop();
+        work = intake() || work;
+        work = serve_round() || work;
+        if (!work || stop_req.load(std::memory_order_acquire)) break;
+      }
+      sweep();
       if (reject_status_due) {
         reject_status_due = false;
         last_reject_status = std::chrono::steady_clock::now();
@@ -610,20 +851,27 @@ Bridge::Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, r
   if (m.opt.daemon_id.empty()) m.opt.daemon_id = random_id();
   m.rate_Hz.store(opt.telemetry_rate_Hz);
 
+  if (!opt.dds_config.empty())
+    m.domain = Entity(check(dds_create_domain(opt.domain_id, opt.dds_config.c_str()),
+                            "dds_create_domain (DDS configuration or security files)"));
   m.participant = Entity(check(dds_create_participant(opt.domain_id, nullptr, nullptr), "dds_create_participant"));
   const dds_entity_t pp = m.participant;
   const dds_entity_t t_tel = create_topic(pp, TopicId::kTelemetry);
   const dds_entity_t t_ev = create_topic(pp, TopicId::kEvents);
   const dds_entity_t t_cmd = create_topic(pp, TopicId::kCommands);
+  const dds_entity_t t_stop = create_topic(pp, TopicId::kStop);
   const dds_entity_t t_st = create_topic(pp, TopicId::kStatus);
   m.tel_writer = create_writer(pp, t_tel, TopicId::kTelemetry);
   m.ev_writer = create_writer(pp, t_ev, TopicId::kEvents);
   m.st_writer = create_writer(pp, t_st, TopicId::kStatus);
   m.cmd_reader = create_reader(pp, t_cmd, TopicId::kCommands);
+  m.stop_reader = create_reader(pp, t_stop, TopicId::kStop);
   m.waitset = check(dds_create_waitset(pp), "dds_create_waitset");
   m.guard = check(dds_create_guardcondition(pp), "dds_create_guardcondition");
   m.readcond = check(dds_create_readcondition(m.cmd_reader, DDS_ANY_STATE), "dds_create_readcondition");
+  m.stopcond = check(dds_create_readcondition(m.stop_reader, DDS_ANY_STATE), "dds_create_readcondition");
   check(dds_waitset_attach(m.waitset, m.readcond, 0), "dds_waitset_attach");
+  check(dds_waitset_attach(m.waitset, m.stopcond, 2), "dds_waitset_attach");
   check(dds_waitset_attach(m.waitset, m.guard, 1), "dds_waitset_attach");
 
   gpt_dds_Status& st = m.status;
@@ -645,6 +893,7 @@ Bridge::Bridge(const BridgeOptions& opt, runtime::TelemetryRing& telemetry_in, r
 Bridge::~Bridge() {
   stop();
   impl_->participant.reset();
+  impl_->domain.reset();
 }
 
 void Bridge::start() {
@@ -730,6 +979,7 @@ Bridge::Counters Bridge::counters() const noexcept {
   c.rejected_by_bridge = m.c_rej_bridge.load();
   c.acks_from_core = m.c_acks.load();
   c.write_errors = m.c_write_err.load();
+  c.stops_received = m.c_stops.load();
   return c;
 }
 

@@ -8,6 +8,7 @@
 #include <random>
 #include <thread>
 
+#include "gpt/core/types.hpp"
 #include "gpt/dds/names.hpp"
 
 namespace gpt::dds {
@@ -57,6 +58,7 @@ Client::Client(std::uint32_t domain, unsigned topics, std::string sender) : send
   }
   if (topics & kClientCommands) {
     cmd_writer_ = create_writer(pp, create_topic(pp, TopicId::kCommands), TopicId::kCommands);
+    stop_writer_ = create_writer(pp, create_topic(pp, TopicId::kStop), TopicId::kStop);
   }
 }
 
@@ -88,9 +90,12 @@ bool Client::wait_status(double timeout_s, gpt_dds_Status& out) {
 bool Client::wait_command_reader(double timeout_s) {
   if (cmd_writer_ == 0) return false;
   const auto deadline = deadline_after(timeout_s);
-  for (;;) {
+  auto matched = [](dds_entity_t w) {
     dds_publication_matched_status_t st;
-    if (dds_get_publication_matched_status(cmd_writer_, &st) == DDS_RETCODE_OK && st.current_count > 0) return true;
+    return dds_get_publication_matched_status(w, &st) == DDS_RETCODE_OK && st.current_count > 0;
+  };
+  for (;;) {
+    if (matched(cmd_writer_) && matched(stop_writer_)) return true;
     if (remaining(deadline) <= 0) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
@@ -102,7 +107,16 @@ std::uint32_t Client::send(gpt_dds_Command c) {
   return send_raw(c) ? c.seq : 0;
 }
 
-bool Client::send_raw(const gpt_dds_Command& c) { return cmd_writer_ != 0 && dds_write(cmd_writer_, &c) >= 0; }
+bool Client::send_raw(const gpt_dds_Command& c) {
+  const bool stop = c.kind == static_cast<std::uint8_t>(core::CommandKind::kStop) ||
+                    c.kind == static_cast<std::uint8_t>(core::CommandKind::kManualReelStop);
+  return send_on(c, !stop);
+}
+
+bool Client::send_on(const gpt_dds_Command& c, bool commands_topic) {
+  const dds_entity_t w = commands_topic ? cmd_writer_ : stop_writer_;
+  return w != 0 && dds_write(w, &c) >= 0;
+}
 
 void Client::pull_events() {
   if (ev_reader_ == 0) return;

@@ -16,13 +16,14 @@ dds_qos_t* make_qos(TopicId t, bool reader) {
       // Reliable, transient-local, bounded: a late joiner sees recent history.
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kEventsDepth);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, reader ? kEventsReaderDepth : kEventsDepth);
       // Cyclone keeps a transient-local writer's history for late joiners per
       // the durability-service history (default keep-last 1): set it too.
       dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, kEventsDepth, DDS_LENGTH_UNLIMITED,
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
       break;
     case TopicId::kCommands:
+    case TopicId::kStop:
       // Reliable keep-all with a bounded reader queue: no command is lost
       // silently (each gets an answer); a flooding sender is slowed down by
       // flow control (its dds_write blocks up to 1 s), never the daemon.
@@ -46,7 +47,8 @@ const dds_topic_descriptor_t* descriptor(TopicId t) noexcept {
   switch (t) {
     case TopicId::kTelemetry: return &gpt_dds_Telemetry_desc;
     case TopicId::kEvents: return &gpt_dds_Event_desc;
-    case TopicId::kCommands: return &gpt_dds_Command_desc;
+    case TopicId::kCommands:
+    case TopicId::kStop: return &gpt_dds_Command_desc;
     case TopicId::kStatus: return &gpt_dds_Status_desc;
   }
   return nullptr;
@@ -57,6 +59,7 @@ const char* topic_name(TopicId t) noexcept {
     case TopicId::kTelemetry: return kTelemetryTopic;
     case TopicId::kEvents: return kEventsTopic;
     case TopicId::kCommands: return kCommandsTopic;
+    case TopicId::kStop: return kStopTopic;
     case TopicId::kStatus: return kStatusTopic;
   }
   return "";

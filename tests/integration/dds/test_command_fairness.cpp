@@ -1,7 +1,9 @@
 // Fair and bounded commands (CommandValidator, no DDS traffic): sequence
-// numbers per (writer, sender name), so a forged name from another writer
-// cannot lock a console out; a token bucket per writer; Stop and
-// ManualReelStop never rate limited; invalid commands spend no tokens.
+// numbers per (source = sending participant, sender name), so a forged name
+// from another participant cannot lock a console out, and never forgotten
+// while the source lives, so no old command replays; a token bucket per
+// source; Stop and ManualReelStop never rate limited; invalid commands spend
+// no tokens.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -83,4 +85,42 @@ TEST(CommandFairness, WithoutAClockThereIsNoRateLimit) {
   CommandValidator v{gpt::core::Params{}};
   for (std::uint32_t s = 1; s <= 500; ++s)
     ASSERT_EQ(v.check(command(CommandKind::kSetParam, "w", s), State::kIdle), Reason::kNone) << s;
+}
+
+TEST(CommandFairness, ManyForgedNamesNeverMakeTheValidatorForgetAConsole) {
+  CommandValidator v{gpt::core::Params{}};
+  const char* console = "gptctl:rig:1234:0badf00d";
+  ASSERT_EQ(v.check(command(CommandKind::kSetParam, console, 7), State::kIdle, 1, -1.0), Reason::kNone);
+  // One other source tries thousands of names: beyond its share, refused.
+  int too_many = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const std::string name = "forged-" + std::to_string(i);
+    too_many += v.check(command(CommandKind::kSetParam, name.c_str(), 1), State::kIdle, 2, -1.0) == Reason::kTooMany;
+  }
+  EXPECT_EQ(too_many, 5000 - static_cast<int>(CommandValidator::kMaxNamesPerSource));
+  // Many sources, a few names each, fill the table: new ones are refused, nobody is forgotten.
+  for (std::uint64_t src = 10; src < 10 + 200; ++src)
+    for (int i = 0; i < 4; ++i) {
+      const std::string name = "n" + std::to_string(i);
+      (void)v.check(command(CommandKind::kSetParam, name.c_str(), 1), State::kIdle, src, -1.0);
+    }
+  EXPECT_EQ(v.senders_in_use(), CommandValidator::kMaxSenders);
+  EXPECT_EQ(v.check(command(CommandKind::kSetParam, console, 7), State::kIdle, 1, -1.0), Reason::kDuplicateSeq)
+      << "the console's last sequence number was forgotten: an old command would replay";
+  EXPECT_EQ(v.check(command(CommandKind::kSetParam, console, 3), State::kIdle, 1, -1.0), Reason::kStaleSeq);
+  EXPECT_EQ(v.check(command(CommandKind::kSetParam, console, 8), State::kIdle, 1, -1.0), Reason::kNone);
+  // A source that leaves gives its entries back.
+  for (std::uint64_t src = 10; src < 10 + 200; ++src) v.forget(src);
+  v.forget(2);
+  EXPECT_EQ(v.senders_in_use(), 1u);
+  EXPECT_EQ(v.check(command(CommandKind::kSetParam, "new", 1), State::kIdle, 500, -1.0), Reason::kNone);
+}
+
+TEST(CommandFairness, TooManySourcesAreRefusedNotEvicted) {
+  CommandValidator v{gpt::core::Params{}};
+  for (std::uint64_t src = 1; src <= CommandValidator::kMaxSources; ++src)
+    ASSERT_EQ(v.check(command(CommandKind::kSetParam, "c", 1), State::kIdle, src, 0.0), Reason::kNone) << src;
+  EXPECT_EQ(v.check(command(CommandKind::kSetParam, "c", 1), State::kIdle, 1000, 0.0), Reason::kTooMany);
+  // The first source still has its bucket (31 tokens left of kBurst).
+  EXPECT_EQ(v.check(command(CommandKind::kSetParam, "c", 2), State::kIdle, 1, 0.0), Reason::kNone);
 }

@@ -1,19 +1,29 @@
-// gpt/dds/bridge.hpp — the daemon's DDS side (docs/dds.md).
+// gpt/dds/bridge.hpp — the daemon's DDS side (docs/dds.md, docs/security.md).
 //
 //   control thread ──TelemetryRing──► [publisher thread] ──► gpt_telemetry (decimated)
 //                                            │              ──► gpt_events (state, gait,
 //                                            │                  faults, command acks)
 //                                            │              ──► gpt_status (on change)
-//   control thread ◄──CommandRing──── [command thread]  ◄── gpt_commands (waitset)
+//   control thread ◄──CommandRing──── [command thread]  ◄── gpt_stop     (read first, always)
+//                  ◄──stop lane──────        │          ◄── gpt_commands (one queue per
+//                                            │                            participant, round-robin)
 //                                            └─ rejects ──► gpt_events (immediately)
 //
 // Inputs : the CONSUMER end of a TelemetryRing (every control tick; the
-//          runtime's control loop is the producer) and gpt_commands samples.
-// Outputs: the PRODUCER end of a CommandRing (polled by the control thread
-//          through runtime::CommandMailbox) and the four topics.
-// State  : per-sender last sequence number (bounded table), the pending
-//          table internal seq → (sender, seq), the latest telemetry state,
-//          the status sample.
+//          runtime's control loop is the producer) and gpt_stop /
+//          gpt_commands samples.
+// Outputs: the PRODUCER ends of the CommandRings (polled by the control
+//          thread through runtime::CommandMailbox) and the topics.
+// State  : per participant (the sender, authenticated under DDS Security):
+//          a bounded queue of its commands, its sequence numbers per sender
+//          name and its token bucket; the pending table internal seq →
+//          (sender, seq); the latest telemetry state; the status sample.
+//
+// Fairness: Stop and ManualReelStop arrive on their own topic, which the
+// command thread drains before every other command it handles, so they never
+// wait behind another console's commands; other commands wait in one queue
+// per participant, served one per participant in turn, so one participant's
+// flood delays another's command by at most one command per participant.
 //
 // The control thread never calls into the Bridge. Every public method is
 // for non-real-time threads; construction throws std::runtime_error when DDS
@@ -33,6 +43,7 @@
 #include "gpt/core/params.hpp"
 #include "gpt/core/types.hpp"
 #include "gpt/dds/names.hpp"
+#include "gpt/dds/security.hpp"
 #include "gpt/runtime/mailbox.hpp"
 #include "gpt/runtime/telemetry.hpp"
 
@@ -58,6 +69,14 @@ struct BridgeOptions {
   bool degraded = false;
   std::string daemon_id;               ///< "" = random 16 hex digits
   double poll_period_s = 0.0005;       ///< publisher thread sleep when the ring is empty
+  /// Cyclone DDS XML for the daemon's own domain (domain_config_xml());
+  /// "" = the process's CYCLONEDDS_URI.
+  std::string dds_config;
+  /// DDS Security on: the identities of the security directory. A command
+  /// is then taken only from a participant whose authenticated certificate
+  /// is an operator console's (Role::kConsole); the sender is named by that
+  /// certificate. Null: no security; the sender is the participant GUID.
+  std::shared_ptr<const IdentityTable> identities;
 };
 
 /// The core's command check (gpt/core/command_check.hpp) as a console can
@@ -74,10 +93,11 @@ Reason precheck_command(const ::gpt_dds_Command& c, const ::gpt_dds_Status* stat
 /// authority (it re-checks and its verdict is the final ack).
 class CommandValidator {
  public:
-  static constexpr std::size_t kMaxSenders = 64;  ///< least recently used sender is forgotten beyond
-  static constexpr std::size_t kMaxWriters = 64;  ///< rate-limit buckets, least recently used forgotten beyond
-  static constexpr double kBurst = 32.0;          ///< commands a writer may send at once
-  static constexpr double kRate_Hz = 20.0;        ///< ... and then per second
+  static constexpr std::size_t kMaxSources = 64;        ///< participants with state at once
+  static constexpr std::size_t kMaxNamesPerSource = 8;  ///< sender names per participant
+  static constexpr std::size_t kMaxSenders = 256;       ///< (participant, sender name) entries in all
+  static constexpr double kBurst = 32.0;                ///< commands a participant may send at once
+  static constexpr double kRate_Hz = 20.0;              ///< ... and then per second
 
   explicit CommandValidator(const core::Params& params) noexcept;
 
@@ -85,35 +105,50 @@ class CommandValidator {
   /// Records the sender's sequence number (also for rejected commands, so a
   /// resend of the same seq is a duplicate).
   Reason check(const gpt_dds_Command& c, core::State state) noexcept { return check(c, state, 0, -1.0); }
-  /// The same for a sample of DDS writer `writer` (its publication handle)
-  /// received at `now_s` (a monotonic clock; < 0: no rate limit). Sequence
-  /// numbers are kept per (writer, sender name), so another writer that
-  /// forges a console's name cannot make that console's commands stale.
-  /// Each writer has a token bucket (kBurst, kRate_Hz): beyond it a command
-  /// is kRateLimited, except Stop and ManualReelStop, which are never held
-  /// back.
-  Reason check(const gpt_dds_Command& c, core::State state, std::uint64_t writer, double now_s) noexcept;
+  /// The same for a sample from `source` (the bridge's number for one
+  /// sending participant, never reused) received at `now_s` (a monotonic
+  /// clock; < 0: no rate limit). Sequence numbers are kept per (source,
+  /// sender name) and are never forgotten while the source lives (forget()),
+  /// so another participant that forges a console's name with any sequence
+  /// number cannot make that console's commands stale, and no old command
+  /// of a live source can be replayed. Beyond kMaxNamesPerSource names of
+  /// one source, or kMaxSenders / kMaxSources in all, a new one is kTooMany
+  /// (nobody else is forgotten to make room). Each source has a token
+  /// bucket (kBurst, kRate_Hz): beyond it a command is kRateLimited, except
+  /// Stop and ManualReelStop, which are never held back.
+  ///
+  /// judge_state false: the state is about to change under this command (the
+  /// source has commands the core has not answered yet, which reach it
+  /// first), so only the state-independent rules are checked here and the
+  /// core judges the rest when the command's turn comes.
+  Reason check(const gpt_dds_Command& c, core::State state, std::uint64_t source, double now_s,
+               bool judge_state = true) noexcept;
   /// Same checks without touching the sequence-number table.
-  Reason check_fields(const gpt_dds_Command& c, core::State state) const noexcept;
+  Reason check_fields(const gpt_dds_Command& c, core::State state) const noexcept { return check_fields(c, &state); }
+  /// ... against `state`, or (null) the state-independent rules only.
+  Reason check_fields(const gpt_dds_Command& c, const core::State* state) const noexcept;
+  /// `source` is gone (its participant left): drop its state.
+  void forget(std::uint64_t source) noexcept;
+  /// Entries in use (tests).
+  std::size_t senders_in_use() const noexcept;
 
  private:
   struct SenderSeq {
     char name[49] = {};
-    std::uint64_t writer = 0;
+    std::uint64_t source = 0;
     std::uint32_t last_seq = 0;
-    std::uint64_t used = 0;  ///< LRU stamp; 0 = free slot
+    bool used = false;
   };
   struct Bucket {
-    std::uint64_t writer = 0;
+    std::uint64_t source = 0;
     double tokens = 0.0, t_s = 0.0;
-    std::uint64_t used = 0;  ///< LRU stamp; 0 = free slot
+    bool used = false;
   };
-  Reason check_seq(const gpt_dds_Command& c, std::uint64_t writer) noexcept;
-  bool take_token(std::uint64_t writer, double now_s) noexcept;
+  Reason check_seq(const gpt_dds_Command& c, std::uint64_t source) noexcept;
+  Reason take_token(std::uint64_t source, double now_s) noexcept;
   core::Params params_;
   SenderSeq senders_[kMaxSenders];
-  Bucket buckets_[kMaxWriters];
-  std::uint64_t clock_ = 0;
+  Bucket buckets_[kMaxSources];
 };
 
 /// Is command kind `k` allowed in state `s` (Fig. 3.6, supervisor.cpp)?
@@ -130,10 +165,11 @@ class Bridge {
     std::uint64_t rejected_by_bridge = 0;
     std::uint64_t acks_from_core = 0;      ///< core accept/reject events mapped back to a sender
     std::uint64_t write_errors = 0;        ///< dds_write failures
+    std::uint64_t stops_received = 0;      ///< samples on gpt_stop
   };
 
-  /// Creates the participant, topics, readers and writers and publishes the
-  /// first status. Throws std::runtime_error (setup time). The rings must
+  /// Creates the participant (on its own domain when opt.dds_config is
+  /// set), topics, readers and writers and publishes the first status. Throws std::runtime_error (setup time). The rings must
   /// outlive the Bridge; the Bridge is their only consumer / producer.
   /// `stop_out` (optional, a second producer ring of the same mailbox) is
   /// the lane of Stop and ManualReelStop, so that they never wait behind

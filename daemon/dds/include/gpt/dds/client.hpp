@@ -3,7 +3,9 @@
 //
 // A Client owns one participant on `domain` and the readers/writers asked
 // for in `topics`. It names itself `sender` on commands (default
-// "<program>:<host>:<pid>:<nonce>") and numbers them 1, 2, 3, ...
+// "<program>:<host>:<pid>:<nonce>") and numbers them 1, 2, 3, ... across
+// both command topics: Stop and ManualReelStop go out on gpt_stop, every
+// other command on gpt_commands (kClientCommands creates both writers).
 // Construction throws std::runtime_error; waits are bounded by timeouts.
 #pragma once
 
@@ -37,15 +39,19 @@ class Client {
   const std::string& sender() const noexcept { return sender_; }
   dds_entity_t participant() const noexcept { return participant_; }
   dds_entity_t command_writer() const noexcept { return cmd_writer_; }
+  dds_entity_t stop_writer() const noexcept { return stop_writer_; }
 
   /// Latest alive Status of a daemon; false if none arrives within timeout_s.
   bool wait_status(double timeout_s, gpt_dds_Status& out);
-  /// True once a command reader (the daemon's) matches our command writer.
+  /// True once a command reader (the daemon's) matches both our command writers.
   bool wait_command_reader(double timeout_s);
   /// Fill sender and the next seq, write. Returns the seq used (0 on a write error).
   std::uint32_t send(gpt_dds_Command c);
-  /// Write `c` exactly as given (tests: hostile senders, duplicate seqs).
+  /// Write `c` exactly as given (tests: hostile senders, duplicate seqs), on
+  /// the topic its kind belongs to.
   bool send_raw(const gpt_dds_Command& c);
+  /// Write `c` as given on gpt_commands (true) or gpt_stop (false), whatever its kind.
+  bool send_on(const gpt_dds_Command& c, bool commands_topic);
   /// Wait for the CommandAccepted/Rejected event naming (sender(), seq).
   bool wait_ack(std::uint32_t seq, double timeout_s, gpt_dds_Event& out);
   /// Events received so far (and within timeout_s if none yet), oldest first.
@@ -60,7 +66,7 @@ class Client {
   std::string sender_;
   std::uint32_t next_seq_ = 1;
   Entity participant_;
-  dds_entity_t tel_reader_ = 0, ev_reader_ = 0, st_reader_ = 0, cmd_writer_ = 0;
+  dds_entity_t tel_reader_ = 0, ev_reader_ = 0, st_reader_ = 0, cmd_writer_ = 0, stop_writer_ = 0;
   dds_entity_t waitset_ = 0;
   std::deque<gpt_dds_Event> backlog_;
 };

@@ -22,7 +22,9 @@ enum class Reason : std::uint8_t {
   kStaleSeq = 17,      ///< lower than the sender's last sequence number
   kMalformed = 18,     ///< empty/unterminated/non-printable sender, or seq 0
   kBusy = 19,          ///< the control thread's command ring is full
-  kRateLimited = 20,   ///< this DDS writer sent more than its share (CommandValidator::kBurst, kRate_Hz)
+  kRateLimited = 20,   ///< this participant sent more than its share (CommandValidator::kBurst, kRate_Hz)
+  kNotAuthorized = 21, ///< DDS Security on: the sending participant is not an operator console identity
+  kTooMany = 22,       ///< the daemon already keeps state for as many consoles / sender names as it will
 };
 
 /// Event::kind. 0..6 are gpt::core::EventKind.

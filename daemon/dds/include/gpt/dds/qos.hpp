@@ -5,6 +5,7 @@
 //   gpt_telemetry  gpt_dds::Telemetry   best-effort  volatile         keep-last 1 (writer)
 //   gpt_events     gpt_dds::Event       reliable     transient-local  keep-last 256
 //   gpt_commands   gpt_dds::Command     reliable     volatile         keep-all (reader queue 64)
+//   gpt_stop       gpt_dds::Command     reliable     volatile         keep-all (reader queue 64)
 //   gpt_status     gpt_dds::Status      reliable     transient-local  keep-last 1
 #pragma once
 
@@ -21,13 +22,19 @@ namespace gpt::dds {
 inline constexpr const char* kTelemetryTopic = "gpt_telemetry";
 inline constexpr const char* kEventsTopic = "gpt_events";
 inline constexpr const char* kCommandsTopic = "gpt_commands";
+/// Stop and ManualReelStop travel on a topic of their own, read before any
+/// other command, so that no queue of other commands is ever in front of them.
+inline constexpr const char* kStopTopic = "gpt_stop";
 inline constexpr const char* kStatusTopic = "gpt_status";
 
 inline constexpr std::int32_t kEventsDepth = 256;    ///< events a late joiner can see
 inline constexpr std::int32_t kCommandsDepth = 64;   ///< commands queued in a reader (keep-all, flow control)
 inline constexpr std::int32_t kTelemetryReaderDepth = 2048;  ///< reader side: 2 s at 1 kHz
+/// Reader side of gpt_events: a console that sends a burst of commands keeps
+/// every acknowledgement until it takes them.
+inline constexpr std::int32_t kEventsReaderDepth = 8192;
 
-enum class TopicId { kTelemetry, kEvents, kCommands, kStatus };
+enum class TopicId { kTelemetry, kEvents, kCommands, kStatus, kStop };
 
 /// A fresh QoS object for a topic (writer and reader use the same policies;
 /// readers of telemetry get a deeper history). Caller dds_delete_qos()es it.

@@ -1,0 +1,116 @@
+// A secured daemon (DDS Security, identities from tools/dds-security) on DDS
+// domain 201: a participant without an identity cannot reach it (no Start
+// gets through, not even a status), an operator console identity commands
+// it and is named in the acknowledgement, a read-only identity sees the
+// status but cannot command, and the daemon keeps loopback and security when
+// CYCLONEDDS_URI says otherwise.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "daemon_proc.hpp"
+
+namespace fs = std::filesystem;
+using gpt::test::run;
+using gpt::test::RunResult;
+
+namespace {
+
+constexpr unsigned kDomain = 201;  // this file's DDS domain
+const std::string kDom = std::to_string(kDomain);
+
+struct Secured : ::testing::Test {
+  static inline fs::path dir;
+  static void SetUpTestSuite() {
+    dir = fs::temp_directory_path() / ("gpt-sec-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    const RunResult r = run({"/bin/bash", GPT_DDS_SECURITY_TOOL, dir.string(), "--console", "alice", "--viewer",
+                             "rec", "--days", "2"},
+                            {}, (fs::temp_directory_path() / "gpt-sec-tool").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_NE(r.out.find("console  alice"), std::string::npos) << r.out;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir); }
+
+  std::string uri(const std::string& who) const {
+    return "CYCLONEDDS_URI=file://" + (dir / "loopback.xml").string() + ",file://" + (dir / (who + ".xml")).string();
+  }
+  RunResult gptctl(const std::vector<std::string>& args, const std::string& env_uri, double timeout_s = 4.0) {
+    std::vector<std::string> a{GPTCTL_BIN, "--domain", kDom, "--timeout", std::to_string(timeout_s)};
+    a.insert(a.end(), args.begin(), args.end());
+    return run(a, {env_uri}, (dir / "gptctl").string(), timeout_s + 30.0);
+  }
+};
+
+TEST_F(Secured, OnlyAnOperatorIdentityCommands) {
+  const fs::path scen = dir / "idle.yaml";
+  {
+    std::ofstream(scen) << "name: idle\nseed: 1\nend_time_s: 600\n";
+  }
+  // The daemon's own configuration decides: CYCLONEDDS_URI (plain
+  // loopback, no security) must not open it.
+  const std::string plain = "CYCLONEDDS_URI=file://" + std::string(GPT_DDS_LOOPBACK_XML);
+  gpt::test::Proc daemon({GPTD_BIN, "--sim", "--scenario", scen.string(), "--dds-domain", kDom, "--dds-security",
+                          dir.string(), "--duration", "120"},
+                         {plain}, (dir / "gptd.out").string(), (dir / "gptd.err").string());
+  ASSERT_TRUE(daemon.ok());
+
+  // The operator sees the daemon (security handshake done) ...
+  RunResult st = gptctl({"--json", "status"}, uri("alice"), 20.0);
+  ASSERT_EQ(st.code, 0) << st.err << "\ngptd: " << gpt::test::slurp_file((dir / "gptd.err").string());
+  EXPECT_NE(st.out.find("\"state\":\"Idle\""), std::string::npos) << st.out;
+
+  // ... a participant without an identity does not: no status, and its Start goes nowhere.
+  RunResult anon_status = gptctl({"status"}, plain, 3.0);
+  EXPECT_EQ(anon_status.code, 3) << anon_status.out << anon_status.err;
+  RunResult anon = gptctl({"start", "--subject", "1", "--force-N", "20"}, plain, 3.0);
+  EXPECT_EQ(anon.code, 3) << "an unauthenticated Start must find no daemon: " << anon.out << anon.err;
+  st = gptctl({"--json", "status"}, uri("alice"), 10.0);
+  ASSERT_EQ(st.code, 0) << st.err;
+  EXPECT_NE(st.out.find("\"state\":\"Idle\""), std::string::npos) << "the unauthenticated Start moved it: " << st.out;
+
+  // A viewer identity reads the status but may not write commands.
+  RunResult vs = gptctl({"--json", "status"}, uri("rec"), 10.0);
+  EXPECT_EQ(vs.code, 0) << vs.err;
+  RunResult vstart = gptctl({"start", "--subject", "1", "--force-N", "20"}, uri("rec"), 3.0);
+  EXPECT_NE(vstart.code, 0) << "a viewer's Start was taken: " << vstart.out;
+  st = gptctl({"--json", "status"}, uri("alice"), 10.0);
+  EXPECT_NE(st.out.find("\"state\":\"Idle\""), std::string::npos) << "the viewer's Start moved it: " << st.out;
+
+  // The operator's Start is obeyed; the acknowledgement names the identity.
+  RunResult start = gptctl({"start", "--subject", "1", "--force-N", "20"}, uri("alice"), 10.0);
+  ASSERT_EQ(start.code, 0) << start.out << start.err;
+  EXPECT_NE(start.out.find("[from alice]"), std::string::npos) << start.out;
+  st = gptctl({"--json", "status"}, uri("alice"), 10.0);
+  EXPECT_NE(st.out.find("\"in_trial\":true"), std::string::npos) << st.out;
+  RunResult stop = gptctl({"stop"}, uri("alice"), 10.0);
+  EXPECT_EQ(stop.code, 0) << stop.out << stop.err;
+  EXPECT_NE(stop.out.find("[from alice]"), std::string::npos) << stop.out;
+
+  daemon.kill();
+  const std::string log = gpt::test::slurp_file((dir / "gptd.err").string());
+  EXPECT_NE(log.find("DDS Security on"), std::string::npos) << log;
+  EXPECT_EQ(log.find("DDS Security is OFF"), std::string::npos) << log;
+}
+
+TEST_F(Secured, ARigRefusesToStartWithoutASecurityDecision) {
+  const fs::path cfg = fs::path(GPT_SOURCE_DIR) / "config" / "rig-bench.yaml";
+  RunResult r = run({GPTD_BIN, "--config", cfg.string(), "--dds-domain", kDom, "--duration", "0.5"}, {},
+                    (dir / "rig").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--dds-security DIR"), std::string::npos) << r.err;
+  // Explicitly off: it runs, and says so.
+  RunResult off = run({GPTD_BIN, "--config", cfg.string(), "--dds-domain", kDom, "--dds-insecure", "--duration", "0.5"},
+                      {}, (dir / "rig-off").string());
+  EXPECT_EQ(off.code, 0) << off.err;
+  EXPECT_NE(off.err.find("DDS Security is OFF"), std::string::npos) << off.err;
+  // A directory that is not the tool's is a set-up error naming the file.
+  RunResult bad = run({GPTD_BIN, "--config", cfg.string(), "--dds-domain", kDom, "--dds-security", "/nonexistent",
+                       "--duration", "0.5"},
+                      {}, (dir / "rig-bad").string());
+  EXPECT_EQ(bad.code, 3) << bad.err;
+  EXPECT_NE(bad.err.find("/nonexistent/roles"), std::string::npos) << bad.err;
+}
+
+}  // namespace
