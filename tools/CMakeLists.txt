@@ -3,3 +3,5 @@ add_subdirectory(gptctl)
 add_subdirectory(gpt-record)
 add_subdirectory(analysis)
 add_subdirectory(gpt-console)
+# DDS Security material (docs/security.md), installed as gpt-dds-security.
+install(PROGRAMS dds-security DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME gpt-dds-security)

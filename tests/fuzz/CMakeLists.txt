@@ -2,3 +2,4 @@
 # by ctest with label fuzz (short) and fuzz-long (opt-in).
 gpt_add_fuzzer(NAME fuzz_config SOURCES fuzz_config.cpp LIBRARIES gpt_config CORPUS config)
 gpt_add_fuzzer(NAME fuzz_scenario SOURCES fuzz_scenario.cpp LIBRARIES gpt_assembly gpt_plant CORPUS scenario)
+gpt_add_fuzzer(NAME fuzz_command_check SOURCES fuzz_command_check.cpp LIBRARIES gpt_dds CORPUS command_check)

@@ -349,8 +349,12 @@ CommandOutcome Hub::command(const gpt_dds_Command& c, double timeout_s) {
   std::unique_lock lk(mu_);
   const bool got = ack_cv_.wait_for(lk, std::chrono::duration<double>(timeout_s), [&] { return acks_.count(seq) > 0; });
   if (!got) {
-    char b[96];
-    std::snprintf(b, sizeof b, "no acknowledgement from the daemon within %g s", timeout_s);
+    char b[192];
+    const bool stop = c.kind == static_cast<std::uint8_t>(gpt::core::CommandKind::kStop) ||
+                      c.kind == static_cast<std::uint8_t>(gpt::core::CommandKind::kManualReelStop);
+    // Nobody may assume that an unanswered Stop stopped anything.
+    std::snprintf(b, sizeof b, "no acknowledgement from the daemon within %g s%s", timeout_s,
+                  stop ? ": the STOP WAS NOT ACKNOWLEDGED, the device may still be running - stop it at the rig" : "");
     out.reason = b;
     return out;
   }

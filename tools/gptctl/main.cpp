@@ -215,7 +215,17 @@ int run_command(const Options& o, const gpt_dds_Command& cmd) {
   }
   gpt_dds_Event ack;
   if (!cl.wait_ack(seq, std::max(left(), 0.5), ack)) {
-    std::fprintf(stderr, "gptctl: no acknowledgement from daemon %s within %g s\n", st.daemon_id, o.timeout_s);
+    const bool stop = cmd.kind == static_cast<std::uint8_t>(gpt::core::CommandKind::kStop) ||
+                      cmd.kind == static_cast<std::uint8_t>(gpt::core::CommandKind::kManualReelStop);
+    if (stop) {
+      // Nobody may assume that an unanswered Stop stopped anything.
+      std::fprintf(stderr,
+                   "gptctl: *** %s NOT ACKNOWLEDGED by daemon %s within %g s: the device may still be running. "
+                   "Stop it at the rig. ***\n",
+                   gpt::dds::command_name(cmd.kind), st.daemon_id, o.timeout_s);
+    } else {
+      std::fprintf(stderr, "gptctl: no acknowledgement from daemon %s within %g s\n", st.daemon_id, o.timeout_s);
+    }
     return kNoDaemon;
   }
   const bool accepted = ack.kind == static_cast<std::uint8_t>(gpt::dds::EventKind::kCommandAccepted);

@@ -57,8 +57,6 @@ std::string random_id() {
   return buf;
 }
 
-bool in_range(double v, double lo, double hi) noexcept { return v >= lo && v <= hi; }
-
 }  // namespace
 
 // ---------------------------------------------------------------- validation
@@ -647,12 +645,33 @@ struct Bridge::Impl {
   }
 
   /// Forget writers that are no longer matched and peers that have none
-  /// left, nothing queued and nothing in flight (about once a second).
+  /// left, nothing queued and nothing in flight (about once a second). A
+  /// peer counts as alive while any writer matched to either command reader
+  /// belongs to its participant, cached or not.
   void sweep() {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_sweep < std::chrono::seconds(1)) return;
     last_sweep = now;
-    bool has_writer[kPeers] = {};
+    bool alive[kPeers] = {};
+    static constexpr std::size_t kMatched = 1024;
+    std::unique_ptr<dds_instance_handle_t[]> handles(new dds_instance_handle_t[kMatched]);
+    for (const dds_entity_t rd : {cmd_reader, stop_reader}) {
+      const dds_return_t n = dds_get_matched_publications(rd, handles.get(), kMatched);
+      if (n < 0) return;  // cannot tell: forget nobody
+      if (static_cast<std::size_t>(n) > kMatched) return;
+      for (dds_return_t i = 0; i < n; ++i) {
+        dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(rd, handles[static_cast<std::size_t>(i)]);
+        std::uint8_t guid[16] = {};
+        if (ep != nullptr) {
+          std::memcpy(guid, ep->participant_key.v, sizeof guid);
+          dds_builtintopic_free_endpoint(ep);
+        } else if (!opt.identities) {
+          std::memcpy(guid, &handles[static_cast<std::size_t>(i)], sizeof(dds_instance_handle_t));
+        }
+        for (std::size_t k = 0; k < kPeers; ++k)
+          if (peers[k].used && std::memcmp(peers[k].guid, guid, sizeof guid) == 0) alive[k] = true;
+      }
+    }
     for (auto& w : writer_refs) {
       if (w.peer < 0) continue;
       dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(w.reader, w.handle);
@@ -661,11 +680,12 @@ struct Bridge::Impl {
         continue;
       }
       dds_builtintopic_free_endpoint(ep);
-      has_writer[w.peer] = true;
     }
     for (std::size_t i = 0; i < kPeers; ++i) {
       Peer& p = peers[i];
-      if (!p.used || has_writer[i] || p.count > 0 || source_has_pending(p.source)) continue;
+      if (!p.used || alive[i] || p.count > 0 || source_has_pending(p.source)) continue;
+      for (auto& w : writer_refs)
+        if (w.peer == static_cast<int>(i)) w = WriterRef{};
       validator.forget(p.source);
       p.used = false;
     }

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <iterator>
 #include <random>
 #include <thread>
 
@@ -120,6 +121,8 @@ bool Client::send_on(const gpt_dds_Command& c, bool commands_topic) {
 
 void Client::pull_events() {
   if (ev_reader_ == 0) return;
+  const auto acc = static_cast<std::uint8_t>(EventKind::kCommandAccepted);
+  const auto rej = static_cast<std::uint8_t>(EventKind::kCommandRejected);
   constexpr int kBatch = 32;
   static thread_local gpt_dds_Event buf[kBatch];
   void* ptrs[kBatch];
@@ -129,23 +132,38 @@ void Client::pull_events() {
     const dds_return_t n = dds_take(ev_reader_, ptrs, info, kBatch, kBatch);
     if (n <= 0) break;
     for (dds_return_t i = 0; i < n; ++i)
-      if (info[i].valid_data) backlog_.push_back(buf[i]);
+      if (info[i].valid_data) {
+        backlog_.push_back(buf[i]);
+        if ((buf[i].kind == acc || buf[i].kind == rej) &&
+            std::strncmp(buf[i].sender, sender_.c_str(), sizeof buf[i].sender) == 0)
+          own_acks_.emplace(buf[i].seq, std::prev(backlog_.end()));
+      }
+    // Bounded: a console that never takes its events keeps the newest.
+    while (backlog_.size() > kMaxBacklog) {
+      const auto front = backlog_.begin();
+      const auto range = own_acks_.equal_range(front->seq);
+      for (auto it = range.first; it != range.second; ++it)
+        if (it->second == front) {
+          own_acks_.erase(it);
+          break;
+        }
+      backlog_.pop_front();
+    }
   }
 }
 
 bool Client::wait_ack(std::uint32_t seq, double timeout_s, gpt_dds_Event& out) {
   const auto deadline = deadline_after(timeout_s);
-  const auto acc = static_cast<std::uint8_t>(EventKind::kCommandAccepted);
-  const auto rej = static_cast<std::uint8_t>(EventKind::kCommandRejected);
   for (;;) {
     pull_events();
-    for (auto it = backlog_.begin(); it != backlog_.end(); ++it) {
-      if ((it->kind == acc || it->kind == rej) && it->seq == seq &&
-          std::strncmp(it->sender, sender_.c_str(), sizeof it->sender) == 0) {
-        out = *it;
-        backlog_.erase(it);
-        return true;
-      }
+    // Our own acknowledgements are indexed as they arrive, so a flood of
+    // other consoles' events never makes this look slower.
+    const auto hit = own_acks_.find(seq);
+    if (hit != own_acks_.end()) {
+      out = *hit->second;
+      backlog_.erase(hit->second);
+      own_acks_.erase(hit);
+      return true;
     }
     const dds_duration_t left = remaining(deadline);
     if (left <= 0) return false;
@@ -164,6 +182,7 @@ std::vector<gpt_dds_Event> Client::take_events(double timeout_s) {
   }
   std::vector<gpt_dds_Event> v(backlog_.begin(), backlog_.end());
   backlog_.clear();
+  own_acks_.clear();
   return v;
 }
 

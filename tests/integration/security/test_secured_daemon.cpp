@@ -2,8 +2,8 @@
 // domain 201: a participant without an identity cannot reach it (no Start
 // gets through, not even a status), an operator console identity commands
 // it and is named in the acknowledgement, a read-only identity sees the
-// status but cannot command, and the daemon keeps loopback and security when
-// CYCLONEDDS_URI says otherwise.
+// status but cannot command, a revoked console is shut out, and the daemon
+// keeps loopback and security when CYCLONEDDS_URI says otherwise.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -30,6 +30,21 @@ struct Secured : ::testing::Test {
                             {}, (fs::temp_directory_path() / "gpt-sec-tool").string());
     ASSERT_EQ(r.code, 0) << r.err;
     ASSERT_NE(r.out.find("console  alice"), std::string::npos) << r.out;
+    // bob is a console, then revoked; his key and configuration are kept
+    // aside, as a revoked console still has them.
+    const RunResult b = run({"/bin/bash", GPT_DDS_SECURITY_TOOL, dir.string(), "--console", "bob"}, {},
+                            (fs::temp_directory_path() / "gpt-sec-tool").string());
+    ASSERT_EQ(b.code, 0) << b.err;
+    fs::copy_file(dir / "bob.key", dir / "kept-bob.key");
+    std::string xml = gpt::test::slurp_file((dir / "bob.xml").string());
+    const auto k = xml.find("/bob.key");
+    ASSERT_NE(k, std::string::npos);
+    xml.replace(k, 8, "/kept-bob.key");
+    std::ofstream(dir / "kept-bob.xml") << xml;
+    const RunResult rv = run({"/bin/bash", GPT_DDS_SECURITY_TOOL, dir.string(), "--revoke", "bob"}, {},
+                             (fs::temp_directory_path() / "gpt-sec-tool").string());
+    ASSERT_EQ(rv.code, 0) << rv.err;
+    ASSERT_FALSE(fs::exists(dir / "bob.key"));
   }
   static void TearDownTestSuite() { fs::remove_all(dir); }
 
@@ -77,6 +92,12 @@ TEST_F(Secured, OnlyAnOperatorIdentityCommands) {
   EXPECT_NE(vstart.code, 0) << "a viewer's Start was taken: " << vstart.out;
   st = gptctl({"--json", "status"}, uri("alice"), 10.0);
   EXPECT_NE(st.out.find("\"state\":\"Idle\""), std::string::npos) << "the viewer's Start moved it: " << st.out;
+
+  // A revoked console, with its key, is shut out.
+  RunResult revoked = gptctl({"start", "--subject", "1", "--force-N", "20"}, uri("kept-bob"), 3.0);
+  EXPECT_NE(revoked.code, 0) << "a revoked console's Start was taken: " << revoked.out;
+  st = gptctl({"--json", "status"}, uri("alice"), 10.0);
+  EXPECT_NE(st.out.find("\"state\":\"Idle\""), std::string::npos) << "the revoked console's Start moved it: " << st.out;
 
   // The operator's Start is obeyed; the acknowledgement names the identity.
   RunResult start = gptctl({"start", "--subject", "1", "--force-N", "20"}, uri("alice"), 10.0);

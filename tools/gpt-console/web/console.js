@@ -394,6 +394,9 @@
       const what = label || LABEL[body.kind];
       if (j.result === 'accepted') showResult('accepted', `${what}: accepted`);
       else if (j.result === 'rejected') showResult('rejected', `${what} refused by the daemon: ${j.reason}`);
+      else if (j.result === 'no_daemon' && (body.kind === 'stop' || body.kind === 'manual_reel_stop'))
+        showResult('no_daemon alarm', `${what.toUpperCase()} NOT ACKNOWLEDGED: the device may still be running. ` +
+          `Stop it at the rig. (${j.reason})`);
       else if (j.result === 'no_daemon') showResult('no_daemon', `${what}: no daemon (${j.reason})`);
       else showResult('invalid', `${what}: ${j.reason}`);
       return j;

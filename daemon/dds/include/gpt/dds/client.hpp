@@ -10,7 +10,8 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
+#include <list>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -68,7 +69,10 @@ class Client {
   Entity participant_;
   dds_entity_t tel_reader_ = 0, ev_reader_ = 0, st_reader_ = 0, cmd_writer_ = 0, stop_writer_ = 0;
   dds_entity_t waitset_ = 0;
-  std::deque<gpt_dds_Event> backlog_;
+  static constexpr std::size_t kMaxBacklog = 1u << 16;  ///< events kept for take_events()
+  std::list<gpt_dds_Event> backlog_;
+  /// seq → our own acknowledgements in backlog_ (wait_ack()).
+  std::unordered_multimap<std::uint32_t, std::list<gpt_dds_Event>::iterator> own_acks_;
 };
 
 }  // namespace gpt::dds
