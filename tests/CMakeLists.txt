@@ -16,7 +16,7 @@ function(gpt_add_gtest)
 endfunction()
 
 # Each area owns one CMakeLists.txt below; they are independent.
-foreach(dir unit/core unit/config unit/plant unit/gptd unit/recording integration/plant integration/daemon integration/dds integration/security bench analysis)
+foreach(dir unit/core unit/config unit/plant unit/gptd unit/recording integration/plant integration/identify integration/daemon integration/dds integration/security bench analysis)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -25,3 +25,4 @@ add_subdirectory(integration/console)
 add_subdirectory(unit/panel)
 add_subdirectory(integration/panel)
 add_subdirectory(fuzz)
+add_subdirectory(soak)

@@ -3,5 +3,6 @@ add_subdirectory(gptctl)
 add_subdirectory(gpt-record)
 add_subdirectory(analysis)
 add_subdirectory(gpt-console)
+add_subdirectory(gpt-identify)
 # DDS Security material (docs/security.md), installed as gpt-dds-security.
 install(PROGRAMS dds-security DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME gpt-dds-security)

@@ -20,6 +20,7 @@ std::vector<runtime::ScriptEntry> translate_script(const std::vector<plant::Scri
     const std::string where = "script[" + std::to_string(i) + "] (t_s " + std::to_string(c.t_s) + ")";
     runtime::ScriptEntry e;
     e.t_s = c.t_s;
+    e.expect_rejected = c.expect_rejected;
     e.cmd.seq = ++seq;
     switch (c.kind) {
       case plant::ScriptKind::kStart:
@@ -57,7 +58,8 @@ std::vector<runtime::ScriptEntry> translate_script(const std::vector<plant::Scri
     }
     if (why != core::RejectReason::kNone)
       throw std::invalid_argument(where + ": the daemon would reject this " + core::to_string(e.cmd.kind) +
-                                  ": " + core::to_string(why));
+                                  ": " + core::reject_words(static_cast<std::uint8_t>(why)) + " (" +
+                                  core::to_string(why) + ")");
     out.push_back(e);
   }
   std::stable_sort(out.begin(), out.end(),

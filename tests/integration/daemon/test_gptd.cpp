@@ -25,6 +25,7 @@
 
 #include <gtest/gtest.h>
 
+#include "subprocess.hpp"
 #include "test_files.hpp"
 
 #include <algorithm>
@@ -86,73 +87,19 @@ fs::path fresh_dir(const std::string& name) {
 
 using gpt::test::slurp;
 
-struct Proc {
-  pid_t pid = -1;
-  fs::path out, err;
-};
+using gpt::test::Proc;
+using gpt::test::Result;
+using gpt::test::wait_for;
 
+/// gptd with args; stdout and stderr in a fresh directory.
 Proc spawn(const std::vector<std::string>& args, const std::vector<std::string>& extra_env = {}) {
-  Proc p;
-  const fs::path d = fresh_dir("proc");
-  p.out = d / "stdout";
-  p.err = d / "stderr";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> all{kGptd};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string kv = *e;
-    if (kv.rfind("NOTIFY_SOCKET=", 0) == 0 || kv.rfind("WATCHDOG_", 0) == 0) continue;
-    env_s.push_back(kv);
-  }
-  for (const auto& e : extra_env) env_s.push_back(e);
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  const int rc = posix_spawn(&p.pid, kGptd.c_str(), &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) p.pid = -1;
-  return p;
+  gpt::test::SpawnOptions o;
+  o.extra_env = extra_env;
+  return gpt::test::spawn(kGptd, args, fresh_dir("proc"), o);
 }
-
-/// Exit code, 128+signal if killed, -1 on timeout (then the child is killed).
-int wait_for(pid_t pid, double timeout_s) {
-  const double until = mono_s() + timeout_s;
-  int st = 0;
-  for (;;) {
-    const pid_t r = waitpid(pid, &st, WNOHANG);
-    if (r == pid) break;
-    if (mono_s() > until) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &st, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  if (WIFEXITED(st)) return WEXITSTATUS(st);
-  if (WIFSIGNALED(st)) return 128 + WTERMSIG(st);
-  return -2;
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
 
 Result run(const std::vector<std::string>& args, double timeout_s = 120.0) {
-  Proc p = spawn(args);
-  Result r;
-  if (p.pid < 0) return r;
-  r.code = wait_for(p.pid, timeout_s);
-  r.out = slurp(p.out);
-  r.err = slurp(p.err);
-  return r;
+  return gpt::test::run(kGptd, args, fresh_dir("proc"), timeout_s);
 }
 
 // ------------------------------------------------------------------ CSV
@@ -323,9 +270,16 @@ const fs::path kForceDisplayConfig = kSource / "config" / "force-display.yaml";
 bool is_force_display(const fs::path& scenario) {
   return std::regex_search(slurp(scenario), std::regex(R"(\n\s+kind:\s*force_display\b)"));
 }
+/// With one actuator off the shaft (rig.shaft, Fig. 2.3c) the configuration
+/// must say so (force_display.actuators): the shipped one-actuator files.
 std::vector<std::string> config_args_for(const fs::path& scenario) {
-  if (is_force_display(scenario)) return {"--config", kForceDisplayConfig.string()};
-  return {};
+  if (!is_force_display(scenario)) return {};
+  const std::string text = slurp(scenario);
+  if (std::regex_search(text, std::regex(R"(\n\s+shaft:\s*brake_only\b)")))
+    return {"--config", (kSource / "config" / "force-display-brake-only.yaml").string()};
+  if (std::regex_search(text, std::regex(R"(\n\s+shaft:\s*motor_only\b)")))
+    return {"--config", (kSource / "config" / "force-display-motor-only.yaml").string()};
+  return {"--config", kForceDisplayConfig.string()};
 }
 std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
@@ -398,6 +352,32 @@ TEST(GptdCli, ScenarioScriptIsJudgedByTheDaemonsCommandRules) {
   EXPECT_NE(r.err.find(f.string() + ":5:"), std::string::npos) << r.err;  // 0.9 s > the ramp's bound
   EXPECT_NE(r.err.find("0.9 is outside ramp_time_s's bound [0, 0.5] s"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find(f.string() + ":3:"), std::string::npos) << "a negative walking angle is valid: " << r.err;
+}
+
+TEST(GptdCli, FastExitsFiveWhenAScriptedCommandMissesItsExpectation) {
+  const fs::path d = fresh_dir("scriptoutcome");
+  const auto scenario = [&](const std::string& name, const std::string& reel_extra, const std::string& stop_extra) {
+    const fs::path f = d / name;
+    std::ofstream(f) << "end_time_s: 4\nscript:\n"
+                        "  - {t_s: 1.0, command: start, subject: 1, force_N: 30}\n"
+                        "  - {t_s: 1.5, command: reel" << reel_extra << "}\n"  // Reel while walking: Fig. 3.6 refuses
+                        "  - {t_s: 3.0, command: stop" << stop_extra << "}\n";
+    return f.string();
+  };
+  Result r = run({"--sim", "--fast", "--no-dds", "--scenario", scenario("plain.yaml", "", "")});
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("script entry 2 (Reel) at t = 1.500 s was rejected: not allowed in the current state"),
+            std::string::npos) << r.err;
+  r = run({"--sim", "--fast", "--no-dds", "--scenario", scenario("expected.yaml", ", expect: rejected", "")});
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run({"--sim", "--fast", "--no-dds", "--scenario",
+           scenario("wrong.yaml", ", expect: rejected", ", expect: rejected")});
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("script entry 3 (Stop) at t = 3.000 s was accepted, but the script expects it rejected"),
+            std::string::npos) << r.err;
+  r = run({"--sim", "--fast", "--no-dds", "--scenario", scenario("bad.yaml", ", expect: maybe", "")});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("expect"), std::string::npos) << r.err;
 }
 
 TEST(GptdCli, WithoutSimThereIsNoBackend) {
