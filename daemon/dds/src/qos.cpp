@@ -16,7 +16,11 @@ dds_qos_t* make_qos(TopicId t, bool reader) {
       // Reliable, transient-local, bounded: a late joiner sees recent history.
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, reader ? kEventsReaderDepth : kEventsDepth);
+      // The writer keeps as many as a reader does: a reliable keep-last
+      // writer drops what a slow reader has not acknowledged beyond its depth,
+      // and an acknowledgement must never be lost that way under a burst.
+      // Late joiners still get kEventsDepth (durability service below).
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kEventsReaderDepth);
       // Cyclone keeps a transient-local writer's history for late joiners per
       // the durability-service history (default keep-last 1): set it too.
       dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, kEventsDepth, DDS_LENGTH_UNLIMITED,
