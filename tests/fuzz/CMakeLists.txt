@@ -6,3 +6,4 @@ gpt_add_fuzzer(NAME fuzz_xbee SOURCES fuzz_xbee.cpp LIBRARIES gpt_xbee_codec COR
 gpt_add_fuzzer(NAME fuzz_mcu SOURCES fuzz_mcu.cpp LIBRARIES gpt_mcu_protocol CORPUS mcu)
 gpt_add_fuzzer(NAME fuzz_slcan SOURCES fuzz_slcan.cpp LIBRARIES gpt_canopen CORPUS slcan)
 gpt_add_fuzzer(NAME fuzz_canopen SOURCES fuzz_canopen.cpp LIBRARIES gpt_canopen CORPUS canopen)
+gpt_add_fuzzer(NAME fuzz_command_check SOURCES fuzz_command_check.cpp LIBRARIES gpt_dds CORPUS command_check)
