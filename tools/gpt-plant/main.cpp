@@ -269,6 +269,10 @@ int main(int argc, char** argv) {
     mcu.poll(t);
     gpt::ActuatorCommand u = act.outputs(t);
     if (can) {
+      can->poll(t);
+      u.motor_current_A = can->outputs(t).motor_current_A;
+    }
+    (void)plant->write(u);
     while (next_cue < sc.script.size() && sc.script[next_cue].t_s <= t) {
       gpt::OperatorCue c{};
       if (cue_of(sc.script[next_cue].kind, c)) plant->cue(c, t);
