@@ -59,8 +59,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
+#include <stdexcept>
 
+#include "gpt/yamlcheck/emit.hpp"
 #include "gpt/yamlcheck/reader.hpp"
 
 namespace gpt::plant {
@@ -415,27 +416,35 @@ std::string num(double v) {
   return std::string(buf, res.ptr);
 }
 
-std::string quote(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char ch : s) {
-    switch (ch) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      case '\r': o += "\\r"; break;
-      default:
-        if (ch < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\x%02x", ch);
-          o += b;
-        } else {
-          o += static_cast<char>(ch);
-        }
-    }
+/// Writes `key: value` pairs into yaml-cpp's emitter; numbers are plain
+/// scalars in num()'s form, text goes through yamlcheck::emit_text.
+struct Out {
+  YAML::Emitter& e;
+  Out& real(const char* key, double v) {
+    e << YAML::Key << key << YAML::Value << num(v);
+    return *this;
   }
-  return o + "\"";
-}
+  template <class T>
+  Out& val(const char* key, const T& v) {
+    e << YAML::Key << key << YAML::Value << v;
+    return *this;
+  }
+  Out& text(const char* key, const std::string& v) {
+    e << YAML::Key << key << YAML::Value;
+    yc::emit_text(e, v);
+    return *this;
+  }
+  Out& begin(const char* key, bool flow = false) {
+    e << YAML::Key << key << YAML::Value;
+    if (flow) e << YAML::Flow;
+    e << YAML::BeginMap;
+    return *this;
+  }
+  Out& end() {
+    e << YAML::EndMap;
+    return *this;
+  }
+};
 
 }  // namespace
 
@@ -515,93 +524,108 @@ Scenario default_scenario() {
 }
 
 std::string to_yaml(const Scenario& s) {
-  std::ostringstream o;
-  o << "# canonical scenario (gpt::plant::to_yaml); source is not part of the values\n";
-  o << "name: " << quote(s.name) << "\n";
-  o << "description: " << quote(s.description) << "\n";
-  o << "seed: " << s.seed << "\n";
-  o << "end_time_s: " << num(s.end_time_s) << "\n";
+  YAML::Emitter e;
+  Out o{e};
+  e << YAML::Comment("canonical scenario (gpt::plant::to_yaml); source is not part of the values");
+  e << YAML::BeginMap;
+  o.text("name", s.name).text("description", s.description).val("seed", s.seed).real("end_time_s", s.end_time_s);
   const RigParams& g = s.rig;
-  o << "rig:\n"
-    << "  kind: " << kRigKinds[static_cast<int>(g.kind)] << "\n"
-    << "  spool_radius_m: " << num(g.spool_radius_m) << "\n"
-    << "  inertia_kgm2: " << num(g.inertia_kgm2) << "\n"
-    << "  damping_Nms: " << num(g.damping_Nms) << "\n"
-    << "  motor_kt_Nm_A: " << num(g.motor_kt_Nm_A) << "\n"
-    << "  motor_friction_Nm: " << num(g.motor_friction_Nm) << "\n"
-    << "  motor_current_lag_s: " << num(g.motor_current_lag_s) << "\n"
-    << "  motor_max_current_A: " << num(g.motor_max_current_A) << "\n"
-    << "  brake_friction_Nm: " << num(g.brake_friction_Nm) << "\n"
-    << "  brake_max_torque_Nm: " << num(g.brake_max_torque_Nm) << "\n"
-    << "  encoder_counts_per_rev: " << g.encoder_counts_per_rev << "\n"
-    << "  cable_EA_N: " << num(g.cable_EA_N) << "\n"
-    << "  cable_damping_ratio: " << num(g.cable_damping_ratio) << "\n"
-    << "  cable_initial_length_m: " << num(g.cable_initial_length_m) << "\n";
+  o.begin("rig")
+      .val("kind", kRigKinds[static_cast<std::size_t>(g.kind)])
+      .real("spool_radius_m", g.spool_radius_m)
+      .real("inertia_kgm2", g.inertia_kgm2)
+      .real("damping_Nms", g.damping_Nms)
+      .real("motor_kt_Nm_A", g.motor_kt_Nm_A)
+      .real("motor_friction_Nm", g.motor_friction_Nm)
+      .real("motor_current_lag_s", g.motor_current_lag_s)
+      .real("motor_max_current_A", g.motor_max_current_A)
+      .real("brake_friction_Nm", g.brake_friction_Nm)
+      .real("brake_max_torque_Nm", g.brake_max_torque_Nm)
+      .val("encoder_counts_per_rev", g.encoder_counts_per_rev)
+      .real("cable_EA_N", g.cable_EA_N)
+      .real("cable_damping_ratio", g.cable_damping_ratio)
+      .real("cable_initial_length_m", g.cable_initial_length_m)
+      .end();
   const SubjectParams& p = s.subject;
-  o << "subject:\n"
-    << "  mass_kg: " << num(p.mass_kg) << "\n"
-    << "  speed_m_s: " << num(p.speed_m_s) << "\n"
-    << "  cadence_steps_min: " << num(p.cadence_steps_min) << "\n"
-    << "  stance_fraction: " << num(p.stance_fraction) << "\n"
-    << "  paretic_propulsion_share: " << num(p.paretic_propulsion_share) << "\n"
-    << "  paretic_stance_scale: " << num(p.paretic_stance_scale) << "\n"
-    << "  paretic_is_resisted: " << (p.paretic_is_resisted ? "true" : "false") << "\n"
-    << "  walking_angle_rad: " << num(p.walking_angle_rad) << "\n"
-    << "  reaction_time_s: " << num(p.reaction_time_s) << "\n"
-    << "  stride_variability: " << num(p.stride_variability) << "\n"
-    << "  regulator_gain: " << num(p.regulator_gain) << "\n"
-    << "  max_propulsion_scale: " << num(p.max_propulsion_scale) << "\n";
+  o.begin("subject")
+      .real("mass_kg", p.mass_kg)
+      .real("speed_m_s", p.speed_m_s)
+      .real("cadence_steps_min", p.cadence_steps_min)
+      .real("stance_fraction", p.stance_fraction)
+      .real("paretic_propulsion_share", p.paretic_propulsion_share)
+      .real("paretic_stance_scale", p.paretic_stance_scale)
+      .val("paretic_is_resisted", p.paretic_is_resisted)
+      .real("walking_angle_rad", p.walking_angle_rad)
+      .real("reaction_time_s", p.reaction_time_s)
+      .real("stride_variability", p.stride_variability)
+      .real("regulator_gain", p.regulator_gain)
+      .real("max_propulsion_scale", p.max_propulsion_scale)
+      .end();
   const WalkPlan& w = s.walk;
-  o << "walk:\n"
-    << "  kind: " << kSubjectKinds[static_cast<int>(w.kind)] << "\n"
-    << "  start_x_m: " << num(w.start_x_m) << "\n"
-    << "  distance_m: " << num(w.distance_m) << "\n"
-    << "  detach_delay_s: " << num(w.detach_delay_s) << "\n"
-    << "  return_speed_m_s: " << num(w.return_speed_m_s) << "\n"
-    << "  hand_speed_m_s: " << num(w.hand_speed_m_s) << "\n"
-    << "  hand_travel_m: " << num(w.hand_travel_m) << "\n"
-    << "  hand_pause_s: " << num(w.hand_pause_s) << "\n";
+  o.begin("walk")
+      .val("kind", kSubjectKinds[static_cast<std::size_t>(w.kind)])
+      .real("start_x_m", w.start_x_m)
+      .real("distance_m", w.distance_m)
+      .real("detach_delay_s", w.detach_delay_s)
+      .real("return_speed_m_s", w.return_speed_m_s)
+      .real("hand_speed_m_s", w.hand_speed_m_s)
+      .real("hand_travel_m", w.hand_travel_m)
+      .real("hand_pause_s", w.hand_pause_s)
+      .end();
   const SensorParams& n = s.sensors;
-  o << "sensors:\n"
-    << "  radio_rate_Hz: " << num(n.radio_rate_Hz) << "\n"
-    << "  radio_latency_s: " << num(n.radio_latency_s) << "\n"
-    << "  radio_latency_jitter_s: " << num(n.radio_latency_jitter_s) << "\n"
-    << "  radio_loss_rate: " << num(n.radio_loss_rate) << "\n"
-    << "  heel_switch_delay_s: " << num(n.heel_switch_delay_s) << "\n"
-    << "  heel_switch_delay_sd_s: " << num(n.heel_switch_delay_sd_s) << "\n"
-    << "  toe_switch_lead_s: " << num(n.toe_switch_lead_s) << "\n"
-    << "  toe_switch_lead_sd_s: " << num(n.toe_switch_lead_sd_s) << "\n"
-    << "  encoder_rate_Hz: " << num(n.encoder_rate_Hz) << "\n"
-    << "  sonar_rate_Hz: " << num(n.sonar_rate_Hz) << "\n"
-    << "  sonar_resolution_m: " << num(n.sonar_resolution_m) << "\n"
-    << "  load_cell_rate_Hz: " << num(n.load_cell_rate_Hz) << "\n"
-    << "  load_cell_noise_N: " << num(n.load_cell_noise_N) << "\n";
-  o << "faults:" << (s.faults.empty() ? " []" : "") << "\n";
+  o.begin("sensors")
+      .real("radio_rate_Hz", n.radio_rate_Hz)
+      .real("radio_latency_s", n.radio_latency_s)
+      .real("radio_latency_jitter_s", n.radio_latency_jitter_s)
+      .real("radio_loss_rate", n.radio_loss_rate)
+      .real("heel_switch_delay_s", n.heel_switch_delay_s)
+      .real("heel_switch_delay_sd_s", n.heel_switch_delay_sd_s)
+      .real("toe_switch_lead_s", n.toe_switch_lead_s)
+      .real("toe_switch_lead_sd_s", n.toe_switch_lead_sd_s)
+      .real("encoder_rate_Hz", n.encoder_rate_Hz)
+      .real("sonar_rate_Hz", n.sonar_rate_Hz)
+      .real("sonar_resolution_m", n.sonar_resolution_m)
+      .real("load_cell_rate_Hz", n.load_cell_rate_Hz)
+      .real("load_cell_noise_N", n.load_cell_noise_N)
+      .end();
+  // faults: and script: are block sequences of one-line flow maps ([] when empty).
+  e << YAML::Key << "faults" << YAML::Value;
+  if (s.faults.empty()) e << YAML::Flow;
+  e << YAML::BeginSeq;
   for (const FaultEvent& f : s.faults) {
-    o << "  - {t_s: " << num(f.t_s) << ", duration_s: " << num(f.duration_s) << ", kind: " << to_string(f.kind);
-    if (f.kind == FaultKind::kEncoderGlitch) o << ", value: " << static_cast<long long>(f.value);
-    else if (uses_value(f.kind)) o << ", value: " << num(f.value);
+    e << YAML::Flow << YAML::BeginMap;
+    o.real("t_s", f.t_s).real("duration_s", f.duration_s).val("kind", to_string(f.kind));
+    if (f.kind == FaultKind::kEncoderGlitch) o.val("value", static_cast<long long>(f.value));
+    else if (uses_value(f.kind)) o.real("value", f.value);
     if (uses_mask(f.kind)) {
       char b[16];
       std::snprintf(b, sizeof b, "0x%03X", static_cast<unsigned>(f.mask));
-      o << ", mask: " << b;
+      o.val("mask", b);
     }
-    o << "}\n";
+    e << YAML::EndMap;
   }
-  o << "script:" << (s.script.empty() ? " []" : "") << "\n";
+  e << YAML::EndSeq;
+  e << YAML::Key << "script" << YAML::Value;
+  if (s.script.empty()) e << YAML::Flow;
+  e << YAML::BeginSeq;
   for (const ScriptCommand& c : s.script) {
-    o << "  - {t_s: " << num(c.t_s) << ", command: " << to_string(c.kind);
+    e << YAML::Flow << YAML::BeginMap;
+    o.real("t_s", c.t_s).val("command", to_string(c.kind));
     if (c.kind == ScriptKind::kStart) {
-      o << ", subject: " << c.subject << ", force_N: " << num(c.force_N);
+      o.val("subject", c.subject).real("force_N", c.force_N);
       if (c.haptic != 0 || c.stiffness_N_m != 0.0 || c.damping_Ns_m != 0.0)
-        o << ", haptic: " << kHapticKinds[c.haptic < kHapticKinds.size() ? c.haptic : 0]
-          << ", stiffness_N_m: " << num(c.stiffness_N_m) << ", damping_Ns_m: " << num(c.damping_Ns_m);
+        o.val("haptic", kHapticKinds[c.haptic < kHapticKinds.size() ? c.haptic : 0])
+            .real("stiffness_N_m", c.stiffness_N_m)
+            .real("damping_Ns_m", c.damping_Ns_m);
     }
-    if (c.kind == ScriptKind::kSet) o << ", param: " << quote(c.param) << ", value: " << num(c.value);
-    if (c.expect_rejected) o << ", expect: rejected";
-    o << "}\n";
+    if (c.kind == ScriptKind::kSet) o.text("param", c.param).real("value", c.value);
+    if (c.expect_rejected) o.val("expect", "rejected");
+    e << YAML::EndMap;
   }
-  return o.str();
+  e << YAML::EndSeq;
+  e << YAML::EndMap;
+  if (!e.good()) throw std::logic_error("plant::to_yaml: YAML emitter: " + e.GetLastError());
+  return std::string(e.c_str(), e.size()) + "\n";
 }
 
 }  // namespace gpt::plant

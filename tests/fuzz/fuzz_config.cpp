@@ -2,7 +2,7 @@
 // canonical YAML. Any input must end in a Config or a yamlcheck::LoadError;
 // every other exception, crash, leak or undefined behaviour is a finding.
 // A loaded Config must survive its own canonical YAML (to_yaml → load_string
-// gives the same digest).
+// gives the same canonical YAML byte for byte, hence the same digest).
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -21,6 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const std::string canonical = gpt::config::to_yaml(cfg);
   const gpt::config::Config again = gpt::config::load_string(canonical, "canonical.yaml");
+  if (gpt::config::to_yaml(again) != canonical) std::abort();
   if (gpt::config::digest(again) != gpt::config::digest(cfg)) std::abort();
   return 0;
 }

@@ -2,7 +2,8 @@
 // the daemon's own script check (gpt::gptd::script_check), as gptd loads a
 // scenario. Any input must end in a Scenario or a yamlcheck::LoadError; a
 // loaded scenario's script must translate (the check said so) and its
-// canonical YAML must load again.
+// canonical YAML must load again and give the same canonical YAML byte for
+// byte.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -24,6 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   (void)gpt::gptd::translate_script(sc.script, params);  // must not throw: the check passed
-  (void)gpt::plant::load_scenario_string(gpt::plant::to_yaml(sc), "canonical.yaml", check);
+  const std::string canonical = gpt::plant::to_yaml(sc);
+  const gpt::plant::Scenario again = gpt::plant::load_scenario_string(canonical, "canonical.yaml", check);
+  if (gpt::plant::to_yaml(again) != canonical) std::abort();
   return 0;
 }

@@ -8,9 +8,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <sstream>
+#include <cstdio>
+#include <stdexcept>
 
 #include "gpt/core/params_fields.hpp"
+#include "gpt/yamlcheck/emit.hpp"
 #include "gpt/yamlcheck/reader.hpp"
 
 namespace gpt::config {
@@ -125,26 +127,26 @@ std::string num(double v) {
   return str;
 }
 
-/// Writes canonical YAML through the core's field list.
+/// Writes canonical YAML through the core's field list, into yaml-cpp's
+/// emitter: one block mapping per section, numbers as plain scalars in their
+/// shortest round-trip form.
 struct YamlOut {
-  std::ostringstream& os;
-  std::string indent;
+  YAML::Emitter& e;
   void section(const char* key, const auto& body) {
-    os << indent << key << ":\n";
-    indent += "  ";
+    e << YAML::Key << key << YAML::Value << YAML::BeginMap;
     body();
-    indent.resize(indent.size() - 2);
+    e << YAML::EndMap;
   }
   void real(const char* key, double v, const core::Bound&, const char*, const char*) {
-    os << indent << key << ": " << num(v) << "\n";
+    e << YAML::Key << key << YAML::Value << num(v);
   }
   void integer(const char* key, int v, const core::Bound&, const char*, const char*) {
-    os << indent << key << ": " << v << "\n";
+    e << YAML::Key << key << YAML::Value << v;
   }
-  void flag(const char* key, bool v, const char*) { os << indent << key << ": " << (v ? "true" : "false") << "\n"; }
+  void flag(const char* key, bool v, const char*) { e << YAML::Key << key << YAML::Value << v; }
   template <class E, std::size_t N>
   void choice(const char* key, E v, const std::array<const char*, N>& names, const char*) {
-    os << indent << key << ": " << names[static_cast<std::size_t>(v)] << "\n";
+    e << YAML::Key << key << YAML::Value << names[static_cast<std::size_t>(v)];
   }
 };
 
@@ -152,25 +154,31 @@ struct YamlOut {
 
 std::string to_yaml(const Config& c) {
   const core::Params& p = c.params;
-  std::ostringstream os;
-  os << "profile: " << core::kProfileNames[static_cast<std::size_t>(p.profile)] << "\n";
-  YamlOut out{os, ""};
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "profile" << YAML::Value << core::kProfileNames[static_cast<std::size_t>(p.profile)];
+  YamlOut out{e};
   core::visit_params(p, out);
   const auto& d = c.daemon;
-  YAML::Emitter dir;  // a quoted scalar, whatever the directory name holds
-  dir << YAML::DoubleQuoted << d.record_dir;
-  os << "daemon:\n  rt_priority: " << d.rt_priority << "\n  lock_memory: " << (d.lock_memory ? "true" : "false")
-     << "\n  cpu: " << d.cpu << "\n  telemetry_rate_Hz: " << num(d.telemetry_rate_Hz)
-     << "\n  stats_window_s: " << num(d.stats_window_s) << "\n  backend: " << d.backend
-     << "\n  record_dir: " << dir.c_str() << "\n  record_min_free_min: " << num(d.record_min_free_min) << "\n";
+  e << YAML::Key << "daemon" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "rt_priority" << YAML::Value << d.rt_priority;
+  e << YAML::Key << "lock_memory" << YAML::Value << d.lock_memory;
+  e << YAML::Key << "cpu" << YAML::Value << d.cpu;
+  e << YAML::Key << "telemetry_rate_Hz" << YAML::Value << num(d.telemetry_rate_Hz);
+  e << YAML::Key << "stats_window_s" << YAML::Value << num(d.stats_window_s);
+  e << YAML::Key << "backend" << YAML::Value << d.backend;
+  e << YAML::Key << "record_dir" << YAML::Value;
+  yamlcheck::emit_text(e, d.record_dir);
+  e << YAML::Key << "record_min_free_min" << YAML::Value << num(d.record_min_free_min);
+  e << YAML::EndMap;
   if (!c.devices.empty()) {
-    YAML::Emitter e;
-    e << YAML::BeginMap << YAML::Key << "devices" << YAML::Value << YAML::BeginSeq;
-    for (const YAML::Node& n : c.devices) e << n;
-    e << YAML::EndSeq << YAML::EndMap;
-    os << e.c_str() << "\n";
+    e << YAML::Key << "devices" << YAML::Value << YAML::BeginSeq;
+    for (const YAML::Node& n : c.devices) yamlcheck::emit_node(e, n);
+    e << YAML::EndSeq;
   }
-  return os.str();
+  e << YAML::EndMap;
+  if (!e.good()) throw std::logic_error("config::to_yaml: YAML emitter: " + e.GetLastError());
+  return std::string(e.c_str(), e.size()) + "\n";
 }
 
 std::string digest(const Config& c) {

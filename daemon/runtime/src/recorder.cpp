@@ -2,6 +2,7 @@
 
 #include "gpt/recording/schema.hpp"
 #include "gpt/runtime/durable_file.hpp"
+#include "gpt/yamlcheck/emit.hpp"
 
 #include <fcntl.h>
 #include <sys/statvfs.h>
@@ -74,11 +75,12 @@ void emit_summary(YAML::Emitter& y, const char* key, const StatsSummary& s) {
 }
 
 /// Embed canonical YAML text as a nested node (falls back to a literal block).
+// The canonical YAML (config::to_yaml, plant::to_yaml) embedded as a mapping,
+// its quoted text kept quoted (yamlcheck::emit_node).
 void emit_embedded(YAML::Emitter& y, const char* key, const std::string& text) {
   y << YAML::Key << key << YAML::Value;
   try {
-    YAML::Node n = YAML::Load(text);
-    y << n;
+    yamlcheck::emit_node(y, YAML::Load(text));
   } catch (const YAML::Exception&) {
     y << YAML::Literal << text;
   }
@@ -525,10 +527,15 @@ std::string Recorder::trial_yaml(const char* status, const char* end_reason) con
   }
 
   y << YAML::Key << "seed" << YAML::Value << meta_.seed;
-  y << YAML::Key << "config_source" << YAML::Value << meta_.config_source;
-  y << YAML::Key << "config_digest" << YAML::Value << meta_.config_digest;
-  y << YAML::Key << "scenario_source" << YAML::Value << meta_.scenario_source;
-  y << YAML::Key << "scenario_name" << YAML::Value << meta_.scenario_name;
+  // Quoted: a name like "123" or "true", or an all-digit digest, stays text for every reader.
+  y << YAML::Key << "config_source" << YAML::Value;
+  yamlcheck::emit_text(y, meta_.config_source);
+  y << YAML::Key << "config_digest" << YAML::Value;
+  yamlcheck::emit_text(y, meta_.config_digest);
+  y << YAML::Key << "scenario_source" << YAML::Value;
+  yamlcheck::emit_text(y, meta_.scenario_source);
+  y << YAML::Key << "scenario_name" << YAML::Value;
+  yamlcheck::emit_text(y, meta_.scenario_name);
   emit_embedded(y, "config", meta_.config_yaml);
   if (!meta_.scenario_yaml.empty()) emit_embedded(y, "scenario", meta_.scenario_yaml);
   y << YAML::EndMap;

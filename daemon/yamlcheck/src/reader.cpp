@@ -1,5 +1,7 @@
 #include "gpt/yamlcheck/reader.hpp"
 
+#include "gpt/yamlcheck/emit.hpp"
+
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -261,6 +263,11 @@ bool Reader::get(const char* key, std::string& out) {
   if (!n.IsDefined()) return false;
   if (!n.IsScalar()) {
     issue_at(n, sub(key), "expected a string");
+    return false;
+  }
+  // Text the emitter could not write back unchanged (gpt/yamlcheck/emit.hpp).
+  if (const std::string why = text_problem(n.Scalar()); !why.empty()) {
+    issue_at(n, sub(key), "text " + why);
     return false;
   }
   out = n.Scalar();

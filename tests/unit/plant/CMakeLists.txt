@@ -5,8 +5,8 @@ if(NOT TARGET gpt_plant)
   return()
 endif()
 gpt_add_gtest(NAME gpt_plant_sensors_scenario_test
-  SOURCES test_scenario.cpp test_sensors.cpp test_no_alloc.cpp
-  LIBS gpt_plant
+  SOURCES test_scenario.cpp test_scenario_yaml.cpp test_sensors.cpp test_no_alloc.cpp
+  LIBS gpt_plant rapidcheck
   LABELS unit
   TIMEOUT 60)
 target_compile_definitions(gpt_plant_sensors_scenario_test PRIVATE

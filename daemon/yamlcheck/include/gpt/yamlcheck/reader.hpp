@@ -90,6 +90,8 @@ class Reader {
   bool opt(const char* key, int& out, Range r = {});
   bool get(const char* key, bool& out);
   bool opt(const char* key, bool& out);
+  /// Text must be valid UTF-8 without noncharacters (text_problem() of
+  /// gpt/yamlcheck/emit.hpp), so that canonical YAML can write it back.
   bool get(const char* key, std::string& out);
   bool opt(const char* key, std::string& out);
   /// One of `names`; out = index into names.
