@@ -2,6 +2,7 @@
 // SPSC ring, command mailbox, loop statistics, CSV formatting, the recorder
 // (fed synthetic samples), script translation, the watchdog supervisor.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "test_files.hpp"
 
@@ -303,10 +304,43 @@ TEST(Recorder, WritesOneCsvRowPerTrialTickAndACompleteYaml) {
   EXPECT_NE(y.find("subject: 7"), std::string::npos);
   EXPECT_NE(y.find("rows: 50"), std::string::npos);
   EXPECT_NE(y.find("resisting_time_s: 0.025000"), std::string::npos) << y;
-  EXPECT_NE(y.find("config_digest: 0123456789abcdef"), std::string::npos);
+  EXPECT_NE(y.find("config_digest: \"0123456789abcdef\""), std::string::npos) << y;
   EXPECT_NE(y.find("ramp_time_s: 0.06"), std::string::npos);  // the embedded config
   EXPECT_EQ(y.find("utc"), std::string::npos) << "fast mode must not write wall-clock times";
   EXPECT_FALSE(fs::exists(d / "trial-0001.yaml.tmp"));
+  fs::remove_all(d);
+}
+
+// The embedded canonical YAML stays a mapping whose quoted text stays quoted:
+// for PyYAML (tools/analysis) a name "123" is then a string, not a number.
+TEST(Recorder, EmbeddedCanonicalYamlKeepsQuotedTextQuoted) {
+  const fs::path d = fresh_dir("rec-quoted");
+  TelemetryRing ring(1024);
+  feed_trial(ring, 100, 10, true);
+  std::atomic<bool> done{true};
+  RecorderMeta m = meta_for(d, true);
+  m.config_digest = "0000000000001234";
+  m.scenario_name = "123";
+  m.config_yaml = "daemon:\n  record_dir: \"a: b # c\\n---\"\n  rt_priority: 80\n";
+  m.scenario_yaml =
+      "name: \"123\"\ndescription: \"true\"\nseed: 3\nfaults: []\n"
+      "script:\n  - {t_s: 1, command: set, param: \"ramp_time_s: 1\", value: 0.08}\n";
+  Recorder rec(ring, m);
+  rec.run(done);
+  ASSERT_EQ(rec.trials_completed(), 1u);
+  const std::string y = slurp(d / "trial-0001.yaml");
+  EXPECT_NE(y.find("config_digest: \"0000000000001234\""), std::string::npos) << y;
+  EXPECT_NE(y.find("scenario_name: \"123\""), std::string::npos) << y;
+  EXPECT_NE(y.find("record_dir: \"a: b # c\\n---\""), std::string::npos) << y;
+  EXPECT_NE(y.find("name: \"123\""), std::string::npos) << y;
+  EXPECT_NE(y.find("description: \"true\""), std::string::npos) << y;
+  EXPECT_NE(y.find("faults: []"), std::string::npos) << y;
+  EXPECT_NE(y.find("- {t_s: 1, command: set, param: \"ramp_time_s: 1\", value: 0.08}"), std::string::npos) << y;
+  const YAML::Node n = YAML::Load(y);
+  EXPECT_EQ(n["config"]["daemon"]["record_dir"].as<std::string>(), "a: b # c\n---");
+  EXPECT_EQ(n["config"]["daemon"]["rt_priority"].Tag(), "?");  // numbers stay plain
+  EXPECT_EQ(n["scenario"]["name"].Tag(), "!");
+  EXPECT_EQ(n["scenario"]["script"][0]["param"].as<std::string>(), "ramp_time_s: 1");
   fs::remove_all(d);
 }
 
