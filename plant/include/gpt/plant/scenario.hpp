@@ -172,7 +172,9 @@ Scenario load_scenario_string(const std::string& text, const std::string& displa
 /// The embedded default: one 40 %-BL trial (56 N) started at t = 1.0 s,
 /// stop after the walk, detach, reel; end after the cable is in.
 Scenario default_scenario();
-/// Canonical YAML of every value (recordings embed it).
+/// Canonical YAML of every value (recordings embed it), written by yaml-cpp's
+/// emitter; text (name, description, a set command's param) double-quoted with
+/// escapes. load_scenario_string(to_yaml(s)) gives the same values and bytes.
 std::string to_yaml(const Scenario& s);
 
 const char* to_string(ScriptKind k) noexcept;

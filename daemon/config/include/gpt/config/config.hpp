@@ -46,7 +46,10 @@ Config defaults();
 /// Load and validate. Throws yamlcheck::LoadError listing every problem.
 Config load_file(const std::string& path);
 Config load_string(const std::string& text, const std::string& display_name);
-/// Canonical YAML of every value (for recordings and --print-config).
+/// Canonical YAML of every value (for recordings and the digest), written by
+/// yaml-cpp's emitter: record_dir double-quoted with escapes, devices as
+/// loaded (yamlcheck::emit_node). load_string(to_yaml(c)) gives c's values
+/// back and the same bytes again.
 std::string to_yaml(const Config& c);
 /// FNV-1a 64-bit of to_yaml(c), as 16 hex digits (configuration digest).
 std::string digest(const Config& c);
