@@ -19,5 +19,5 @@ faults: []
 script:
   - {t_s: 1.0,  command: start, subject: 0, percent_bl: 40, baseline_N: 140}
   - {t_s: 14.0, command: stop}
-  - {t_s: 14.3, command: reel}
+  - {t_s: 14.3, command: reel, expect: rejected}   # still attached: refused (Tethered)
   - {t_s: 17.0, command: reel}

@@ -190,10 +190,19 @@ int main(int argc, char** argv) {
               sc.source.c_str(), link_dir.c_str(), link_dir.c_str(), truth_file.c_str());
   std::fflush(stdout);
 
+  // Until the plant's clock starts the person stands still: the drive's
+  // feedback is the plant at t = 0 (the host's drive bring-up and its first
+  // SYNC/TPDO cycles happen in this time).
+  gpt::SensorFrame f0{};
+  if (can) {
+    (void)plant->read(0.0, f0);
+    can->report(0.0, f0);
+  }
   // Wait for the host's handshake; the plant's clock starts then.
   const double wait_end = mono_s() + wait_host_s;
   while (!g_stop && !mcu.greeted() && mono_s() < wait_end) {
     mcu.poll(0.0);
+    if (can) can->poll(0.0);  // the drive answers the host's bring-up (SDO, NMT) meanwhile
     usleep(1000);
   }
   if (!mcu.greeted()) {
@@ -211,6 +220,7 @@ int main(int argc, char** argv) {
     const double t0_end = mono_s() + wait_host_s;
     while (!g_stop && !have && mono_s() < t0_end) {
       mcu.poll(0.0);
+      if (can) can->poll(0.0);
       if (std::FILE* tf = std::fopen(t0_file.c_str(), "r")) {
         double d0 = 0.0;
         if (std::fscanf(tf, "%lf", &d0) == 1 && d0 > 0.0) {

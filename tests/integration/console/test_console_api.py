@@ -91,8 +91,20 @@ def test_every_command_accepted_and_rejected_with_the_daemons_reason(console, da
     accepted(console, {"kind": "stop"})
     console.wait(state_is("Idle"), 5, "Idle after Stop")
 
-    # Reel in Idle: the daemon enters Reeling (seen in its events) and returns to Idle.
-    j = accepted(console, {"kind": "reel"})
+    # Reel in Idle: right after Stop the simulated person is still clipped in,
+    # so the tether check refuses it in words (DESIGN §9.10); once the person
+    # has unclipped, the daemon enters Reeling (seen in its events) and
+    # returns to Idle.
+    t_end = time.monotonic() + 40
+    while True:
+        s, j = console.command({"kind": "reel"})
+        assert s == 200, (s, j)
+        if j["result"] == "accepted":
+            break
+        assert j["reason"] == "the person is still attached (unclip the harness first)", j
+        assert time.monotonic() < t_end, "Reel never accepted after the person unclipped"
+        time.sleep(0.25)
+    assert j["event"]["kind"] == "CommandAccepted" and j["event"]["own"], j
     t_end, seen = time.monotonic() + 10, False
     while time.monotonic() < t_end and not seen:
         _, ev, _ = console.request("GET", f"/api/events?since={j['event']['id'] - 1}")
