@@ -1,7 +1,7 @@
 # Who may command the device (docs/security.md): DDS Security, fair command
 # lanes, the hardened unit. DDS domains 200..209.
-#  * gpt_secured_daemon_test: gptd with identities from tools/dds-security (domain 201)
-#  * gpt_command_lanes_test: floods, bursts, forged and replayed sequence numbers (domain 202)
+#  * gpt_secured_daemon_test: gptd with identities from tools/dds-security (domains 205 and 207)
+#  * gpt_command_lanes_test: floods, bursts, forged and replayed sequence numbers (domain 206)
 #  * gpt_unit_exposure_test: systemd-analyze security of the shipped unit
 gpt_add_gtest(NAME gpt_secured_daemon_test SOURCES test_secured_daemon.cpp
   LIBS gpt_dds Threads::Threads LABELS integration TIMEOUT 300)

@@ -1,5 +1,5 @@
 // Fair and bounded commands against gptd --sim in real time on DDS domain
-// 202 (no security: what is checked here is the command path itself):
+// 206 (no security: what is checked here is the command path itself):
 //  * a 30 000-command flood from one participant delays another console's
 //    Stop by less than 100 ms (the delay is measured and printed);
 //  * under bursts from two participants every command gets exactly one
@@ -34,7 +34,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr unsigned kDomain = 202;  // this file's DDS domain
+constexpr unsigned kDomain = 206;  // this file's DDS domain (201–204: the console tests)
 constexpr auto kAccepted = static_cast<std::uint8_t>(EventKind::kCommandAccepted);
 constexpr auto kRejected = static_cast<std::uint8_t>(EventKind::kCommandRejected);
 

@@ -1,5 +1,5 @@
 // A secured daemon (DDS Security, identities from tools/dds-security) on DDS
-// domain 201: a participant without an identity cannot reach it (no Start
+// domain 205: a participant without an identity cannot reach it (no Start
 // gets through, not even a status), an operator console identity commands
 // it and is named in the acknowledgement, a read-only identity sees the
 // status but cannot command, a revoked console is shut out, and the daemon
@@ -28,8 +28,10 @@ using gpt::test::RunResult;
 
 namespace {
 
-constexpr unsigned kDomain = 201;  // this file's DDS domain
+constexpr unsigned kDomain = 205;  // this file's DDS domain (201–204: the console tests)
 const std::string kDom = std::to_string(kDomain);
+// The start-up decision test runs a daemon too, in parallel with the others: its own domain.
+const std::string kDomRig = std::to_string(kDomain + 2);
 
 struct Secured : ::testing::Test {
   static inline fs::path dir;
@@ -134,12 +136,12 @@ TEST_F(Secured, OnlyAnOperatorIdentityCommands) {
 
 TEST_F(Secured, ARigRefusesToStartWithoutASecurityDecision) {
   const fs::path cfg = fs::path(GPT_SOURCE_DIR) / "config" / "rig-bench.yaml";
-  RunResult r = run({GPTD_BIN, "--config", cfg.string(), "--dds-domain", kDom, "--duration", "0.5"}, {},
+  RunResult r = run({GPTD_BIN, "--config", cfg.string(), "--dds-domain", kDomRig, "--duration", "0.5"}, {},
                     (dir / "rig").string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--dds-security DIR"), std::string::npos) << r.err;
   // Explicitly off: it runs, and says so.
-  RunResult off = run({GPTD_BIN, "--config", cfg.string(), "--dds-domain", kDom, "--dds-insecure", "--duration", "0.5"},
+  RunResult off = run({GPTD_BIN, "--config", cfg.string(), "--dds-domain", kDomRig, "--dds-insecure", "--duration", "0.5"},
                       {}, (dir / "rig-off").string());
   EXPECT_EQ(off.code, 0) << off.err;
   EXPECT_NE(off.err.find("DDS Security is OFF"), std::string::npos) << off.err;

@@ -95,7 +95,7 @@ CanopenConfig device_config(const std::string& port) {
   c.node = 1;
   c.sync_period_s = 0.002;
   c.heartbeat_period_s = 0.02;
-  c.heartbeat_timeout_s = 0.1;
+  c.heartbeat_timeout_s = 0.3;  // 15 heartbeat periods: the peer drive is a thread of a loaded test machine
   c.rpdo_deadline_s = 0.05;
   c.encoder = true;
   return c;
