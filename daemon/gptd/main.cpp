@@ -593,6 +593,14 @@ int main(int argc, char** argv) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   print_stats(loop, session, fast, wall_s);
+  if (bridge) {
+    const auto c = bridge->counters();
+    spdlog::log(c.write_errors == 0 ? spdlog::level::info : spdlog::level::warn,
+                "dds: {} commands received, {} acknowledged by the core, {} refused by the bridge, {} events and {} "
+                "telemetry samples published, {} write errors",
+                c.commands_received, c.acks_from_core, c.rejected_by_bridge, c.events_published,
+                c.telemetry_published, c.write_errors);
+  }
   spdlog::info("recorder: {} samples, {} trials completed, {} failed, {} recorder drops{}", recorder->samples_seen(),
                recorder->trials_completed(), recorder->trials_failed(), rec_ring.dropped(),
                record_dir.empty() ? "" : ", files in " + record_dir);

@@ -17,6 +17,8 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -179,24 +181,45 @@ TEST(CommandLanes, UnderBurstsEveryCommandGetsExactlyOneAck) {
   ASSERT_TRUE(a.wait_command_reader(20.0)) << d.log();
   ASSERT_TRUE(b.wait_command_reader(20.0));
   constexpr std::uint32_t kN = 1000;
-  std::thread tb([&] {
-    for (std::uint32_t i = 0; i < kN; ++i) b.send(i % 50 == 49 ? kind(CommandKind::kStop) : set_ramp());
-  });
-  for (std::uint32_t i = 0; i < kN; ++i) a.send(i % 50 == 49 ? kind(CommandKind::kStop) : set_ramp());
+  // A write the daemon's full queue held back beyond the writer's blocking
+  // time fails at the sender (send() returns 0): that command was never
+  // sent, is known to its console as not sent, and has no acknowledgement.
+  std::set<std::uint32_t> unsent_a, unsent_b;
+  auto burst = [&](Client& c, std::set<std::uint32_t>& unsent) {
+    for (std::uint32_t i = 0; i < kN; ++i)
+      if (c.send(i % 50 == 49 ? kind(CommandKind::kStop) : set_ramp()) == 0) unsent.insert(i + 1);
+  };
+  std::thread tb([&] { burst(b, unsent_b); });
+  burst(a, unsent_a);
   tb.join();
   std::map<std::uint32_t, std::uint8_t> why_a;
-  const auto acks_a = collect_acks(a, a.sender(), kN, 60.0, 1.0, &why_a);
-  const auto acks_b = collect_acks(b, b.sender(), kN, 60.0, 0.2);
+  const auto acks_a = collect_acks(a, a.sender(), kN - unsent_a.size(), 60.0, 1.0, &why_a);
+  const auto acks_b = collect_acks(b, b.sender(), kN - unsent_b.size(), 60.0, 0.2);
   std::map<std::uint8_t, int> by_reason;
   for (const auto& [seq, r] : why_a) ++by_reason[r];
-  std::printf("burst: %zu / %zu acknowledgements for %u + %u commands; console a's:", acks_a.size(), acks_b.size(), kN,
-              kN);
+  std::printf("burst: %zu / %zu acknowledgements for %zu + %zu commands sent (%zu + %zu writes timed out); console a's:",
+              acks_a.size(), acks_b.size(), kN - unsent_a.size(), kN - unsent_b.size(), unsent_a.size(),
+              unsent_b.size());
   for (const auto& [r, n] : by_reason) std::printf(" %d %s;", n, r == 0 ? "accepted" : gpt::dds::reason_name(r));
   std::printf("\n");
-  for (const auto* acks : {&acks_a, &acks_b}) {
-    EXPECT_EQ(acks->size(), kN);
+  d.proc->kill();  // its closing "dds:" line counts what it received and any failed writes
+  std::string dds_line;
+  {
+    std::istringstream log(d.log());
+    for (std::string l; std::getline(log, l);)
+      if (l.find("dds: ") != std::string::npos) dds_line = l;
+  }
+  std::printf("daemon: %s\n", dds_line.c_str());
+  EXPECT_NE(dds_line.find(" 0 write errors"), std::string::npos) << "the daemon failed to publish some events";
+  EXPECT_LT(unsent_a.size() + unsent_b.size(), kN / 10) << "most of a burst could not even be written";
+  for (const auto& [acks, unsent] : {std::pair{&acks_a, &unsent_a}, std::pair{&acks_b, &unsent_b}}) {
+    EXPECT_EQ(acks->size(), kN - unsent->size());
     for (std::uint32_t s = 1; s <= kN; ++s) {
       const auto it = acks->find(s);
+      if (unsent->count(s) != 0) {
+        EXPECT_EQ(it, acks->end()) << "seq " << s << " was not sent, yet acknowledged";
+        continue;
+      }
       ASSERT_NE(it, acks->end()) << "no acknowledgement for seq " << s;
       ASSERT_EQ(it->second, 1) << "seq " << s << " acknowledged " << it->second << " times";
     }

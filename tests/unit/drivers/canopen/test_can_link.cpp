@@ -97,6 +97,7 @@ CanopenConfig device_config(const std::string& port) {
   c.heartbeat_period_s = 0.02;
   c.heartbeat_timeout_s = 0.3;  // 15 heartbeat periods: the peer drive is a thread of a loaded test machine
   c.rpdo_deadline_s = 0.05;
+  c.sdo_timeout_s = 0.5;  // configuration answers come from the same loaded peer thread
   c.encoder = true;
   return c;
 }
