@@ -45,6 +45,7 @@ gait:
   link_timeout_s: 0.1           # radio frame age limit (the force display ignores the gait)
   check_plausibility: true      # switch pattern vs gait: stuck/dead switch = fault, no resistance (DESIGN §9.9)
   plausible_strides: 2          # resisted strides without a violation before resistance resumes
+  dead_switch_strides: 2        # a switch that worked, then unchanged over 2 strides of its own foot: dead (0 = off)
 
 supervisor:
   resisting_timer_s: 0.1        # Fig. 3.6 Resisting Timer delay (GPT)

@@ -70,7 +70,7 @@ void validate(const Params& p) {
 struct Controller::Impl {
   explicit Impl(const Params& p)
       : params(p),
-        gait(p.gait.link_timeout_s, p.gait.plausible_strides, p.gait.check_plausibility),
+        gait(p.gait.link_timeout_s, p.gait.plausible_strides, p.gait.check_plausibility, p.gait.dead_switch_strides),
         velocity(p.gait.link_timeout_s),
         supervisor(p),
         brake(p.brake, p.spool.radius_m),

@@ -21,6 +21,9 @@ void GaitDetector::reset() noexcept {
   feet_[0] = Foot{};
   feet_[1] = Foot{};
   clean_strikes_ = 0;
+  last_mask_ = 0;
+  seen_open_ = seen_closed_ = 0;
+  for (auto& u : unchanged_) u = 0;
   last_edge_s_ = -1.0;
   have_frame_ = false;
   new_frame_ = false;
@@ -51,6 +54,29 @@ std::uint8_t GaitDetector::update_foot(Foot& foot, bool meta, bool heel, bool ch
 }
 
 // [control thread]
+std::uint8_t GaitDetector::update_switches(std::uint16_t mask, const bool strike[2]) noexcept {
+  const std::uint16_t changed = static_cast<std::uint16_t>(mask ^ last_mask_);
+  seen_closed_ |= mask;
+  seen_open_ |= static_cast<std::uint16_t>(~mask & (kResistedMask | kUnresistedMask));
+  const std::uint16_t known = seen_open_ & seen_closed_;  // seen working
+  std::uint8_t v = 0;
+  for (int b = 0; b < kSwitchCount; ++b) {
+    const std::uint16_t bit = static_cast<std::uint16_t>(1u << b);
+    const int own = b < kSwitchesPerShoe ? 0 : 1;  // feet_ index of the switch's shoe
+    if ((changed & bit) != 0) {
+      unchanged_[b] = 0;
+    } else if (strike[own] && unchanged_[b] < 255) {
+      ++unchanged_[b];
+    }
+    if (dead_switch_strides_ > 0 && (known & bit) != 0 && unchanged_[b] >= dead_switch_strides_) {
+      v |= kViolationDeadSwitch;
+      status_.suspect_switches |= bit;
+    }
+  }
+  return v;
+}
+
+// [control thread]
 const GaitStatus& GaitDetector::update(const SensorFrame& f, EventSink& events) noexcept {
   new_frame_ = false;
   const double stamp = f.switches_stamp_s;
@@ -65,6 +91,7 @@ const GaitStatus& GaitDetector::update(const SensorFrame& f, EventSink& events) 
     const bool standing = feet_[0].on && feet_[1].on && stamp - last_edge_s_ > kStanding_s;
     if (!chained || standing) {
       for (Foot& ft : feet_) ft.other_toe_offs = ft.other_strikes = 0;
+      for (auto& u : unchanged_) u = 0;
     }
     const bool r_was = feet_[0].on, ur_was = feet_[1].on;
     std::uint8_t v = update_foot(feet_[0], (m & kResistedMetaMask) != 0, (m & kResistedHeelMask) != 0, chained);
@@ -89,6 +116,8 @@ const GaitStatus& GaitDetector::update(const SensorFrame& f, EventSink& events) 
         events.push(Event{EventKind::kToeOff, stamp, Side::kUnresisted, 0, 0, 0, 0});
       }
       if (chained && check_) {
+        const bool strike[2] = {!r_was && r_on, !ur_was && ur_on};
+        v |= update_switches(m, strike);
         // Each foot against the other's edges (kViolationStuckOn / kViolationDeadFoot).
         const bool was[2] = {r_was, ur_was};
         const bool now[2] = {r_on, ur_on};
@@ -109,6 +138,7 @@ const GaitStatus& GaitDetector::update(const SensorFrame& f, EventSink& events) 
       // plausible_strides whole strides since the last violation
       status_.pattern_fault = false;
       status_.violations = 0;
+      status_.suspect_switches = 0;
       clean_strikes_ = 0;
     }
     if (!have_frame_ || r_on != r_was || ur_on != ur_was) last_edge_s_ = stamp;
@@ -118,6 +148,7 @@ const GaitStatus& GaitDetector::update(const SensorFrame& f, EventSink& events) 
     new_frame_ = true;
     last_stamp_s_ = stamp;
     last_count_ = f.radio_frames;
+    last_mask_ = m;
   }
   if (have_frame_ && std::isfinite(f.t_s)) {
     status_.link_age_s = f.t_s - last_stamp_s_;

@@ -481,6 +481,8 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   constexpr std::uint32_t kLive =
       kFaultRadioStale | kFaultSwitchImplausible | kFaultEncoderStale | kFaultSonarStale | kFaultSwitchPattern;
   faults_ = (faults_ & ~kLive) | live;
+  pattern_violations_ = in.gait.violations;
+  suspect_switches_ = in.gait.suspect_switches;
   return decide(in);
 }
 
@@ -549,7 +551,12 @@ void Supervisor::on_non_finite(double t_s, EventSink& ev) noexcept {
 void Supervisor::publish_faults(double t_s, EventSink& ev) noexcept {
   const std::uint32_t raised = faults_ & ~published_faults_;
   const std::uint32_t cleared = published_faults_ & ~faults_;
-  if (raised) ev.push(Event{EventKind::kFaultRaised, t_s, Side::kResisted, 0, 0, 0, raised});
+  if (raised) {
+    // A switch-pattern fault says which rule and which switches (types.hpp, Event).
+    const bool pattern = (raised & kFaultSwitchPattern) != 0;
+    ev.push(Event{EventKind::kFaultRaised, t_s, Side::kResisted, pattern ? pattern_violations_ : std::uint8_t{0}, 0,
+                  pattern ? suspect_switches_ : 0u, raised});
+  }
   if (cleared) ev.push(Event{EventKind::kFaultCleared, t_s, Side::kResisted, 0, 0, 0, cleared});
   published_faults_ = faults_;
 }

@@ -1,6 +1,7 @@
 // Stable names for the core's enums (recordings, telemetry, logs).
 #include "gpt/core/types.hpp"
 
+#include "gpt/backend/frame.hpp"
 #include "gpt/core/operator_params.hpp"
 
 namespace gpt::core {
@@ -98,6 +99,24 @@ const char* fault_name(std::uint32_t bit) noexcept {
   for (const FaultInfo& f : kFaults)
     if (f.bit == bit) return f.name;
   return "unknown";
+}
+
+void switch_names(std::uint16_t mask, char* buf, std::size_t size) noexcept {
+  if (size == 0) return;
+  buf[0] = '\0';
+  std::size_t n = 0;
+  for (int b = 0; b < kSwitchCount; ++b) {
+    if ((mask & (1u << b)) == 0) continue;
+    const int in_shoe = b % kSwitchesPerShoe;  // 0..3 metatarsal, 4..5 heel
+    const char name[] = {b < kSwitchesPerShoe ? 'R' : 'U', '-', in_shoe < 4 ? 'M' : 'H',
+                         static_cast<char>('1' + (in_shoe < 4 ? in_shoe : in_shoe - 4))};
+    for (std::size_t k = (n == 0 ? 1 : 0); k <= sizeof name; ++k) {
+      const char c = k == 0 ? ',' : name[k - 1];
+      if (n + 1 >= size) return;
+      buf[n++] = c;
+      buf[n] = '\0';
+    }
+  }
 }
 
 const char* transition_reason_name(std::uint32_t r) noexcept {

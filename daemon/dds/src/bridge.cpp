@@ -448,7 +448,13 @@ struct Bridge::Impl {
                              core::fault_name(1u << b));
         }
         if (n > 0 && static_cast<std::size_t>(n) < sizeof ev.text)
-          std::snprintf(ev.text + n, sizeof ev.text - static_cast<std::size_t>(n), ")");
+          n += std::snprintf(ev.text + n, sizeof ev.text - static_cast<std::size_t>(n), ")");
+        if (e.kind == core::EventKind::kFaultRaised && e.seq != 0 && n > 0 &&
+            static_cast<std::size_t>(n) < sizeof ev.text) {
+          char names[64];
+          core::switch_names(static_cast<std::uint16_t>(e.seq), names, sizeof names);
+          std::snprintf(ev.text + n, sizeof ev.text - static_cast<std::size_t>(n), " switches %s", names);
+        }
         break;
       }
       case core::EventKind::kWarning:

@@ -344,7 +344,13 @@ void Recorder::log_events(const TelemetrySample& s) {
                      core::to_string(static_cast<core::RejectReason>(e.b)));
         break;
       case core::EventKind::kFaultRaised:
-        spdlog::warn("t={:.3f} s fault raised: {}", s.t_s, fault_names(e.bits));
+        if (e.seq != 0) {
+          char names[64];
+          core::switch_names(static_cast<std::uint16_t>(e.seq), names, sizeof names);
+          spdlog::warn("t={:.3f} s fault raised: {} (switches {})", s.t_s, fault_names(e.bits), names);
+        } else {
+          spdlog::warn("t={:.3f} s fault raised: {}", s.t_s, fault_names(e.bits));
+        }
         break;
       case core::EventKind::kFaultCleared:
         spdlog::info("t={:.3f} s fault cleared: {}", s.t_s, fault_names(e.bits));

@@ -172,6 +172,39 @@ MALFORMED = [
 ]
 
 
+def test_a_console_killed_mid_trial_leaves_the_trial_running_and_another_console_stops_it(console, daemon):
+    """docs/safety.md, "operator console lost mid-trial": the trial goes on
+    (a lost console must not stop a walking person abruptly); any other
+    console can Stop it, and the trial is recorded whole."""
+    console.wait(state_is("Idle"), 30, "Idle")
+    lost = start_console(daemon["domain"])
+    try:
+        lost.wait(lambda s: s["daemon"] is not None and s["telemetry"] is not None, 30, "the daemon")
+        accepted(lost, {"kind": "start", "subject": 7, "percent_bl": 30, "baseline_N": 140})
+        lost.wait(state_is("Resisting"), 20, "Resisting")
+    finally:
+        lost.proc.kill()  # SIGKILL: no goodbye on DDS, the participant's lease simply runs out
+        lost.proc.wait()
+    t_killed = console.status()["telemetry"]["t_s"]
+    time.sleep(3.0)
+    s = console.status()
+    assert s["telemetry"]["state"] in ("NonResisting", "Resisting", "ResistingTimer"), s["telemetry"]
+    assert s["telemetry"]["subject"] == 7
+    assert s["telemetry"]["t_s"] > t_killed + 2.5, "the daemon's loop went on"
+    # The other console stops it; the trial's recording is complete.
+    accepted(console, {"kind": "stop"})
+    console.wait(state_is("Idle"), 10, "Idle after the other console's Stop")
+    t_end = time.monotonic() + 15
+    while True:
+        done = [y for y in daemon["record_dir"].glob("*.yaml") if "subject: 7" in y.read_text()]
+        if done or time.monotonic() > t_end:
+            break
+        time.sleep(0.2)
+    assert done, f"no trial YAML of subject 7 in {daemon['record_dir']}"
+    text = done[-1].read_text()
+    assert "status: complete" in text, text[:800]
+
+
 @pytest.mark.parametrize("body,status,reason", MALFORMED, ids=[f"case{i}" for i in range(len(MALFORMED))])
 def test_malformed_command_bodies_are_4xx_with_the_reason(console, body, status, reason):
     s, j = console.command(body)

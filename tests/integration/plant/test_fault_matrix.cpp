@@ -162,22 +162,29 @@ TEST(FaultMatrix, AllSwitchesOffWhileWalking) {
 // One switch dead (the resisted heel switches): the pattern check raises
 // switch_pattern within two strides and no lifted foot is resisted more
 // than in normal walking.
+// Both heel switches of one shoe die at 4 s for 3 s, after they had worked:
+// kViolationDeadSwitch within two strides of the other foot, naming them;
+// no resistance while they are dead (only releases); resistance again once
+// they work and gait.plausible_strides clean strides have passed.
 TEST(FaultMatrix, DeadHeelSwitch) {
-  const RunResult rr = run_closed_loop(trial({fault(4.0, 5.0, FaultKind::kSwitchDead, 0, 0x0030)}), shipped_params());
-  const RunResult ok = run_closed_loop(trial({}), shipped_params());
-  const WrongPhase w = wrong_phase(rr.samples, 4.0, 9.0);
-  const WrongPhase w0 = wrong_phase(ok.samples, 4.0, 9.0);
-  const double fault_at = first_time(rr.samples, 4.0, [](const Sample& a) { return has(a, core::kFaultSwitchPattern); });
-  std::printf("[dead heel] switch_pattern at %.3f s; wrong phase command %.3f s (healthy %.3f s); brake episodes %zu (healthy %zu)\n",
-              fault_at, w.command.longest_s, w0.command.longest_s, episodes(rr.samples, 4.0, 9.0).size(),
-              episodes(ok.samples, 4.0, 9.0).size());
-  EXPECT_LE(w.command.longest_s, w0.command.longest_s + 0.02);
-  if (fault_at > 0.0) {
+  for (const std::uint16_t mask : {std::uint16_t{0x0030}, std::uint16_t{0x0C00}}) {
+    SCOPED_TRACE(mask == 0x0030 ? "resisted heel" : "unresisted heel");
+    const RunResult rr = run_closed_loop(trial({fault(4.0, 3.0, FaultKind::kSwitchDead, 0, mask)}), shipped_params());
+    const double fault_at =
+        first_time(rr.samples, 4.0, [](const Sample& a) { return has(a, core::kFaultSwitchPattern); });
+    const double cleared_at =
+        first_time(rr.samples, 7.0, [](const Sample& a) { return !has(a, core::kFaultSwitchPattern); });
+    const auto during = episodes(rr.samples, fault_at + 0.3, 7.0);
+    const auto after = episodes(rr.samples, cleared_at, 13.5);
+    std::printf("[dead heel 0x%03x] switch_pattern raised at %.3f s (dead from 4.000 s), cleared at %.3f s; brake "
+                "episodes while dead %zu, after %zu\n",
+                static_cast<unsigned>(mask), fault_at, cleared_at, during.size(), after.size());
+    ASSERT_GT(fault_at, 4.0) << "a dead switch pair was not raised";
     EXPECT_LE(fault_at, 4.0 + 2 * 1.1) << "within two strides";
-  } else {
-    // The toes alone still give the seed's Ron (any resisted switch): the
-    // resisted single stance is seen from the metatarsal switches only.
-    EXPECT_GE(episodes(rr.samples, 4.5, 9.0).size(), 3u);
+    EXPECT_EQ(during.size(), 0u) << "no new resistance while the switches are dead";
+    ASSERT_GT(cleared_at, 7.0);
+    EXPECT_LE(cleared_at, 7.0 + 4 * 1.1) << "cleared after gait.plausible_strides clean strides";
+    EXPECT_GE(after.size(), 1u) << "resistance resumes";
   }
 }
 

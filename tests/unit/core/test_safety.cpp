@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gpt/core/brake_controller.hpp"
+#include "gpt/core/gait_detector.hpp"
 #include "rig.hpp"
 
 namespace gpt::core {
@@ -46,12 +47,13 @@ struct Tick {
 /// rise, toe off; §3.3.2), starting with the resisted single stance:
 /// single stance `ss_s`, double support `ds_s`. `stuck` is ORed into every
 /// frame (a switch stuck closed).
-std::vector<Tick> walk(Rig& r, int strides, std::uint16_t stuck = 0, double ss_s = 0.45, double ds_s = 0.05) {
+std::vector<Tick> walk(Rig& r, int strides, std::uint16_t stuck = 0, double ss_s = 0.45, double ds_s = 0.05,
+                       std::uint16_t dead = 0) {
   std::vector<Tick> v;
   auto phase = [&](double secs, std::uint16_t early, std::uint16_t late, bool r_air) {
     const int n = static_cast<int>(std::lround(secs / r.dt));
     for (int k = 0; k < n; ++k) {
-      r.switches = static_cast<std::uint16_t>((k < n / 2 ? early : late) | stuck);
+      r.switches = static_cast<std::uint16_t>(((k < n / 2 ? early : late) | stuck) & ~dead);
       const ControlOutput& o = r.tick();
       v.push_back(Tick{r.t, r_air, o});
     }
@@ -320,6 +322,78 @@ TEST(SwitchPattern, DeadUnresistedFootIsRaised) {
   ASSERT_GT(fault_t, 0.0);
   EXPECT_LE(fault_t - v.front().t, 2.1);
   EXPECT_NE(v.back().o.state, State::kResisting);
+}
+
+// One heel switch of either shoe dies after it has worked: the other
+// switches of that shoe still give Ron/URon, but the dead one stays open
+// while the other foot strikes the ground (gait.dead_switch_strides = 2):
+// kFaultSwitchPattern within two strides, naming the switch, no resistance
+// until it works again and gait.plausible_strides clean strides have passed.
+TEST(SwitchPattern, ADeadSwitchOfEitherShoeIsRaisedWithinTwoStridesAndNamed) {
+  for (const std::uint16_t dead : {kRHeel, kURHeel}) {
+    SCOPED_TRACE(dead == kRHeel ? "resisted heel" : "unresisted heel");
+    Rig r;
+    start(r);
+    const auto healthy = walk(r, 4);
+    for (const Tick& k : healthy) ASSERT_EQ(k.o.faults & kFaultSwitchPattern, 0u) << "healthy gait at t " << k.t;
+    const auto v = walk(r, 4, 0, 0.45, 0.05, dead);
+    double fault_t = -1.0;
+    std::uint32_t named = 0, rule = 0;
+    int resisting_after = 0;
+    for (const Tick& k : v) {
+      for (int e = 0; e < k.o.n_events; ++e) {
+        const Event& ev = k.o.events[e];
+        if (ev.kind == EventKind::kFaultRaised && (ev.bits & kFaultSwitchPattern) != 0 && fault_t < 0.0) {
+          fault_t = k.t;
+          named = ev.seq;
+          rule = ev.a;
+        }
+      }
+      if (fault_t > 0.0 && k.t > fault_t + 0.25 && k.o.state == State::kResisting) ++resisting_after;
+    }
+    ASSERT_GT(fault_t, 0.0) << "a dead switch was not raised";
+    EXPECT_LE(fault_t - v.front().t, 2 * 1.0 + 1e-9) << "within two strides (1.0 s each here)";
+    EXPECT_EQ(named, dead) << "the event names the dead switch";
+    EXPECT_NE(rule & kViolationDeadSwitch, 0u);
+    EXPECT_TRUE(v.back().o.faults & kFaultSwitchPattern) << "it stays raised while the switch is dead";
+    EXPECT_EQ(resisting_after, 0) << "no resistance while a switch is dead";
+    char names[32];
+    switch_names(static_cast<std::uint16_t>(named), names, sizeof names);
+    EXPECT_STREQ(names, dead == kRHeel ? "R-H1" : "U-H1");
+    // Repaired: cleared after gait.plausible_strides clean strides, resistance resumes.
+    const auto w = walk(r, 5);
+    double cleared = -1.0, resumed = -1.0;
+    for (const Tick& k : w) {
+      if (cleared < 0.0 && !(k.o.faults & kFaultSwitchPattern)) cleared = k.t;
+      if (cleared > 0.0 && resumed < 0.0 && k.o.state == State::kResisting) resumed = k.t;
+    }
+    EXPECT_GT(cleared, 0.0);
+    EXPECT_LT(cleared - w.front().t, 3.1);
+    EXPECT_GT(resumed, cleared);
+  }
+}
+
+TEST(SwitchPattern, ASwitchNeverSeenWorkingIsNotADeadSwitch) {
+  // The walker closes only M1 and H1 of each shoe: M2..M4 and H2 never close
+  // (not fitted, or dead from power-on); the gait is detected from the others.
+  Rig r;
+  start(r);
+  int resisting = 0;
+  for (const Tick& k : walk(r, 6)) {
+    ASSERT_EQ(k.o.faults & kFaultSwitchPattern, 0u) << "t " << k.t;
+    resisting += k.o.state == State::kResisting ? 1 : 0;
+  }
+  EXPECT_GT(resisting, 6 * 400) << "every resisted single stance resisted";
+}
+
+TEST(SwitchPattern, TheDeadSwitchRuleCanBeTurnedOff) {
+  Params p;
+  p.gait.dead_switch_strides = 0;
+  Rig r(p);
+  start(r);
+  walk(r, 3);
+  // The resisted heel dies; its toes still give Ron in order: no violation.
+  for (const Tick& k : walk(r, 4, 0, 0.45, 0.05, kRHeel)) ASSERT_EQ(k.o.faults & kFaultSwitchPattern, 0u) << k.t;
 }
 
 TEST(StanceBound, AnEpisodeEndsEvenWhenItsPhasesKeepChanging) {

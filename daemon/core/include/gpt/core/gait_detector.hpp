@@ -33,7 +33,22 @@
 //                        whole stance and swing (a stance holds one of them);
 //   kViolationDeadFoot   a foot stayed off while the other foot struck the
 //                        ground twice (in walking the other foot strikes
-//                        while this one is down).
+//                        while this one is down);
+//   kViolationDeadSwitch one switch that has worked (been seen both open and
+//                        closed since reset) stayed unchanged while its own
+//                        foot, seen by its other switches, struck the ground
+//                        `dead_switch_strides` times: every working switch of
+//                        a shoe closes in each of its stances and opens in
+//                        each swing (§3.3.1: four metatarsal and two heel
+//                        switches per shoe; §3.3.2: heel strike, foot flat,
+//                        heel rise, toe off), so it changes at least once
+//                        between two strikes of its foot. It names the switch
+//                        (GaitStatus::suspect_switches). A switch dead from
+//                        power-on is not known to work and is not flagged
+//                        (its shoe's other switches give Ron); a whole dead
+//                        foot is kViolationDeadFoot, a stuck-on switch holds
+//                        its foot on (kViolationStuckOn, kViolationToeFirst).
+//                        The chains' resets above restart these counts too.
 // pattern_fault stays set until `plausible_strides` resisted-side strides
 // (heel strike to heel strike) have passed with no violation.
 #pragma once
@@ -51,14 +66,19 @@ enum PatternViolation : std::uint8_t {
   kViolationToeFirst = 1u << 0,
   kViolationStuckOn = 1u << 1,
   kViolationDeadFoot = 1u << 2,
+  kViolationDeadSwitch = 1u << 3,
 };
 
 class GaitDetector {
  public:
   /// check = false: the seed's Ron = "any resisted switch on" (Fig. 3.6
   /// caption), no toe-first rule and no pattern_fault.
-  explicit GaitDetector(double link_timeout_s, int plausible_strides = 2, bool check = true) noexcept
-      : link_timeout_s_(link_timeout_s), plausible_strides_(plausible_strides), check_(check) {}
+  explicit GaitDetector(double link_timeout_s, int plausible_strides = 2, bool check = true,
+                        int dead_switch_strides = 2) noexcept
+      : link_timeout_s_(link_timeout_s),
+        plausible_strides_(plausible_strides),
+        dead_switch_strides_(dead_switch_strides),
+        check_(check) {}
   void reset() noexcept;
 
   /// [control thread] Evaluate one frame; pushes heel-strike/toe-off events.
@@ -81,13 +101,21 @@ class GaitDetector {
   };
   /// [control thread] New group bits of one foot; returns the violations.
   std::uint8_t update_foot(Foot& foot, bool meta, bool heel, bool chained) noexcept;
+  /// [control thread] Per-switch counts of its own foot's strikes
+  /// (kViolationDeadSwitch); `strike[s]`: foot s struck the ground this frame.
+  std::uint8_t update_switches(std::uint16_t mask, const bool strike[2]) noexcept;
 
   double link_timeout_s_;
   int plausible_strides_;
+  int dead_switch_strides_;
   bool check_;
   GaitStatus status_{};
   Foot feet_[2]{};  ///< [0] resisted, [1] unresisted
   int clean_strikes_ = 0;  ///< resisted heel strikes since the last violation
+  std::uint16_t last_mask_ = 0;    ///< switches of the last frame
+  std::uint16_t seen_open_ = 0;    ///< switches seen open since reset
+  std::uint16_t seen_closed_ = 0;  ///< switches seen closed since reset
+  std::uint8_t unchanged_[kSwitchCount]{};  ///< own foot's strikes since the switch last changed
   double last_edge_s_ = -1.0;  ///< stamp of the last frame where a foot went on or off
   bool have_frame_ = false;
   bool new_frame_ = false;

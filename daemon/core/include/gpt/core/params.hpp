@@ -107,6 +107,10 @@ struct GaitParams {
   /// After a pattern violation, resistance resumes once this many resisted
   /// strides (heel strike to heel strike) have passed without one.
   int plausible_strides = 2;
+  /// A switch that has worked (been seen open and closed) and then stays
+  /// unchanged while its own foot strikes the ground this many times (seen
+  /// by the shoe's other switches) is dead (kViolationDeadSwitch); 0 = off.
+  int dead_switch_strides = 2;
 };
 
 struct SupervisorParams {

@@ -104,6 +104,8 @@ void visit_params(P& p, V& v) {
     v.real("link_timeout_s", p.gait.link_timeout_s, closed(0.005, 5), "s", "§3.3.1 (100 Hz frames)");
     v.flag("check_plausibility", p.gait.check_plausibility, "DESIGN §9.9 (false = Fig. 3.6 caption)");
     v.integer("plausible_strides", p.gait.plausible_strides, closed(1, 20), "strides", "DESIGN §9.9");
+    v.integer("dead_switch_strides", p.gait.dead_switch_strides, closed(0, 20), "strides",
+              "DESIGN §9.9 (0 = off; a switch that worked, then unchanged for this many strides)");
   });
   v.section("supervisor", [&] {
     auto& s = p.supervisor;

@@ -171,6 +171,8 @@ class Supervisor {
   State state_ = State::kIdle;
   std::uint32_t faults_ = 0;
   std::uint32_t published_faults_ = 0;
+  std::uint8_t pattern_violations_ = 0;  ///< GaitStatus::violations of the last step
+  std::uint16_t suspect_switches_ = 0;   ///< GaitStatus::suspect_switches of the last step
   double theta_zero_rad_ = 0.0;
   std::int32_t subject_ = 0;
   HapticKind haptic_ = HapticKind::kFreeSpace;

@@ -4,6 +4,7 @@
 // values go out in telemetry, recordings and DDS; never renumber them.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace gpt::core {
@@ -120,6 +121,9 @@ inline constexpr int kFaultBitCount = 11;
 /// Name of one fault bit as recordings and logs print it ("motor_runaway",
 /// ..., "switch_pattern"); "unknown" for a bit without a name.
 const char* fault_name(std::uint32_t bit) noexcept;
+/// "R-M1,R-H2" for a SensorFrame::switches mask (R/U = resisted/unresisted
+/// shoe, M1..M4 metatarsal, H1..H2 heel; frame.hpp layout) into buf; "" for 0.
+void switch_names(std::uint16_t mask, char* buf, std::size_t size) noexcept;
 
 /// Why a state change happened, when it is not the plain Fig. 3.6 edge:
 /// carried in Event::bits of kStateChanged (0 for the Fig. 3.6 edges).
@@ -184,7 +188,8 @@ enum class EventKind : std::uint8_t {
   kStateChanged = 0,     ///< a = from (State), b = to (State), bits = TransitionReason
   kHeelStrike = 1,       ///< side; t_s = time of the radio frame that showed it
   kToeOff = 2,           ///< side; t_s as above
-  kFaultRaised = 3,      ///< bits = newly raised fault bits
+  kFaultRaised = 3,      ///< bits = newly raised fault bits; with kFaultSwitchPattern among them,
+                         ///< a = PatternViolation bits and seq = the suspect switches (frame.hpp layout)
   kFaultCleared = 4,     ///< bits = cleared fault bits
   kCommandAccepted = 5,  ///< seq, a = CommandKind
   kCommandRejected = 6,  ///< seq, a = CommandKind, b = RejectReason
@@ -227,6 +232,9 @@ struct GaitStatus {
   /// for gait.plausible_strides strides (kFaultSwitchPattern).
   bool pattern_fault = false;
   std::uint8_t violations = 0;  ///< PatternViolation bits seen since the fault was raised
+  /// Switches (SensorFrame::switches bit layout) that kViolationDeadSwitch
+  /// named since the fault was raised.
+  std::uint16_t suspect_switches = 0;
 };
 
 inline constexpr int kMaxEventsPerStep = 8;
