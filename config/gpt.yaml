@@ -88,6 +88,13 @@ ident:                          # adaptive identification, eqs. 2.3.3–2.3.6 (�
   J0_kgm2: 0.00003              # initial estimate of J
   b0_Nms: 0.00003               # initial estimate of b
 
+calibration:                    # the brake calibration run of §2.3.1 (Fig. 3.3; docs/analysis.md)
+  enabled: false                # true: Start runs the current schedule below instead of a walking trial
+  start_current_A: 0.02         # first level (above eq. 3.3.2's 0.016 A dead zone)
+  max_current_A: 0.15           # top level (eq. 3.3.2: 0.1445 A at 84 N, Table 3.3's top force)
+  steps: 8                      # levels rising (the falling branch has one fewer), evenly spaced
+  dwell_s: 2.0                  # time at each level; the fit uses the part after the brake's field lag
+
 daemon:
   rt_priority: 80               # SCHED_FIFO priority of the control thread only
   lock_memory: true             # mlockall(MCL_CURRENT | MCL_FUTURE)

@@ -93,6 +93,16 @@ double BrakeController::release(double ramp_time_s, double dt_s) noexcept {
 }
 
 // [control thread]
+double BrakeController::hold(double current_A) noexcept {
+  releasing_ = false;
+  ramp_fraction_ = 0.0;
+  torque_des_Nm_ = 0.0;
+  last_demand_Nm_ = 0.0;
+  last_A_ = std::isfinite(current_A) ? current_A : 0.0;  // the safety stage clamps and rate-limits it
+  return last_A_;
+}
+
+// [control thread]
 double BrakeController::off() noexcept {
   releasing_ = false;
   ramp_fraction_ = 0.0;

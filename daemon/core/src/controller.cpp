@@ -252,6 +252,7 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
     case BrakeMode::kOff: brake_A = m.brake.off(); break;
     case BrakeMode::kLock: brake_A = m.brake.lock(); break;
     case BrakeMode::kRelease: brake_A = m.brake.release(d.release_time_s, dt_s); break;
+    case BrakeMode::kSchedule: brake_A = m.brake.hold(d.brake_current_A); break;  // §2.3.1 run
     case BrakeMode::kResist: {
       if (display_reel_out.reeling) {
         brake_A = m.brake.off();  // re-arms the onset ramp for the next pull

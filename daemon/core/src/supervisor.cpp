@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gpt/core/brake_controller.hpp"
+#include "gpt/core/calibration.hpp"
 #include "gpt/core/command_check.hpp"
 
 namespace gpt::core {
@@ -74,6 +75,8 @@ void Supervisor::reset() noexcept {
   bound_latch_ = false;
   episode_since_s_ = 0.0;
   reel_tension_since_s_ = reel_pulled_since_s_ = reel_slow_since_s_ = -1.0;
+  calibrating_ = false;
+  calibration_start_s_ = 0.0;
 }
 
 bool Supervisor::is_walking() const noexcept {
@@ -104,6 +107,7 @@ void Supervisor::set_state(State s, double t_s, EventSink& ev, std::uint32_t rea
     ++resisted_steps_;     // gentle start counts resisted steps
     episode_since_s_ = t_s;
   }
+  if (s != State::kResisting && s != State::kNonResisting) calibrating_ = false;
   if (s != State::kNonResisting) {
     releasing_ = false;
     stop_pending_ = false;
@@ -267,6 +271,13 @@ bool Supervisor::handle_command(const SupervisorInput& in, const OperatorCommand
       single_next_ = double_next_ = 0;
       bound_latch_ = false;
       faults_ &= ~(kFaultReelTimeout | kFaultLoopStall | kFaultTethered);
+      if (!display && p_.calibration.enabled) {
+        // §2.3.1: the brake steps through the schedule from this tick on.
+        calibrating_ = true;
+        calibration_start_s_ = t;
+        set_state(State::kResisting, t, ev);
+        break;
+      }
       set_state(display ? State::kResisting : State::kNonResisting, t, ev);
       if (display) restart_ramp_ = true;
       warn_min_force(cmd.force_N, cmd.seq, t, ev);
@@ -387,7 +398,7 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   // 3. Automatic transitions (skipped when the command changed the state).
   const GaitStatus& g = in.gait;
   const bool gpt_profile = p_.profile == DeviceProfile::kGpt;
-  if (gpt_profile) track_phase(g, t);
+  if (gpt_profile && !calibrating_) track_phase(g, t);
   if (bound_latch_ && (!g.r_on || g.ur_on)) bound_latch_ = false;  // the gait moved on
   if (!changed) {
     const bool gpt = gpt_profile;
@@ -401,6 +412,17 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
         break;
       case State::kResisting:
         if (!gpt) break;
+        if (calibrating_) {
+          // §2.3.1 run: only its own end, or a force above the limit, leaves it.
+          if (in.tension_fresh && in.tension_N > p_.supervisor.max_force_N) {
+            begin_release(t, kReasonCalibrationForce, ev);
+            stop_pending_ = true;
+          } else if (calibration_level(p_.calibration, t - calibration_start_s_) < 0) {
+            begin_release(t, kReasonCalibrationDone, ev);
+            stop_pending_ = true;
+          }
+          break;
+        }
         if (episode_over(t)) {
           // A resisted stance is one single stance + one double support: no
           // gait, however it flickers, holds the brake longer (DESIGN §9.7).
@@ -473,9 +495,10 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   // 4. Current (non-latched) faults.
   const bool gpt = p_.profile == DeviceProfile::kGpt;
   std::uint32_t live = 0;
-  if (gpt && is_walking() && !in.gait.link_ok) live |= kFaultRadioStale;
-  if (gpt && is_walking() && in.gait.link_ok && !in.gait.r_on && !in.gait.ur_on) live |= kFaultSwitchImplausible;
-  if (gpt && is_walking() && in.gait.pattern_fault) live |= kFaultSwitchPattern;
+  const bool gait_used = gpt && is_walking() && !calibrating_;  // the calibration run uses no gait
+  if (gait_used && !in.gait.link_ok) live |= kFaultRadioStale;
+  if (gait_used && in.gait.link_ok && !in.gait.r_on && !in.gait.ur_on) live |= kFaultSwitchImplausible;
+  if (gait_used && in.gait.pattern_fault) live |= kFaultSwitchPattern;
   if (in.encoder_stale) live |= kFaultEncoderStale;
   if (!gpt && state_ == State::kResisting && in.sonar_stale) live |= kFaultSonarStale;
   constexpr std::uint32_t kLive =
@@ -503,6 +526,10 @@ Decision Supervisor::decide(const SupervisorInput& in) noexcept {
     case State::kResisting:
     case State::kResistingTimer:
       d.brake = BrakeMode::kResist;
+      if (gpt && calibrating_) {
+        d.brake = BrakeMode::kSchedule;
+        d.brake_current_A = calibration_current_A(p_.calibration, in.t_s - calibration_start_s_);
+      }
       if (gpt) {
         d.motor = in.encoder_stale ? MotorMode::kOff : MotorMode::kFrictionComp;
       } else {
@@ -537,7 +564,7 @@ Decision Supervisor::decide(const SupervisorInput& in) noexcept {
     d.force_N *= static_cast<double>(resisted_steps_ > 0 ? resisted_steps_ : 1) / static_cast<double>(n_gentle);
   }
   d.restart_ramp = restart_ramp_ && d.brake == BrakeMode::kResist;
-  if (d.brake == BrakeMode::kResist) restart_ramp_ = false;
+  if (d.brake == BrakeMode::kResist || d.brake == BrakeMode::kSchedule) restart_ramp_ = false;
   return d;
 }
 

@@ -113,6 +113,8 @@ const char* transition_reason_name(std::uint32_t r) noexcept {
     case kReasonReelTension: return "reel_tension";
     case kReasonReelPulled: return "reel_pulled";
     case kReasonReelStall: return "reel_stall";
+    case kReasonCalibrationDone: return "calibration_done";
+    case kReasonCalibrationForce: return "calibration_force";
     default: return "unknown";
   }
 }

@@ -58,6 +58,9 @@ class BrakeController {
   /// release_time_s: t_r at the end of the Resisting Timer (DESIGN §9.4),
   /// brake.release_time_s for Stop, faults and the stance bounds (§9.8).
   double release(double release_time_s, double dt_s) noexcept;
+  /// [control thread] An open-loop current (the calibration run of §2.3.1):
+  /// passed through, remembered so that a release starts from it; onset ramp re-armed.
+  double hold(double current_A) noexcept;
   /// [control thread] Brake off: 0 A, onset ramp re-armed.
   double off() noexcept;
   /// [control thread] Motor Error lock (§3.3.4): inverse model at lock_torque_Nm.

@@ -10,6 +10,8 @@
 #include <array>
 #include <cstdint>
 
+#include "gpt/core/calibration.hpp"
+
 namespace gpt::core {
 
 /// Which device the daemon drives (DESIGN §1).
@@ -233,6 +235,7 @@ struct Params {
   SupervisorParams supervisor;
   ForceDisplayParams force_display;
   IdentParams ident;
+  CalibrationParams calibration;          ///< §2.3.1 calibration run (gpt/core/calibration.hpp)
   double control_rate_Hz = 1000.0;        ///< DESIGN §3: default 1 kHz
 };
 

@@ -154,6 +154,14 @@ void visit_params(P& p, V& v) {
     v.real("J0_kgm2", i.J0_kgm2, above_upto(0, 1), "kg·m²", "eq. 2.3.5");
     v.real("b0_Nms", i.b0_Nms, closed(0, 1), "N·m·s", "eq. 2.3.5");
   });
+  v.section("calibration", [&] {
+    auto& c = p.calibration;
+    v.flag("enabled", c.enabled, "§2.3.1 (Start runs the current schedule instead of a trial)");
+    v.real("start_current_A", c.start_current_A, above_upto(0, 10), "A", "§2.3.1, Fig. 3.3");
+    v.real("max_current_A", c.max_current_A, above_upto(0, 10), "A", "§2.3.1, Fig. 3.3");
+    v.integer("steps", c.steps, closed(2, 100), "levels", "§2.3.1 (rising; falling has one fewer)");
+    v.real("dwell_s", c.dwell_s, closed(0.5, 60), "s", "§2.3.1 (mean while the shaft turns)");
+  });
 }
 
 /// Rules joining two fields. report(section, key, message) once per broken rule.
@@ -173,6 +181,12 @@ void check_params_consistency(const Params& p, Report&& report) {
     report("brake", "dead_zone_current_A", "must be below brake.max_current_A");
   if (p.supervisor.reel_stall_speed_rad_s >= p.motor.reel_speed_rad_s)
     report("supervisor", "reel_stall_speed_rad_s", "must be below motor.reel_speed_rad_s, or every reel would stall");
+  if (p.calibration.start_current_A >= p.calibration.max_current_A)
+    report("calibration", "start_current_A", "must be below calibration.max_current_A");
+  if (p.calibration.max_current_A > p.brake.max_current_A)
+    report("calibration", "max_current_A", "must not exceed brake.max_current_A");
+  if (p.calibration.enabled && p.profile != DeviceProfile::kGpt)
+    report("calibration", "enabled", "the calibration run applies only to profile gpt (§3.3.2)");
   if (p.supervisor.max_tick_gap_s * p.control_rate_Hz < 2.0)
     report("supervisor", "max_tick_gap_s", "must be at least two control periods (1 / control_rate_Hz)");
 }

@@ -69,6 +69,18 @@
 // Command rules and bounds: gpt/core/command_check.hpp (one checker for every
 // front end); SetParam applies through the operator table
 // (gpt/core/operator_params.hpp).
+// Calibration run (calibration.enabled, GPT profile; gpt/core/calibration.hpp,
+// §2.3.1): Start → Resisting with the brake on the current schedule
+// (BrakeMode::kSchedule) and the motor on friction compensation; the gait is
+// not used (nobody walks: the experimenter pulls the cable), so neither the
+// gait transitions nor the gait bounds of DESIGN §9.7 apply and the radio
+// faults are not raised. The run ends through the brake release
+// (brake.release_time_s, then Idle): when the schedule is over
+// (kReasonCalibrationDone), when the load cell reads above
+// supervisor.max_force_N (kReasonCalibrationForce), on Stop
+// (kReasonStopRelease) and on a device fault; Motor Error, the tick-gap and
+// the runaway checks are those of every state. Like the force display, the
+// run is not in the transition table (gpt/core/transitions.hpp).
 // Force-display profile: Start → Resisting means "haptic element active"
 // (the gait is ignored); Stop → Idle; the reel commands are the same.
 #pragma once
@@ -82,7 +94,8 @@
 
 namespace gpt::core {
 
-enum class BrakeMode : std::uint8_t { kOff = 0, kResist = 1, kRelease = 2, kLock = 3 };
+/// kSchedule: the calibration run's open-loop current (Decision::brake_current_A).
+enum class BrakeMode : std::uint8_t { kOff = 0, kResist = 1, kRelease = 2, kLock = 3, kSchedule = 4 };
 enum class MotorMode : std::uint8_t { kOff = 0, kFrictionComp = 1, kReel = 2, kHaptic = 3 };
 
 struct SupervisorInput {
@@ -109,6 +122,7 @@ struct Decision {
   bool allow_reel = false;
   double force_N = 0.0;          ///< force setpoint (slewed on changes, gentle start) for kResist
   double release_time_s = 0.0;   ///< kRelease: the current falls to 0 A over this time
+  double brake_current_A = 0.0;  ///< kSchedule: the calibration schedule's current
 };
 
 class Supervisor {
@@ -135,6 +149,8 @@ class Supervisor {
   HapticKind haptic() const noexcept { return haptic_; }
   double stiffness_N_m() const noexcept { return stiffness_N_m_; }
   double damping_Ns_m() const noexcept { return damping_Ns_m_; }
+  /// A calibration run is going on (Resisting on the schedule, or its release).
+  bool calibrating() const noexcept { return calibrating_; }
   /// The smallest controllable force (brake.dead_zone_current_A), N.
   double min_force_N() const noexcept { return min_force_N_; }
 
@@ -216,6 +232,9 @@ class Supervisor {
   double reel_tension_since_s_ = -1.0;  ///< tension above the bound since (< 0: not)
   double reel_pulled_since_s_ = -1.0;   ///< unwinding against the reel since
   double reel_slow_since_s_ = -1.0;     ///< reel speed below the stall speed since
+  // calibration run (§2.3.1)
+  bool calibrating_ = false;
+  double calibration_start_s_ = 0.0;
 };
 
 }  // namespace gpt::core

@@ -135,6 +135,8 @@ enum TransitionReason : std::uint32_t {
   kReasonReelTension = 8,        ///< a reel stopped: load-cell tension above supervisor.reel_max_tension_N (DESIGN §9.10)
   kReasonReelPulled = 9,         ///< a reel stopped: the shaft unwound against the reel torque (the person pulls)
   kReasonReelStall = 10,         ///< Reeling stopped: the cable did not come in (stalled against the person)
+  kReasonCalibrationDone = 11,   ///< the calibration run's schedule ended: release, then Idle (§2.3.1)
+  kReasonCalibrationForce = 12,  ///< the calibration run stopped: load cell above supervisor.max_force_N (DESIGN §9.3)
 };
 /// "stop_release", "single_stance_bound", ...; "none" for 0.
 const char* transition_reason_name(std::uint32_t r) noexcept;
