@@ -17,6 +17,22 @@ the rows (a current higher than the previous row's is rising, lower is
 falling; §2.3.1: "selected currents were applied in sequence"). Pairs with
 zero or negative torque are not fitted (the model needs τ > 0).
 
+With --from-recording the inputs are trial recordings of a calibration run
+(gptd with `calibration.enabled`, config/gpt-calibration.yaml and
+config/scenarios/brake-calibration.yaml; docs/analysis.md) and the pairs are
+made from them as §2.3.1 made them: every stretch of constant brake current
+(`brake_cmd_A` > 0, held at least --settle-s + --min-window-s) gives one
+pair, the current and the mean cable force "when the shaft was rotating"
+(`omega_rad_s` above --min-speed-rad-s), without the first --settle-s of the
+stretch (the brake's field lag). The force is the load cell on a rig
+recording, the plant's true tension in simulation (--force-source as
+gpt-analyze); τ = F · r with the recording's spool radius. A level above the
+previous one is rising, below falling. --branch picks the pairs the
+gpt_power curve is fitted to: the GPT switches the brake on from 0 A at
+every resisted step (§3.3.3), so the force it makes follows the rising
+branch (default with --from-recording; `all` fits one curve through both,
+as Fig. 3.3 ignores the hysteresis).
+
 The config snippet written with --config-out holds `profile` and the
 `brake` section (keys of config/gpt.yaml, daemon/config/src/config.cpp);
 `gptd --check-config FILE` accepts it, and its brake section can be merged
@@ -32,6 +48,10 @@ import tempfile
 
 import numpy as np
 import pandas as pd
+
+from . import schema as S
+from . import verification as V
+from .recording import RecordingError, find_trials, read_trial
 
 COEFF_NAMES = ("c0_A", "c1_A", "c2_A", "c3_A")
 # Bounds of the config reader (daemon/config/src/config.cpp, read_power).
@@ -129,9 +149,56 @@ def read_pairs(path: str, radius_m: float) -> pd.DataFrame:
     return df
 
 
-def calibrate(df: pd.DataFrame, model: str) -> dict:
+def pairs_from_trials(trials, settle_s: float = 1.0, min_window_s: float = 0.3,
+                      min_speed_rad_s: float = 1.0, force_source: str = "auto",
+                      radius_m=None) -> pd.DataFrame:
+    """Calibration pairs from calibration-run recordings (§2.3.1), one per
+    stretch of constant brake current; see the module's documentation."""
+    rows = []
+    for tr in trials:
+        src, force = V.force_signal(tr, force_source)
+        t, cmd, omega = tr.t, tr.col(S.BRAKE_CMD_A), tr.col(S.OMEGA_RAD_S)
+        r = radius_m if radius_m is not None else tr.spool_radius_m
+        if r is None or not r > 0:
+            raise CalibrationError(f"{tr.csv_path}: no spool radius in {tr.yaml_path or 'the trial YAML'} "
+                                   f"({S.META_CONFIG}.{S.META_CONFIG_SPOOL}.{S.META_CONFIG_SPOOL_RADIUS_M}); "
+                                   "give --radius-m")
+        n = len(t)
+        k, prev = 0, None
+        while k < n:
+            j = k
+            while j + 1 < n and cmd[j + 1] == cmd[k]:
+                j += 1
+            i_A = cmd[k]
+            if np.isfinite(i_A) and i_A > 0 and t[j] - t[k] + 1e-9 >= settle_s + min_window_s:
+                sel = (t >= t[k] + settle_s - 1e-9) & (np.arange(n) <= j) & (np.arange(n) >= k)
+                sel &= np.isfinite(omega) & (omega > min_speed_rad_s) & np.isfinite(force)
+                if np.sum(sel) > 0 and t[sel][-1] - t[sel][0] + 1e-9 >= min_window_s * 0.5:
+                    f = force[sel]
+                    direction = "rising" if prev is None or i_A > prev else ("falling" if i_A < prev else rows[-1]["direction"])
+                    rows.append({"current_A": float(i_A), "force_N": float(np.mean(f)),
+                                 "force_sd_N": float(np.std(f)), "samples": int(len(f)),
+                                 "t_start_s": float(t[k]), "t_end_s": float(t[j]),
+                                 "torque_Nm": float(np.mean(f)) * r, "direction": direction,
+                                 "trial": tr.name, "force_source": src})
+                    prev = i_A
+            k = j + 1
+    if not rows:
+        where = ", ".join(tr.csv_path for tr in trials)
+        raise CalibrationError(f"{where}: no stretch of constant brake current > 0 A held for "
+                               f"{settle_s + min_window_s:g} s with the shaft turning (omega_rad_s > "
+                               f"{min_speed_rad_s:g}): not a calibration run")
+    df = pd.DataFrame(rows)
+    df.attrs["from_force"] = True
+    return df
+
+
+def calibrate(df: pd.DataFrame, model: str, branch: str = "all") -> dict:
     pos = df[df["torque_Nm"] > 0]
-    out = {"model": model, "pairs": int(len(df)), "pairs_not_fitted_torque_le_0": int(len(df) - len(pos))}
+    if model == "gpt_power" and branch != "all":
+        pos = pos[pos["direction"] == branch]
+    out = {"model": model, "pairs": int(len(df)),
+           "pairs_not_fitted_torque_le_0": int(len(df[df["torque_Nm"] <= 0])), "branch": branch}
     if model == "gpt_power":
         out["fits"] = {"gpt": fit(pos["torque_Nm"], pos["current_A"])}
     else:
@@ -226,7 +293,17 @@ def plot(res: dict, outdir: str) -> list:
 def text_report(res: dict) -> str:
     out = [f"brake inverse model {res['model']}: {res['pairs']} pairs"
            + (f" ({res['pairs_not_fitted_torque_le_0']} with torque <= 0 not fitted)"
-              if res["pairs_not_fitted_torque_le_0"] else "")]
+              if res["pairs_not_fitted_torque_le_0"] else "")
+           + (f"; fitted: the {res['branch']} branch" if res.get("branch", "all") != "all"
+              and res["model"] == "gpt_power" else "")]
+    if res.get("recording_pairs"):
+        rp = res["recording_pairs"]
+        out.append(f"  pairs from the recording ({rp[0]['force_source']}, mean while the shaft turns, "
+                   "after the settle time):")
+        out.append("    level  direction  current A  force N  sd N   samples  from s    to s")
+        for k, q in enumerate(rp):
+            out.append(f"    {k + 1:5d}  {q['direction']:9s}  {q['current_A']:9.5f}  {q['force_N']:7.2f}  "
+                       f"{q['force_sd_N']:5.2f}  {q['samples']:7d}  {q['t_start_s']:7.3f}  {q['t_end_s']:7.3f}")
     for name, f in res["fits"].items():
         c = f["coefficients"]
         out.append(f"  {name}: i = {c['c0_A']:+.5g} {c['c1_A']:+.5g} τ^1/2 {c['c2_A']:+.5g} τ^1/3 "
@@ -248,7 +325,22 @@ def build_parser():
         description="Least-squares fit of the brake's inverse model (current from torque) from calibration pairs.\n\n"
         + __doc__.split("\n\n", 1)[1].split("The config snippet")[0].strip() + "\n",
         epilog="exit status: 0 ok, 1 bad input (the file, row and column are named), 2 bad usage.")
-    ap.add_argument("pairs", metavar="PAIRS.csv", help="calibration pairs (current_A, torque_Nm or force_N)")
+    ap.add_argument("pairs", metavar="PAIRS.csv", nargs="+",
+                    help="calibration pairs (current_A, torque_Nm or force_N); with --from-recording: trial "
+                         "CSVs or directories of trial-*.csv of a calibration run")
+    ap.add_argument("--from-recording", action="store_true",
+                    help="make the pairs from calibration-run recordings (§2.3.1)")
+    ap.add_argument("--branch", choices=("all", "rising", "falling"),
+                    help="gpt_power: fit the pairs of this branch (default: rising with --from-recording, "
+                         "else all)")
+    ap.add_argument("--settle-s", type=float, default=1.0,
+                    help="--from-recording: skip this much of each current level (field lag; default 1.0)")
+    ap.add_argument("--min-window-s", type=float, default=0.3,
+                    help="--from-recording: a level must be held settle + this long (default 0.3)")
+    ap.add_argument("--min-speed-rad-s", type=float, default=1.0,
+                    help="--from-recording: samples count while the shaft turns faster (default 1.0)")
+    ap.add_argument("--force-source", choices=("auto", "load_cell", "truth"), default="auto",
+                    help="--from-recording: force column as gpt-analyze (default auto)")
     ap.add_argument("--model", choices=("gpt_power", "force_display_hysteresis"), default="gpt_power",
                     help="gpt_power: eq. 3.3.2; force_display_hysteresis: eqs. 2.3.1/2.3.2 (default gpt_power)")
     ap.add_argument("--radius-m", type=float, help="spool radius for force_N pairs (default: 0.0159 m for "
@@ -266,18 +358,40 @@ def main(argv=None) -> int:
     radius = a.radius_m if a.radius_m is not None else RADIUS_M[prof]
     if not radius > 0:
         ap.error("--radius-m must be > 0")
+    branch = a.branch or ("rising" if a.from_recording else "all")
+    if not a.from_recording and len(a.pairs) != 1:
+        ap.error("exactly one PAIRS.csv (several inputs only with --from-recording)")
+    if a.settle_s < 0 or a.min_window_s <= 0 or a.min_speed_rad_s < 0:
+        ap.error("--settle-s and --min-speed-rad-s must be >= 0, --min-window-s > 0")
     try:
-        df = read_pairs(a.pairs, radius)
-        res = calibrate(df, a.model)
-        res["source"] = a.pairs
+        if a.from_recording:
+            schema_path = S.default_schema_path()
+            schema = None
+            if schema_path:
+                schema = S.load_schema_file(schema_path)
+                problems = S.check_against_schema_file(schema)
+                if problems:
+                    raise CalibrationError(f"{schema_path}: " + "; ".join(problems))
+            paths = find_trials(a.pairs)
+            trials = [read_trial(p, schema) for p in paths]
+            df = pairs_from_trials(trials, a.settle_s, a.min_window_s, a.min_speed_rad_s, a.force_source,
+                                   a.radius_m)
+            radius = float(df["torque_Nm"].iloc[0] / df["force_N"].iloc[0]) if df["force_N"].iloc[0] else radius
+        else:
+            paths = a.pairs
+            df = read_pairs(a.pairs[0], radius)
+        res = calibrate(df, a.model, branch if a.model == "gpt_power" else "all")
+        res["source"] = paths[0] if len(paths) == 1 else os.path.dirname(paths[0])
         res["radius_m"] = radius if df.attrs["from_force"] else None
-        snippet = config_snippet(res, a.pairs)
+        if a.from_recording:
+            res["recording_pairs"] = df.to_dict(orient="records")
+        snippet = config_snippet(res, res["source"])
         if a.config_out:
-            write_new(a.config_out, snippet, [a.pairs])
+            write_new(a.config_out, snippet, paths)
             res["config_out"] = a.config_out
         if a.plots:
             res["plots"] = plot(res, a.plots)
-    except CalibrationError as e:
+    except (CalibrationError, RecordingError, S.SchemaError) as e:
         print(f"gpt-calibrate: {e}", file=sys.stderr)
         return 1
     if a.json:
