@@ -356,5 +356,6 @@ HapticKind Controller::haptic() const noexcept { return impl_->supervisor.haptic
 
 OperatorSettings Controller::operator_settings() const noexcept { return impl_->supervisor.runtime(); }
 double Controller::min_force_N() const noexcept { return impl_->supervisor.min_force_N(); }
+bool Controller::calibrating() const noexcept { return impl_->supervisor.calibrating(); }
 
 }  // namespace gpt::core

@@ -46,6 +46,8 @@ class Controller {
   OperatorSettings operator_settings() const noexcept;
   /// The smallest controllable force of the brake (its dead zone), N.
   double min_force_N() const noexcept;
+  /// A calibration run (§2.3.1, calibration.enabled) is going on.
+  bool calibrating() const noexcept;
 
  private:
   struct Impl;
