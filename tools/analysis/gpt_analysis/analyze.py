@@ -29,6 +29,9 @@ definitions:
   force (Table 3.3)   samples from detected onset to detected termination of each resisted step,
                       pooled over the condition (mean ± sd, n = samples); "σ step means" is the sd of
                       the per-step means (n = steps). At 0 N intended: all samples while walking away.
+  held force          samples of each counted step from --held-after-s (0.3 s) after the brake came
+                      on to its release: the force held once the onset ramp and the field lag are
+                      over (what the brake calibration sets); Table 3.3 also averages rise and fall.
   onset/termination   intended (actual unresisted / resisted toe-off before brake on / off) to
                       detected (force first above / below the residual level, 4.5 N by default).
   heel strike/toe off actual contact edge (true_*_contact) to the host's detected switch edge
@@ -101,7 +104,7 @@ def group(trials: list, keys: list) -> list:
 
 
 def analyse(trials: list, keys: list, residual_N: float, force_source: str, body_mass_kg: Optional[float],
-            n_resamples: int, seed: int, reference: Optional[str]) -> dict:
+            n_resamples: int, seed: int, reference: Optional[str], held_after_s: float = V.HELD_AFTER_S) -> dict:
     conditions = []
     per_trial = {}
     for name, trs in group(trials, keys):
@@ -114,7 +117,7 @@ def analyse(trials: list, keys: list, residual_N: float, force_source: str, body
         gait = [t for t in trs if t.profile == "gpt"]
         fd = [t for t in trs if t.profile == "force_display"]
         if gait:
-            results = [V.analyse_trial(t, residual_N, force_source) for t in gait]
+            results = [V.analyse_trial(t, residual_N, force_source, held_after_s) for t in gait]
             for t, r in zip(gait, results):
                 per_trial[t.csv_path] = r
             cond["force_source"] = "+".join(sorted({r.force_source for r in results}))
@@ -133,7 +136,8 @@ def analyse(trials: list, keys: list, residual_N: float, force_source: str, body
     _between_conditions(conditions, reference, n_resamples, seed)
     # Keys starting with "_" (raw per-step values, per-trial results) are for
     # the plots and are not part of the JSON output.
-    return {"format": "gpt-analyze/1", "residual_level_N": residual_N, "conditions": conditions,
+    return {"format": "gpt-analyze/1", "residual_level_N": residual_N, "held_after_s": held_after_s,
+            "conditions": conditions,
             "_per_trial": per_trial}
 
 
@@ -194,6 +198,19 @@ def text_report(rep: dict) -> str:
             rows.append([c["name"], str(a["episodes"]), _fmt(a["force_N"], 2), _fmt(a["onset_s"]),
                          _fmt(a["termination_s"])])
         out += _table(["condition", "episodes", "force N", "onset s", "termination s"], rows)
+        held = [c for c in gait if c.get("held_force_N") and c["held_force_N"]["n"]]
+        if held:
+            out.append("")
+            out.append(f"  Held force: counted steps from {rep.get('held_after_s', V.HELD_AFTER_S):g} s after the brake "
+                       "came on to its release (after the onset ramp and the field lag)")
+            rows = []
+            for c in held:
+                h, sm = c["held_force_N"], c["held_step_means_N"]
+                err = (f"{h['mean'] - c['intended_force_N']:+.2f}" if c["intended_force_N"] is not None else "—")
+                rows.append([c["name"], "—" if c["intended_force_N"] is None else f"{c['intended_force_N']:g}",
+                             _fmt(h, 2), f"{sm['sd']:.2f} ({sm['n']})" if sm["sd"] is not None else f"— ({sm['n']})",
+                             err])
+            out += _table(["condition", "intended N", "held N", "σ step", "error N"], rows)
         pil = [c for c in gait if c.get("pilot")]
         if pil:
             out.append("")
@@ -284,6 +301,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="auto: load_cell_N on a rig recording, true_tension_N in simulation")
     ap.add_argument("--residual-N", type=float, default=V.RESIDUAL_N,
                     help="residual force level for onset/termination (default 4.5 N, Table 3.3 0 %% BL)")
+    ap.add_argument("--held-after-s", type=float, default=V.HELD_AFTER_S,
+                    help="held force: from this long after the brake comes on to its release (default 0.3 s)")
     ap.add_argument("--body-mass-kg", type=float, help="body mass for normalisation "
                                                        "(default: the scenario's subject.mass_kg, if any)")
     ap.add_argument("--reference", metavar="NAME", help="reference condition of the between-condition tests "
@@ -301,6 +320,8 @@ def main(argv=None) -> int:
     bad = [k for k in keys if k not in GROUP_KEYS]
     if bad or not keys:
         ap.error(f"--group-by: unknown key(s) {', '.join(bad) or '(none)'}; choose from {', '.join(GROUP_KEYS)}")
+    if not a.held_after_s >= 0:
+        ap.error("--held-after-s must be >= 0")
     if a.permutations < 1:
         ap.error("--permutations must be at least 1")
     try:
@@ -313,7 +334,7 @@ def main(argv=None) -> int:
                 raise S.SchemaError(f"{schema_path}: " + "; ".join(problems))
         trials = [read_trial(p, schema) for p in find_trials(a.paths)]
         rep = analyse(trials, keys, a.residual_N, a.force_source, a.body_mass_kg, a.permutations, a.seed,
-                      a.reference)
+                      a.reference, a.held_after_s)
         rep["schema"] = schema_path
         if a.plots:
             from . import plots

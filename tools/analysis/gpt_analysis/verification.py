@@ -15,6 +15,11 @@ validation in tests/integration/plant/analysis.hpp):
   the actual resisted toe-off nearest to release in the same window;
 - force over a resisted step (Table 3.3): the samples from detected onset to
   detected termination ("the segments between the blue and red circles");
+- held force (ours, not the seed's): the samples of a counted step from
+  HELD_AFTER_S (0.3 s) after activation to release — the force the brake
+  holds once the onset ramp (t_r = 60 ms, §3.3.3) and the field lag are
+  over, i.e. what the brake calibration of §2.3.1 / Fig. 3.3 sets; Table 3.3's
+  figure also averages the rise and the fall;
 - heel-strike / toe-off delay (Table 3.2): from an actual contact edge to the
   nearest detected switch edge of the same direction within −0.1 … +0.3 s;
 - only data while the person walks count (gait initiation to the end of the
@@ -55,6 +60,7 @@ INTENDED_BEFORE_S = 0.3    # intended event from this long before activation / r
 INTENDED_AFTER_S = 0.1     # ... to this long after it
 MATCH_BEFORE_S = 0.1       # detected edge searched from 0.1 s before ...
 MATCH_AFTER_S = 0.3        # ... to 0.3 s after the actual edge
+HELD_AFTER_S = 0.3         # held force: from this long after activation to release
 
 
 @dataclass
@@ -71,6 +77,7 @@ class Episode:
     # The C++ validation's intended events: latest toe-off at most 0.3 s before.
     t_latest_urto_s: Optional[float] = None
     t_latest_rto_s: Optional[float] = None
+    held_N: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
 
     @property
     def onset_delay_s(self) -> Optional[float]:
@@ -163,7 +170,8 @@ def _match(actual: np.ndarray, detected: np.ndarray) -> list:
     return out
 
 
-def analyse_trial(trial: Trial, residual_N: float = RESIDUAL_N, force_source: str = "auto") -> TrialVerification:
+def analyse_trial(trial: Trial, residual_N: float = RESIDUAL_N, force_source: str = "auto",
+                  held_after_s: float = HELD_AFTER_S) -> TrialVerification:
     t = trial.t
     src, force = force_signal(trial, force_source)
     brake = np.nan_to_num(trial.col(S.BRAKE_CMD_A), nan=0.0)
@@ -242,9 +250,11 @@ def analyse_trial(trial: Trial, residual_N: float = RESIDUAL_N, force_source: st
         else:
             kind = "step"
         seg = force[kon:koff] if kon < kr else np.zeros(0)
+        held = force[ka:kr][t[ka:kr] >= t[ka] + held_after_s - 1e-9]
         episodes.append(Episode(float(t[ka]), float(t[kr]), float(t[kon]) if kon < kr else None, float(t[koff]),
                                 io, it, kind, float(np.mean(seg)) if len(seg) else None, seg,
-                                _latest_before(act["ur_off"], t[ka], 0.3), _latest_before(act["r_off"], t[kr], 0.3)))
+                                _latest_before(act["ur_off"], t[ka], 0.3), _latest_before(act["r_off"], t[kr], 0.3),
+                                held[~np.isnan(held)]))
         k = koff + 1
     return TrialVerification(trial.name, src, event_source, walk0, walk1, walk_force, episodes, hs, to, act, det)
 
@@ -268,7 +278,10 @@ def condition_summary(results: list, intended_force_N: Optional[float]) -> dict:
     walk = np.concatenate([r.walk_force_N for r in results]) if results else np.zeros(0)
     zero = intended_force_N is not None and intended_force_N == 0.0
     samples = np.concatenate([e.samples_N for e in steps]) if steps else np.zeros(0)
+    held = [e.held_N for e in steps if len(e.held_N)]
     out = {
+        "held_force_N": stat(np.concatenate(held) if held else np.zeros(0)),
+        "held_step_means_N": stat([float(np.mean(h)) for h in held]),
         "force_N": stat(walk) if zero and not steps else stat(samples),
         "force_step_means_N": stat([e.mean_force_N for e in steps]),
         "onset_s": stat([e.onset_delay_s for e in steps]),
