@@ -28,7 +28,7 @@ foreach(f IN LISTS _gpt_pkg)
 endforeach()
 add_custom_target(gpt_analysis ALL DEPENDS ${_gpt_pkg_out})
 
-foreach(tool gpt-analyze gpt-calibrate gpt-identify)
+foreach(tool gpt-analyze gpt-calibrate gpt-identify gpt-recalibrate)
   configure_file(${tool}.in ${CMAKE_BINARY_DIR}/bin/${tool} @ONLY
     FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
   install(PROGRAMS ${CMAKE_BINARY_DIR}/bin/${tool} DESTINATION ${CMAKE_INSTALL_BINDIR})
