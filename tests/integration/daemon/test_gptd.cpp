@@ -273,7 +273,10 @@ bool is_force_display(const fs::path& scenario) {
 }
 /// With one actuator off the shaft (rig.shaft, Fig. 2.3c) the configuration
 /// must say so (force_display.actuators): the shipped one-actuator files.
+/// The brake calibration run (§2.3.1) needs calibration.enabled.
 std::vector<std::string> config_args_for(const fs::path& scenario) {
+  if (scenario.stem() == "brake-calibration")
+    return {"--config", (kSource / "config" / "gpt-calibration.yaml").string()};
   if (!is_force_display(scenario)) return {};
   const std::string text = slurp(scenario);
   if (std::regex_search(text, std::regex(R"(\n\s+shaft:\s*brake_only\b)")))
