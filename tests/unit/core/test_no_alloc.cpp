@@ -115,6 +115,13 @@ TEST(NoAlloc, CounterWorks) {
 
 TEST(NoAlloc, GptStepNeverAllocates) { EXPECT_EQ(run_steps(Params{}, 150000), 0); }
 
+TEST(NoAlloc, CalibrationRunStepNeverAllocates) {
+  Params p;
+  p.calibration.enabled = true;  // every Start runs the §2.3.1 schedule
+  p.calibration.dwell_s = 0.5;
+  EXPECT_EQ(run_steps(p, 100000), 0);
+}
+
 TEST(NoAlloc, ForceDisplayStepNeverAllocates) { EXPECT_EQ(run_steps(force_display_defaults(), 100000), 0); }
 
 }  // namespace
