@@ -58,9 +58,23 @@ TEST(CalibrationSchedule, ConfigurationRulesNameTheField) {
   check_params_consistency(p, [&](const char* sec, const char* key, const char*) {
     keys.push_back(std::string(sec) + "." + key);
   });
-  ASSERT_EQ(keys.size(), 2u);
+  ASSERT_EQ(keys.size(), 3u);
   EXPECT_EQ(keys[0], "calibration.start_current_A");
-  EXPECT_EQ(keys[1], "calibration.max_current_A");
+  EXPECT_EQ(keys[1], "calibration.max_current_A");  // above brake.max_current_A
+  EXPECT_EQ(keys[2], "calibration.max_current_A");  // above the model's current at max_force_N
+}
+
+TEST(CalibrationSchedule, TopLevelBoundedByTheForceLimitThroughTheModel) {
+  Params p = calibration_params();
+  p.calibration.max_current_A = 0.15;
+  int n = 0;
+  const auto count = [&](const char*, const char*, const char*) { ++n; };
+  check_params_consistency(p, count);
+  EXPECT_EQ(n, 0);  // eq. 3.3.2 gives 0.19 A at 140 N · 1.59 cm
+  p.supervisor.max_force_N = 50.0;  // eq. 3.3.2: 0.107 A at 50 N
+  check_params_consistency(p, count);
+  EXPECT_EQ(n, 1);
+  EXPECT_NEAR(power_model_current_A(p.brake.gpt, 50.0 * 0.0159), 0.107, 0.002);
 }
 
 /// Start the run; returns the output of the Start tick.

@@ -19,6 +19,7 @@
 #include <limits>
 #include <string>
 
+#include "gpt/core/brake_controller.hpp"
 #include "gpt/core/operator_params.hpp"
 #include "gpt/core/params.hpp"
 
@@ -187,6 +188,12 @@ void check_params_consistency(const Params& p, Report&& report) {
     report("calibration", "max_current_A", "must not exceed brake.max_current_A");
   if (p.calibration.enabled && p.profile != DeviceProfile::kGpt)
     report("calibration", "enabled", "the calibration run applies only to profile gpt (§3.3.2)");
+  // DESIGN §9.3 for the open-loop run: by the brake's own model (eq. 3.3.2)
+  // the top level must not ask more than supervisor.max_force_N.
+  if (p.profile == DeviceProfile::kGpt && p.brake.model == BrakeModel::kGptPower &&
+      p.calibration.max_current_A > power_model_current_A(p.brake.gpt, p.supervisor.max_force_N * p.spool.radius_m))
+    report("calibration", "max_current_A",
+           "above the current brake.gpt (eq. 3.3.2) gives for supervisor.max_force_N x spool.radius_m");
   if (p.supervisor.max_tick_gap_s * p.control_rate_Hz < 2.0)
     report("supervisor", "max_tick_gap_s", "must be at least two control periods (1 / control_rate_Hz)");
 }
