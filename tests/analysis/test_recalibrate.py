@@ -50,3 +50,11 @@ def test_existing_output_directory_is_refused(run_tool, tmp_path):
 def test_missing_config_dir_is_named(run_tool, tmp_path):
     p = run_tool("gpt-recalibrate", "--out", str(tmp_path / "x"), "--config-dir", str(tmp_path / "nowhere"))
     assert p.returncode == 2 and "gpt-calibration.yaml" in p.stderr
+
+
+def test_a_failing_gptd_leaves_nothing_behind(run_tool, tmp_path):
+    out = tmp_path / "x"
+    p = run_tool("gpt-recalibrate", "--out", str(out), "--config-dir", os.path.join(SOURCE_DIR, "config"),
+                 "--gptd", "/bin/false")
+    assert p.returncode == 3 and "gptd failed" in p.stderr and "/bin/false" in p.stderr
+    assert not out.exists()

@@ -26,13 +26,15 @@ output should be re-calibrated", §3.6), on the plant's GPT rig:
 Prints the before/after table and writes OUT/recalibration.json. Exit status:
 0 when the held force's error is smaller after recalibration at every level,
 1 when it is not at some level (the table says where), 2 bad usage or input,
-3 gptd failed (its command and output are shown).
+3 gptd failed (its command and output are shown); after a failure OUT is
+removed again.
 """
 from __future__ import annotations
 
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -141,6 +143,12 @@ def table(rows: list) -> str:
     return "\n".join("  " + "  ".join(c.rjust(w[i]) for i, c in enumerate(line)) for line in [list(hdr)] + body)
 
 
+def _discard(out: str) -> None:
+    """A run that failed leaves nothing half-written behind (the directory was ours: it did not exist)."""
+    if os.path.isdir(out):
+        shutil.rmtree(out, ignore_errors=True)
+
+
 def build_parser():
     ap = argparse.ArgumentParser(prog="gpt-recalibrate", formatter_class=argparse.RawDescriptionHelpFormatter,
                                  description=__doc__.split("\n\n", 1)[1])
@@ -179,6 +187,10 @@ def main(argv=None) -> int:
         return 2
     try:
         exe = gptd_path(a.gptd)
+    except RecalibrationError as e:
+        print(f"gpt-recalibrate: {e}", file=sys.stderr)
+        return 2
+    try:
         schema_path = S.default_schema_path()
         schema = S.load_schema_file(schema_path) if schema_path else None
         os.makedirs(a.out)
@@ -205,9 +217,11 @@ def main(argv=None) -> int:
         before = summarise([os.path.join(a.out, "seed", f"v{b}") for b in levels], schema)
         after = summarise([os.path.join(a.out, "recalibrated", f"v{b}") for b in levels], schema)
     except GptdError as e:
+        _discard(a.out)
         print(f"gpt-recalibrate: gptd failed: {e}", file=sys.stderr)
         return 3
     except (RecalibrationError, C.CalibrationError, RecordingError, S.SchemaError) as e:
+        _discard(a.out)
         print(f"gpt-recalibrate: {e}", file=sys.stderr)
         return 2
     rows, worse = [], []
