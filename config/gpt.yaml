@@ -23,7 +23,7 @@ brake:
   ramp_time_s: 0.06             # §3.3.3, Fig. 3.4: t_r, linear ramp from 0 A
   lock_torque_Nm: 6.78          # §3.3.4 Motor Error: "high magnitude torque" to block the shaft
   rate_limit_A_s: 1000.0        # safety stage slew limit on rising |i| (ours, not the seed's)
-  compensate_walking_angle: false  # §3.7: divide the torque by cos α when α is known
+  compensate_walking_angle: false  # §3.7: operator setting walking_angle_comp starts at 1 (torque F·r·cos α) when true
   release_time_s: 0.2           # Stop / fault / stance-bound releases fall to 0 A over this (DESIGN §9.8; 0 = the seed's Stop)
   dead_zone_current_A: 0.016    # eq. 3.3.2 at τ_0 = 0.11 N·m: a Start below 6.91 N (≈ τ_0 / r) is warned
 
@@ -87,6 +87,43 @@ ident:                          # adaptive identification, eqs. 2.3.3–2.3.6 (�
   gamma_b: 0.00000001           # adaptation gain for b̂
   J0_kgm2: 0.00003              # initial estimate of J
   b0_Nms: 0.00003               # initial estimate of b
+
+# Controller options beyond the seed (docs/control-core.md "Options beyond the
+# seed"): all off here, so this file runs the seed's controllers of §3.3.3.
+# config/gpt-plus.yaml switches every one on.
+force_loop:
+  enabled: false                # force on target: learned correction of eq. 3.3.2, shaped ramp, motor trim
+  source: auto                  # auto | load_cell | estimate: where the loop reads the tension (§2.2.2)
+  adapt_rate: 0.6               # share of the plateau's log error corrected after each resisted step
+  correction_initial: 1.0       # the correction starts here (1 = eq. 3.3.2 as printed)
+  correction_min: 0.4
+  correction_max: 2.0
+  plateau_ratio: 1.1            # plateau aimed at / set force (offsets the rise and fall of Table 3.3's segment mean)
+  settle_s: 0.08                # plateau samples from this long after the ramp ends
+  brake_lag_s: 0.06             # first-order current→torque lag of the brake (coil + field)
+  shaped_lag_s: 0.02            # the lag the shaped ramp makes the torque follow
+  boost_max: 1.6                # shaped command at most this × the target torque
+  trim_gain_Nm_N: 0.008         # motor forward torque per N above the plateau (r = 0.0159 cancels all)
+  trim_max_Nm: 0.25             # at most this (Table 2.1: 0.35 N·m continuous)
+  trim_filter_s: 0.05           # the trim's low-pass on the tension (cable mode ≈ 14 Hz, load cell 62.5 Hz)
+  active_damping_Nms: 0.012     # + this × (ω̄ − ω) forward while resisting (ω̄: drag_comp.speed_filter_s), within trim_max_Nm
+  inertia_kgm2: 0.0001          # shaft model: spool, rotor, coupler, motor
+  motor_friction_Nm: 0.021      # Table 2.1
+  damping_Nms: 0.0000745        # Table 2.1
+
+release_boost:
+  torque_Nm: 0.0                # forward unwinding torque at the end of a resisted step (0 = the seed)
+  time_s: 0.04                  # for at most this long
+  end_tension_N: 6.0            # the tension (load cell, else the shaft model) below this ends it
+  overspeed_rad_s: 80.0         # so does unwinding this much faster than when the step ended (slack)
+
+drag_comp:
+  torque_Nm: 0.0                # friction compensation while paying out beyond §3.3.3's (0 = the seed)
+  full_speed_rad_s: 10.0        # full from this unwinding speed, the seed's at standstill
+  friction_Nm: 0.131            # brake τ_0 0.11 (§3.3.2) + motor 0.021 (Table 2.1): torque_Nm stays below
+  min_tension_N: 1.0            # a fresh load cell below this backs the extra off
+  damping_Nms: 0.012            # active damping of the spool-cable ringing: − this × (ω − ω̄)
+  speed_filter_s: 0.01          # ω̄: the shaft speed low-passed over this
 
 daemon:
   rt_priority: 80               # SCHED_FIFO priority of the control thread only

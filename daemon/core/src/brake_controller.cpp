@@ -32,6 +32,15 @@ double brake_torque_for_force_Nm(double force_N, double radius_m, bool compensat
   return tau;
 }
 
+double brake_torque_for_force_Nm(double force_N, double radius_m, double comp_share,
+                                 double walking_angle_rad) noexcept {
+  if (!std::isfinite(force_N) || !std::isfinite(radius_m)) return 0.0;
+  const double tau = force_N * radius_m;  // τ = F·r (§2.2.3)
+  if (!(comp_share > 0.0) || !std::isfinite(walking_angle_rad)) return tau;
+  const double c = comp_share < 1.0 ? comp_share : 1.0;
+  return tau * (1.0 - c + c * std::cos(walking_angle_rad));  // §3.7: T = τ/(r cos α)
+}
+
 void BrakeController::reset() noexcept {
   ramp_fraction_ = 0.0;
   last_A_ = 0.0;
@@ -60,10 +69,10 @@ double BrakeController::model_current_A(double torque_Nm, BranchHint hint) noexc
 
 // [control thread]
 double BrakeController::resist(double force_N, double ramp_time_s, double dt_s,
-                               double walking_angle_rad, BranchHint hint) noexcept {
+                               double walking_angle_rad, BranchHint hint, double comp_share) noexcept {
   releasing_ = false;
-  torque_des_Nm_ = brake_torque_for_force_Nm(force_N, radius_m_, p_.compensate_walking_angle,
-                                             walking_angle_rad);
+  const double share = comp_share >= 0.0 ? comp_share : (p_.compensate_walking_angle ? 1.0 : 0.0);
+  torque_des_Nm_ = brake_torque_for_force_Nm(force_N, radius_m_, share, walking_angle_rad);
   const double i_model = model_current_A(torque_des_Nm_, hint);
   // §3.3.3 / Fig. 3.4: linear rise from 0 A to the desired level within t_r.
   if (ramp_time_s > 0.0 && dt_s > 0.0) {
@@ -73,6 +82,15 @@ double BrakeController::resist(double force_N, double ramp_time_s, double dt_s,
     ramp_fraction_ = 1.0;
   }
   last_A_ = i_model * ramp_fraction_;
+  return last_A_;
+}
+
+// [control thread]
+double BrakeController::resist_current(double current_A, double torque_des_Nm) noexcept {
+  releasing_ = false;
+  ramp_fraction_ = 1.0;
+  torque_des_Nm_ = torque_des_Nm;
+  last_A_ = std::isfinite(current_A) && current_A > 0.0 ? current_A : 0.0;
   return last_A_;
 }
 

@@ -10,6 +10,7 @@
 
 #include "gpt/core/brake_controller.hpp"
 #include "gpt/core/event_sink.hpp"
+#include "gpt/core/force_loop.hpp"
 #include "gpt/core/gait_detector.hpp"
 #include "gpt/core/haptics.hpp"
 #include "gpt/core/motor_controller.hpp"
@@ -74,7 +75,10 @@ struct Controller::Impl {
         velocity(p.gait.link_timeout_s),
         supervisor(p),
         brake(p.brake, p.spool.radius_m),
-        safety(p) {}
+        safety(p),
+        floop(p),
+        options(p.profile == DeviceProfile::kGpt &&
+                (p.force_loop.enabled || p.release_boost.torque_Nm > 0.0 || p.drag_comp.torque_Nm > 0.0)) {}
 
   void reset() noexcept {
     gait.reset();
@@ -82,6 +86,7 @@ struct Controller::Impl {
     supervisor.reset();
     brake.reset();
     safety.reset();
+    floop.reset();
     out = ControlOutput{};
     last_display_reel_s = -1e9;
     sonar_have = false;
@@ -116,6 +121,9 @@ struct Controller::Impl {
   Supervisor supervisor;
   BrakeController brake;
   SafetyStage safety;
+  /// Controller options beyond the seed (gpt/core/force_loop.hpp); GPT only.
+  ForceLoop floop;
+  bool options;
   ControlOutput out{};
   double last_display_reel_s = -1e9;
   bool sonar_have = false;
@@ -240,6 +248,32 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
     display_reel_out = display_reel(p.force_display, p.spool.radius_m, ri);
   }
 
+  // Options beyond the seed (gpt/core/force_loop.hpp): off in the defaults,
+  // where the laws below are the seed's exactly.
+  ForceLoopOutput fl{};
+  if (m.options) {
+    ForceLoopInput fi;
+    fi.t_s = t;
+    fi.dt_s = dt_s;
+    fi.resist = d.brake == BrakeMode::kResist;
+    fi.restart_ramp = d.restart_ramp;
+    fi.friction_comp = d.motor == MotorMode::kFrictionComp;
+    std::uint32_t unused = 0;  // the brake law below reports the clamp
+    fi.force_N = m.safety.clamp_force(d.force_N, unused);
+    fi.min_force_N = m.supervisor.min_force_N();
+    fi.torque_des_Nm =
+        brake_torque_for_force_Nm(fi.force_N, p.spool.radius_m, rt.walking_angle_comp, rt.walking_angle_rad);
+    fi.ramp_time_s = rt.ramp_time_s;
+    fi.seed_comp_Nm = friction_comp_torque_Nm(rt.friction_comp_Nm);
+    fi.tension_fresh = in.tension_fresh;
+    fi.tension_N = in.tension_N;
+    fi.tension_stamp_s = in.tension_fresh ? frame.load_cell_stamp_s : -1.0;
+    fi.omega_rad_s = omega;
+    fi.accel_rad_s2 = m.velocity.accel_rad_s2();
+    fi.cos_alpha = std::cos(rt.walking_angle_rad);
+    fl = m.floop.step(fi);
+  }
+
   // Brake law.
   std::uint32_t limits = 0;
   double force_N = 0.0;
@@ -284,7 +318,13 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
         brake_A = m.brake.off();
         break;
       }
-      brake_A = m.brake.resist(force_N, rt.ramp_time_s, dt_s, rt.walking_angle_rad, hint);
+      if (m.options && p.force_loop.enabled) {
+        brake_A = m.brake.resist_current(fl.brake_current_A,
+                                         brake_torque_for_force_Nm(force_N, p.spool.radius_m, rt.walking_angle_comp,
+                                                                   rt.walking_angle_rad));
+      } else {
+        brake_A = m.brake.resist(force_N, rt.ramp_time_s, dt_s, rt.walking_angle_rad, hint, rt.walking_angle_comp);
+      }
       break;
     }
   }
@@ -292,7 +332,9 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   // Motor law.
   switch (d.motor) {
     case MotorMode::kOff: break;
-    case MotorMode::kFrictionComp: motor_torque_Nm = friction_comp_torque_Nm(rt.friction_comp_Nm); break;
+    case MotorMode::kFrictionComp:
+      motor_torque_Nm = m.options ? fl.motor_torque_Nm : friction_comp_torque_Nm(rt.friction_comp_Nm);
+      break;
     case MotorMode::kReel:
       motor_torque_Nm = reel_torque_Nm(rt.reel_tau0_Nm, p.motor.reel_gain_Nms, rt.reel_speed_rad_s, omega);
       allow_reel = true;

@@ -31,6 +31,7 @@ OperatorSettings initial_settings(const Params& p) noexcept {
   s.friction_comp_Nm = p.motor.friction_comp_Nm;
   s.force_N = 0.0;
   s.walking_angle_rad = 0.0;
+  s.walking_angle_comp = p.brake.compensate_walking_angle ? 1.0 : 0.0;
   return s;
 }
 

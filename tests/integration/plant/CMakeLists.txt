@@ -34,3 +34,13 @@ gpt_add_gtest(NAME gpt_fault_matrix_test
   LABELS integration
   TIMEOUT 600)
 target_compile_definitions(gpt_fault_matrix_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Controller options beyond the seed: the verification scenarios with
+# config/gpt.yaml and config/gpt-plus.yaml side by side (docs/control-core.md).
+gpt_add_gtest(NAME gpt_control_options_test
+  SOURCES test_control_options.cpp
+  LIBS gpt_assembly gpt_plant gpt_core gpt_config
+  LABELS integration
+  TIMEOUT 600)
+target_compile_definitions(gpt_control_options_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GPTD_BIN="$<TARGET_FILE:gptd>")
+add_dependencies(gpt_control_options_test gptd)

@@ -39,6 +39,10 @@ double min_controllable_force_N(const BrakeParams& b, double radius_m) noexcept;
 
 double brake_torque_for_force_Nm(double force_N, double radius_m, bool compensate,
                                  double walking_angle_rad) noexcept;
+/// τ = F·r·(1 − c + c·cos α) (§3.7), c the share of the compensation in
+/// [0, 1] (0: F·r; 1: F·r·cos α). Non-finite → 0; c outside [0, 1] is clamped.
+double brake_torque_for_force_Nm(double force_N, double radius_m, double comp_share,
+                                 double walking_angle_rad) noexcept;
 
 enum class BrakeBranch : std::uint8_t { kRising = 0, kFalling = 1 };
 enum class BranchHint : std::uint8_t { kByDemand = 0, kRising = 1, kFalling = 2 };
@@ -52,8 +56,14 @@ class BrakeController {
   void restart_ramp() noexcept { ramp_fraction_ = 0.0; }
 
   /// [control thread] Resisting: current for force F, through the ramp.
+  /// comp_share: the share of the §3.7 compensation (operator setting
+  /// walking_angle_comp); below 0 = brake.compensate_walking_angle (1 or 0).
   double resist(double force_N, double ramp_time_s, double dt_s, double walking_angle_rad,
-                BranchHint hint = BranchHint::kByDemand) noexcept;
+                BranchHint hint = BranchHint::kByDemand, double comp_share = -1.0) noexcept;
+  /// [control thread] Resisting with the force loop (gpt/core/force_loop.hpp):
+  /// the current it computed through eq. 3.3.2 with its own ramp and lead;
+  /// torque_des_Nm is the seed's F·r for the record. GPT profile only.
+  double resist_current(double current_A, double torque_des_Nm) noexcept;
   /// [control thread] Linear release from the current output to 0 A over
   /// release_time_s: t_r at the end of the Resisting Timer (DESIGN §9.4),
   /// brake.release_time_s for Stop, faults and the stance bounds (§9.8).

@@ -37,6 +37,7 @@ inline constexpr Bound kReelSpeedBound{1.0, 60.0};        ///< v_des (eq. 3.3.1:
 inline constexpr Bound kReelTau0Bound{0.0, 0.3};          ///< τ_m0 (eq. 3.3.1: seed 0.12 N·m)
 inline constexpr Bound kFrictionCompBound{0.0, 0.15};     ///< §3.3.3: seed 0.06 N·m
 inline constexpr Bound kWalkingAngleBound{-1.2, 1.2, true, true};  ///< α (§3.7), cos α > 0.36
+inline constexpr Bound kWalkingAngleCompBound{0.0, 1.0};  ///< share of the §3.7 compensation
 
 /// The operator-tunable values in force: the configured defaults as changed
 /// by accepted SetParam commands (the GUI fields of Fig. 3.5).
@@ -47,6 +48,9 @@ struct OperatorSettings {
   double friction_comp_Nm = 0.0;   ///< forward friction compensation (§3.3.3)
   double force_N = 0.0;            ///< resistance force target of the trial
   double walking_angle_rad = 0.0;  ///< α (§3.7)
+  /// Share c of the §3.7 compensation: the brake torque is F·r·(1 − c + c·cos α),
+  /// so 0 is the seed's F·r and 1 delivers the set tension at angle α.
+  double walking_angle_comp = 0.0;
 };
 
 struct OperatorParamInfo {
@@ -61,7 +65,7 @@ struct OperatorParamInfo {
   double OperatorSettings::*field;
 };
 
-inline constexpr std::array<OperatorParamInfo, 6> kOperatorParams{{
+inline constexpr std::array<OperatorParamInfo, 7> kOperatorParams{{
     {ParamId::kRampTime_s, "ramp_time_s", "s", kRampTimeBound, false, "brake.ramp_time_s", "§3.3.3, Fig. 3.4",
      "brake ramp-up time t_r (linear from 0 A)", &OperatorSettings::ramp_time_s},
     {ParamId::kReelSpeed_rad_s, "reel_speed_rad_s", "rad/s", kReelSpeedBound, false, "motor.reel_speed_rad_s",
@@ -74,6 +78,10 @@ inline constexpr std::array<OperatorParamInfo, 6> kOperatorParams{{
      "resistance force of the running trial (0 .. supervisor.max_force_N)", &OperatorSettings::force_N},
     {ParamId::kWalkingAngle_rad, "walking_angle_rad", "rad", kWalkingAngleBound, false, "", "§3.7",
      "walking angle α from the device axis (T_actual = T_des / cos α)", &OperatorSettings::walking_angle_rad},
+    {ParamId::kWalkingAngleComp, "walking_angle_comp", "—", kWalkingAngleCompBound, false,
+     "brake.compensate_walking_angle", "§3.7",
+     "share of the walking-angle compensation: brake torque F·r·(1 − c + c·cos α); 0 off, 1 full",
+     &OperatorSettings::walking_angle_comp},
 }};
 
 /// nullptr for kNone or an id not in the table.

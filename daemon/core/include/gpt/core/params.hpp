@@ -58,7 +58,7 @@ struct BrakeParams {
   double ramp_time_s = 0.060;        ///< §3.3.3, Fig. 3.4: t_r, linear from 0 A
   double lock_torque_Nm = 6.78;      ///< §3.3.4 Motor Error: "high magnitude torque"
   double rate_limit_A_s = 1000.0;    ///< safety stage slew limit (not from the seed)
-  bool compensate_walking_angle = false;  ///< §3.7: τ ÷ cos α when α is known
+  bool compensate_walking_angle = false;  ///< §3.7: τ·cos α when α is known (the operator's walking_angle_comp starts at 1)
   /// Releases that are not the end of a resisted step (Stop, a device
   /// fault, the stance bounds, a switch-pattern fault; DESIGN §9.8) bring
   /// the current linearly to 0 A over this time; the seed drops it at once
@@ -195,6 +195,108 @@ struct SupervisorParams {
   double load_cell_timeout_s = 0.1;
 };
 
+/// Where the force loop reads the cable tension (gpt/core/force_loop.hpp).
+enum class TensionSource : std::uint8_t {
+  kAuto = 0,      ///< the load cell while it delivers fresh samples, else the shaft-model estimate
+  kLoadCell = 1,  ///< the load cell only (no correction while it is stale)
+  kEstimate = 2,  ///< the shaft-model estimate only (a rig without a load cell)
+};
+
+/// Controller options beyond the seed (docs/control-core.md "Options beyond
+/// the seed"). Each is off in the defaults (= config/gpt.yaml, the seed's
+/// controllers of §3.3.3) and on in config/gpt-plus.yaml.
+struct ForceLoopParams {
+  /// Force on target. Off: the seed's open-loop inverse model (eq. 3.3.2)
+  /// through the linear ramp (§3.3.3). On: the inverse model's torque is
+  /// scaled by a correction learned from the measured tension of each
+  /// resisted step, the ramp is shaped against the brake's current→torque
+  /// lag, and the motor sheds tension above the set force (forward only).
+  bool enabled = false;
+  TensionSource source = TensionSource::kAuto;
+  /// Fraction of the logarithmic plateau error corrected after each resisted step.
+  double adapt_rate = 0.6;
+  /// The correction starts here (1 = eq. 3.3.2 as printed; a calibration may set it).
+  double correction_initial = 1.0;
+  double correction_min = 0.4;
+  double correction_max = 2.0;
+  /// The plateau aimed at, relative to the set force. Above 1 it offsets
+  /// the rise and fall that the Table 3.3 segment mean includes (Fig. 3.9):
+  /// on the plant 1.10 brings that mean within ≈ 2 % of the set force.
+  double plateau_ratio = 1.10;
+  /// Tension samples of a step count for the correction from this long
+  /// after the ramp ended (the brake's field has settled).
+  double settle_s = 0.08;
+  /// First-order estimate of the brake's current→torque lag (coil plus
+  /// field; Table 3.2's 51 ms onset includes it) and the lag the shaped
+  /// ramp makes the torque follow instead: the command leads by the
+  /// difference, at most boost_max × the target torque.
+  double brake_lag_s = 0.06;
+  double shaped_lag_s = 0.02;
+  double boost_max = 1.6;
+  /// Motor trim: forward torque per newton of tension above the set force
+  /// (× r would cancel it all), at most trim_max_Nm; never reels.
+  double trim_gain_Nm_N = 0.008;
+  double trim_max_Nm = 0.25;
+  /// The trim works on the tension through a first-order low-pass of this
+  /// time constant: the cable and spool ring near 14 Hz (k = EA/L ≈ 3 kN/m
+  /// on J/r² ≈ 0.4 kg) and the load cell holds each 62.5 Hz sample for 16 ms,
+  /// a loop on the raw samples rings with them.
+  double trim_filter_s = 0.05;
+  /// Active damping while resisting: the motor adds active_damping_Nms ×
+  /// (ω̄ − ω) forward, ω̄ the shaft speed low-passed over
+  /// drag_comp.speed_filter_s, within [0, trim_max_Nm] above the friction
+  /// compensation: it damps the cable's ring (≈ 14 Hz) after the brake grabs.
+  double active_damping_Nms = 0.012;
+  /// Shaft model of the tension estimate: r T = τ_b + τ_mf + b ω + J ω̇ − τ_m.
+  double inertia_kgm2 = 1.0e-4;      ///< spool, brake rotor, coupler and motor (Table 2.1 motor 5.98e-5 with coupler)
+  double motor_friction_Nm = 0.021;  ///< §2.2.1, Table 2.1
+  double damping_Nms = 7.45e-5;      ///< Table 2.1
+};
+
+/// Faster release: at the end of a resisted step the motor unwinds with a
+/// forward torque for a bounded time, shedding the cable's tension faster
+/// than the brake's field decays (Table 3.2: termination 113 ms). Forward
+/// only: the motor never reels while the person is tethered (DESIGN §9.10).
+struct ReleaseBoostParams {
+  double torque_Nm = 0.0;  ///< 0 = off (the seed)
+  double time_s = 0.04;    ///< at most this long after the step ends
+  /// With a fresh load cell the boost ends early once the tension is below
+  /// this (the cable must not be driven slack).
+  double end_tension_N = 6.0;
+  /// The boost ends once the shaft unwinds this much faster than when the
+  /// step ended: the spool would run ahead of the person (slack cable). The
+  /// cable's own stretch throws the spool ahead by ≈ 40 rad/s when the brake
+  /// lets go (it is the tension being shed), so the bound sits above that.
+  double overspeed_rad_s = 80.0;
+};
+
+/// Less drag when not resisting: forward compensation of the brake's and
+/// motor's friction beyond the seed's 0.06 N·m (§3.3.3), only while the
+/// cable pays out, kept below the friction it cancels so the spool never
+/// unwinds by itself (no slack, no positive work on the person).
+struct DragCompParams {
+  double torque_Nm = 0.0;            ///< 0 = off (the seed's motor.friction_comp_Nm alone)
+  /// Full compensation from this unwinding speed up; linear to the seed's
+  /// compensation at standstill.
+  double full_speed_rad_s = 10.0;
+  /// Brake τ_0 (0.11 N·m, §3.3.2) plus motor friction (0.021 N·m, Table 2.1):
+  /// torque_Nm must stay below it.
+  double friction_Nm = 0.131;
+  /// With a fresh load cell, the compensation backs off as the tension
+  /// falls below this (0 = no back-off).
+  double min_tension_N = 1.0;
+  /// Active damping of the spool against the cable: the cable (EA/L) and
+  /// the spool (J/r²) ring near 14 Hz, and with less friction a slack cable
+  /// snaps taut and throws the spool ahead again. The compensation drops by
+  /// damping_Nms × (ω − ω̄), ω̄ the shaft speed low-passed over speed_filter_s
+  /// (the person's pace), clamped to [0, 0.95 × friction_Nm]: a spool
+  /// running ahead of the person gets more of its friction, one the person
+  /// pulls gets more compensation. On the plant this halves the slack that
+  /// less friction alone causes.
+  double damping_Nms = 0.012;
+  double speed_filter_s = 0.01;
+};
+
 /// Force display (chapter 2) parameters.
 struct ForceDisplayParams {
   Actuators actuators = Actuators::kBoth; ///< Fig. 2.3c: what is coupled to the shaft
@@ -233,6 +335,9 @@ struct Params {
   SupervisorParams supervisor;
   ForceDisplayParams force_display;
   IdentParams ident;
+  ForceLoopParams force_loop;
+  ReleaseBoostParams release_boost;
+  DragCompParams drag_comp;
   double control_rate_Hz = 1000.0;        ///< DESIGN §3: default 1 kHz
 };
 

@@ -27,6 +27,7 @@ namespace gpt::core {
 inline constexpr std::array<const char*, 2> kProfileNames{"gpt", "force_display"};
 inline constexpr std::array<const char*, 2> kBrakeModelNames{"gpt_power", "force_display_hysteresis"};
 inline constexpr std::array<const char*, 3> kActuatorsNames{"both", "brake_only", "motor_only"};
+inline constexpr std::array<const char*, 3> kTensionSourceNames{"auto", "load_cell", "estimate"};
 
 namespace bounds {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -143,6 +144,43 @@ void visit_params(P& p, V& v) {
     v.real("damping_Nms", f.damping_Nms, closed(0, 1), "N·m·s", "Table 2.1");
     v.real("friction_Nm", f.friction_Nm, closed(0, 1), "N·m", "Table 2.1");
   });
+  v.section("force_loop", [&] {
+    auto& f = p.force_loop;
+    v.flag("enabled", f.enabled, "ours: force on target (false = eq. 3.3.2 open loop, §3.3.3)");
+    v.choice("source", f.source, kTensionSourceNames, "§2.2.2 load cell / shaft model");
+    v.real("adapt_rate", f.adapt_rate, closed(0, 1), "—", "ours: per-step correction of eq. 3.3.2");
+    v.real("correction_initial", f.correction_initial, closed(0.1, 10), "—", "ours (1 = eq. 3.3.2)");
+    v.real("correction_min", f.correction_min, closed(0.1, 10), "—", "ours");
+    v.real("correction_max", f.correction_max, closed(0.1, 10), "—", "ours");
+    v.real("plateau_ratio", f.plateau_ratio, closed(0.8, 1.2), "—", "ours (Table 3.3 segment mean, Fig. 3.9)");
+    v.real("settle_s", f.settle_s, closed(0, 1), "s", "ours (Table 3.2 onset 51 ms)");
+    v.real("brake_lag_s", f.brake_lag_s, closed(0, 1), "s", "ours (Table 3.2 onset 51 ms)");
+    v.real("shaped_lag_s", f.shaped_lag_s, above_upto(0, 1), "s", "ours");
+    v.real("boost_max", f.boost_max, closed(1, 5), "—", "ours");
+    v.real("trim_gain_Nm_N", f.trim_gain_Nm_N, closed(0, 0.2), "N·m/N", "ours (r = 0.0159 m cancels all)");
+    v.real("trim_max_Nm", f.trim_max_Nm, closed(0, 10), "N·m", "ours (Table 2.1: 0.35 N·m continuous)");
+    v.real("trim_filter_s", f.trim_filter_s, closed(0, 1), "s", "ours (§2.2.2 load cell 62.5 Hz)");
+    v.real("active_damping_Nms", f.active_damping_Nms, closed(0, 1), "N·m·s", "ours");
+    v.real("inertia_kgm2", f.inertia_kgm2, closed(0, 1), "kg·m²", "Table 2.1");
+    v.real("motor_friction_Nm", f.motor_friction_Nm, closed(0, 1), "N·m", "§2.2.1, Table 2.1");
+    v.real("damping_Nms", f.damping_Nms, closed(0, 1), "N·m·s", "Table 2.1");
+  });
+  v.section("release_boost", [&] {
+    auto& r = p.release_boost;
+    v.real("torque_Nm", r.torque_Nm, closed(0, 10), "N·m", "ours: forward unwinding at release (0 = the seed)");
+    v.real("time_s", r.time_s, closed(0, 0.2), "s", "ours (Table 3.2 termination 113 ms)");
+    v.real("end_tension_N", r.end_tension_N, closed(0, 100), "N", "ours (Table 3.3 residual 4.5 N)");
+    v.real("overspeed_rad_s", r.overspeed_rad_s, above_upto(0, 1000), "rad/s", "ours");
+  });
+  v.section("drag_comp", [&] {
+    auto& c = p.drag_comp;
+    v.real("torque_Nm", c.torque_Nm, closed(0, 1), "N·m", "ours: beyond §3.3.3 (0 = the seed)");
+    v.real("full_speed_rad_s", c.full_speed_rad_s, above_upto(0, 1000), "rad/s", "ours");
+    v.real("friction_Nm", c.friction_Nm, above_upto(0, 1), "N·m", "§3.3.2 τ_0 + Table 2.1 motor friction");
+    v.real("min_tension_N", c.min_tension_N, closed(0, 100), "N", "ours");
+    v.real("damping_Nms", c.damping_Nms, closed(0, 1), "N·m·s", "ours");
+    v.real("speed_filter_s", c.speed_filter_s, above_upto(0, 1), "s", "ours");
+  });
   v.section("ident", [&] {
     auto& i = p.ident;
     v.real("amplitude_rad", i.amplitude_rad, above_upto(0, 1000), "rad", "eq. 2.3.6");
@@ -173,6 +211,21 @@ void check_params_consistency(const Params& p, Report&& report) {
     report("brake", "dead_zone_current_A", "must be below brake.max_current_A");
   if (p.supervisor.reel_stall_speed_rad_s >= p.motor.reel_speed_rad_s)
     report("supervisor", "reel_stall_speed_rad_s", "must be below motor.reel_speed_rad_s, or every reel would stall");
+  const ForceLoopParams& fl = p.force_loop;
+  if (fl.correction_min > fl.correction_max)
+    report("force_loop", "correction_min", "must not exceed force_loop.correction_max");
+  if (fl.correction_initial < fl.correction_min || fl.correction_initial > fl.correction_max)
+    report("force_loop", "correction_initial", "must lie in [force_loop.correction_min, force_loop.correction_max]");
+  if (fl.shaped_lag_s > fl.brake_lag_s && fl.brake_lag_s > 0.0)
+    report("force_loop", "shaped_lag_s", "must not exceed force_loop.brake_lag_s (the shaping only leads)");
+  if (fl.trim_max_Nm > p.motor.continuous_torque_Nm)
+    report("force_loop", "trim_max_Nm", "must not exceed motor.continuous_torque_Nm");
+  if (p.release_boost.torque_Nm > p.motor.continuous_torque_Nm)
+    report("release_boost", "torque_Nm", "must not exceed motor.continuous_torque_Nm");
+  if (p.drag_comp.torque_Nm > 0.0 && p.drag_comp.torque_Nm >= p.drag_comp.friction_Nm)
+    report("drag_comp", "torque_Nm", "must be below drag_comp.friction_Nm, or the spool would unwind by itself (slack cable)");
+  if (p.drag_comp.torque_Nm > 0.0 && p.drag_comp.torque_Nm < p.motor.friction_comp_Nm)
+    report("drag_comp", "torque_Nm", "must be 0 (off) or at least motor.friction_comp_Nm");
   if (p.supervisor.max_tick_gap_s * p.control_rate_Hz < 2.0)
     report("supervisor", "max_tick_gap_s", "must be at least two control periods (1 / control_rate_Hz)");
 }

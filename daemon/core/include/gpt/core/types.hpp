@@ -43,6 +43,7 @@ enum class ParamId : std::uint8_t {
   kFrictionComp_Nm = 4,   ///< motor.friction_comp_Nm
   kForce_N = 5,           ///< resistance force of the running trial
   kWalkingAngle_rad = 6,  ///< walking angle α for the §3.7 compensation, |α| < 1.2 rad
+  kWalkingAngleComp = 7,  ///< share of the §3.7 compensation applied, 0 (off) .. 1 (full)
 };
 const char* to_string(ParamId p) noexcept;
 
