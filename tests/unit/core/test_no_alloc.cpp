@@ -52,7 +52,7 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::f
 namespace gpt::core {
 namespace {
 
-long run_steps(const Params& p, int n_steps) {
+long run_steps(const Params& p, int n_steps, bool load_cell = false) {
   Controller c(p);  // the one allocation (pImpl) happens here, before counting
   SensorFrame f;
   std::uint32_t x = 2463534242u;
@@ -86,12 +86,16 @@ long run_steps(const Params& p, int n_steps) {
     }
     f.sonar_m = (r >> 12) % 100 == 0 ? std::numeric_limits<double>::quiet_NaN() : 0.3;
     f.sonar_stamp_s = k * dt;
+    if (load_cell && k % 16 == 0) {  // §2.2.2: 62.5 Hz
+      f.load_cell_N = (r >> 14) % 60 == 0 ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>((r >> 6) % 90);
+      f.load_cell_stamp_s = k * dt;
+    }
     OperatorCommand cmd;
     if (k % 37 == 0) {
       cmd.kind = static_cast<CommandKind>(1 + (r >> 16) % 7);
       cmd.seq = ++seq;
       cmd.force_N = (r >> 20) % 11 == 0 ? std::numeric_limits<double>::quiet_NaN() : 56.0;
-      cmd.param = static_cast<ParamId>((r >> 24) % 7);
+      cmd.param = static_cast<ParamId>((r >> 24) % (load_cell ? 8 : 7));
       cmd.value = 0.05;
       cmd.haptic = static_cast<HapticKind>((r >> 28) % 4);
       cmd.stiffness_N_m = 500.0;
@@ -114,6 +118,15 @@ TEST(NoAlloc, CounterWorks) {
 }
 
 TEST(NoAlloc, GptStepNeverAllocates) { EXPECT_EQ(run_steps(Params{}, 150000), 0); }
+
+TEST(NoAlloc, GptStepWithEveryControllerOptionNeverAllocates) {
+  Params p;  // the options of config/gpt-plus.yaml (gpt/core/force_loop.hpp)
+  p.force_loop.enabled = true;
+  p.release_boost.torque_Nm = 0.3;
+  p.drag_comp.torque_Nm = 0.105;
+  p.brake.compensate_walking_angle = true;
+  EXPECT_EQ(run_steps(p, 150000, true), 0);
+}
 
 TEST(NoAlloc, ForceDisplayStepNeverAllocates) { EXPECT_EQ(run_steps(force_display_defaults(), 100000), 0); }
 
