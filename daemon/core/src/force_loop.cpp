@@ -42,6 +42,8 @@ void ForceLoop::reset() noexcept {
   }
   step_force_N_ = 0.0;
   brake_model_Nm_ = 0.0;
+  model_true_Nm_ = 0.0;
+  model_i_A_ = 0.0;
   ramp_fraction_ = 0.0;
   lag_A_ = 0.0;
   last_u_A_ = 0.0;
@@ -186,7 +188,8 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
       // Modelled brake torque for the estimate: the target scaled by the lag
       // state (eq. 3.3.2 is monotonic; proportional is close enough on the
       // plateau, where the estimate matters).
-      brake_model_Nm_ = i_target > 0.0 ? (target_Nm / c) * std::min(1.5, lag_A_ / i_target) : 0.0;
+      model_true_Nm_ = target_Nm / c;
+      model_i_A_ = i_target;
       // Samples of the plateau for the correction.
       const bool settled = ramp_done_s_ >= 0.0 && in.t_s - ramp_done_s_ >= f_.settle_s;
       const double T_target = in.force_N * f_.plateau_ratio;
@@ -203,13 +206,14 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
     ramp_fraction_ = 0.0;
     ramp_done_s_ = -1.0;
     last_u_A_ = 0.0;
-    brake_model_Nm_ = 0.0;
   }
   // Lag model of the brake's current→torque response (first order, brake_lag_s).
   if (f_.enabled) {
     const double tau = f_.brake_lag_s;
     const double k = (tau > 0.0 && dt > 0.0) ? std::min(1.0, dt / tau) : 1.0;
     lag_A_ += k * (last_u_A_ - lag_A_);
+    // After the step the modelled torque decays with the lag, as the field does.
+    brake_model_Nm_ = model_i_A_ > 0.0 ? model_true_Nm_ * std::min(1.5, lag_A_ / model_i_A_) : 0.0;
   }
 
   // ω̄ for the drag compensation's damping.

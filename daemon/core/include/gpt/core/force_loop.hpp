@@ -106,6 +106,8 @@ class ForceLoop {
   double lag_A_ = 0.0;           ///< φ̂: modelled current→torque response, in amperes
   double last_u_A_ = 0.0;
   double brake_model_Nm_ = 0.0;  ///< modelled brake torque (for the estimate)
+  double model_true_Nm_ = 0.0;   ///< the last step's target torque, eq. 3.3.2's error removed
+  double model_i_A_ = 0.0;       ///< the last step's target current
   double ramp_done_s_ = -1.0;    ///< when the ramp reached 1 in this step (−1: not yet)
   double trim_Nm_ = 0.0;
   double last_motor_Nm_ = 0.0;

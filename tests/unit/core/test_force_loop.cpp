@@ -1,0 +1,150 @@
+// Unit tests of the controller options beyond the seed (gpt/core/force_loop.hpp)
+// on a synthetic brake: a gain error on eq. 3.3.2 seen through the load cell.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gpt/core/brake_controller.hpp"
+#include "gpt/core/force_loop.hpp"
+
+using namespace gpt::core;
+
+namespace {
+
+Params plus_params() {
+  Params p;
+  p.force_loop.enabled = true;
+  p.release_boost.torque_Nm = 0.3;
+  p.drag_comp.torque_Nm = 0.105;
+  return p;
+}
+
+ForceLoopInput resisting(const Params& p, double t, double force_N) {
+  ForceLoopInput in;
+  in.t_s = t;
+  in.dt_s = 0.001;
+  in.resist = true;
+  in.friction_comp = true;
+  in.force_N = force_N;
+  in.min_force_N = 6.91;
+  in.torque_des_Nm = force_N * p.spool.radius_m;
+  in.ramp_time_s = 0.06;
+  in.seed_comp_Nm = 0.06;
+  in.omega_rad_s = 60.0;
+  return in;
+}
+
+// Steps of 0.4 s against a brake that gives `gain` × the torque eq. 3.3.2 is
+// asked for; the load cell (every 16 ms) reads that torque over r.
+double run_steps(ForceLoop& fl, const Params& p, double force_N, double gain, int steps, double* last_ratio) {
+  double t = 0.0;
+  double T = 0.0;
+  for (int s = 0; s < steps; ++s) {
+    double sum = 0;
+    int n = 0;
+    ForceLoopInput in = resisting(p, t, force_N);
+    in.restart_ramp = true;
+    for (int k = 0; k < 400; ++k, t += 0.001) {
+      in.t_s = t;
+      const ForceLoopOutput o = fl.step(in);
+      in.restart_ramp = false;
+      // Invert eq. 3.3.2 numerically: the torque whose model current is o.brake_current_A.
+      double lo = 0, hi = 7;
+      for (int i = 0; i < 60; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (power_model_current_A(p.brake.gpt, mid) < o.brake_current_A ? lo : hi) = mid;
+      }
+      T = gain * lo / p.spool.radius_m;
+      if (k % 16 == 0) {
+        in.tension_fresh = true;
+        in.tension_N = T;
+        in.tension_stamp_s = t;
+      }
+      if (k > 300) {
+        sum += T;
+        ++n;
+      }
+    }
+    *last_ratio = sum / n / force_N;
+    ForceLoopInput off = in;
+    off.resist = false;
+    off.t_s = t;
+    (void)fl.step(off);  // the step ends: the loop learns
+    t += 0.001;
+  }
+  return T;
+}
+
+}  // namespace
+
+TEST(ForceLoop, LearnsAGainErrorOfTheInverseModel) {
+  Params p = plus_params();
+  p.force_loop.plateau_ratio = 1.0;
+  p.force_loop.trim_gain_Nm_N = 0.0;  // the brake alone
+  ForceLoop fl(p);
+  double ratio = 0;
+  run_steps(fl, p, 56.0, 1.33, 1, &ratio);
+  EXPECT_GT(ratio, 1.2) << "first step: eq. 3.3.2 as printed";
+  run_steps(fl, p, 56.0, 1.33, 8, &ratio);
+  EXPECT_NEAR(ratio, 1.0, 0.02) << "after eight steps";
+  EXPECT_NEAR(fl.correction_at(56.0), 1.0 / 1.33, 0.05);
+}
+
+TEST(ForceLoop, MotorTorqueIsForwardAndBounded) {
+  const Params p = plus_params();
+  ForceLoop fl(p);
+  ForceLoopInput in = resisting(p, 0.0, 56.0);
+  for (int k = 0; k < 2000; ++k) {
+    in.t_s = k * 0.001;
+    in.resist = (k / 500) % 2 == 0;
+    in.omega_rad_s = 60.0 + 40.0 * std::sin(k * 0.09);
+    in.tension_fresh = true;
+    in.tension_N = 90.0 + 30.0 * std::sin(k * 0.05);  // far above the set force: the trim saturates
+    in.tension_stamp_s = in.t_s;
+    const ForceLoopOutput o = fl.step(in);
+    EXPECT_GE(o.motor_torque_Nm, 0.0) << k;
+    EXPECT_LE(o.motor_torque_Nm, p.motor.continuous_torque_Nm + 1e-12) << k;
+    if (!in.resist && k % 500 > p.release_boost.time_s * 1000 + 1)
+      EXPECT_LE(o.motor_torque_Nm, 0.95 * p.drag_comp.friction_Nm + 1e-12) << "drag compensation below friction, k " << k;
+  }
+}
+
+TEST(ForceLoop, ReleaseBoostIsBoundedInTimeAndEndsWhenTheSpoolRunsAhead) {
+  const Params p = plus_params();
+  ForceLoop fl(p);
+  ForceLoopInput in = resisting(p, 0.0, 56.0);
+  for (int k = 0; k < 300; ++k) {
+    in.t_s = k * 0.001;
+    (void)fl.step(in);
+  }
+  in.resist = false;
+  in.tension_fresh = false;  // no load cell: the time and the speed bound end it
+  int boosted = 0;
+  for (int k = 300; k < 400; ++k) {
+    in.t_s = k * 0.001;
+    const ForceLoopOutput o = fl.step(in);
+    if (o.motor_torque_Nm > 0.2) ++boosted;
+  }
+  EXPECT_GE(boosted, 35);
+  EXPECT_LE(boosted, 41) << "release_boost.time_s = 40 ms";
+  // Again, and the spool runs ahead (ω rises past the bound): the boost ends at once.
+  ForceLoop fl2(p);
+  in = resisting(p, 0.0, 56.0);
+  for (int k = 0; k < 300; ++k) {
+    in.t_s = k * 0.001;
+    (void)fl2.step(in);
+  }
+  in.resist = false;
+  in.t_s = 0.300;
+  EXPECT_GT(fl2.step(in).motor_torque_Nm, 0.2);
+  in.t_s = 0.301;
+  in.omega_rad_s = 60.0 + p.release_boost.overspeed_rad_s + 1.0;
+  EXPECT_LT(fl2.step(in).motor_torque_Nm, 0.2);
+}
+
+TEST(ForceLoop, WalkingAngleShareScalesTheTorque) {
+  EXPECT_DOUBLE_EQ(brake_torque_for_force_Nm(56.0, 0.0159, 0.0, 0.5), 56.0 * 0.0159);
+  EXPECT_DOUBLE_EQ(brake_torque_for_force_Nm(56.0, 0.0159, 1.0, 0.5),
+                   brake_torque_for_force_Nm(56.0, 0.0159, true, 0.5));
+  EXPECT_NEAR(brake_torque_for_force_Nm(56.0, 0.0159, 0.5, 0.5), 56.0 * 0.0159 * (0.5 + 0.5 * std::cos(0.5)), 1e-15);
+}
