@@ -384,14 +384,17 @@ int main(int argc, char** argv) {
     }
   }
 
+  const std::string config_digest = gpt::config::digest(cfg);
+
   // --- rings, recorder
   // Real time: 16 s of samples ride out a disk stall without a drop. Virtual
-  // time: the loop waits for the recorder, so the ring only has to cover the
-  // recorder's 2 ms naps at the fastest production rate (a few samples per
-  // µs). Every slot is constructed (touched) up front, and a page fault costs
-  // tens of µs on a virtual machine: 12.8 MB of ring was most of a --fast
-  // run's start-up and of its RSS.
-  gpt::runtime::TelemetryRing rec_ring(fast ? 1u << 12 : 1u << 14);
+  // time: the loop waits for the recorder, which naps only 0.1 ms there
+  // (RecorderMeta::fast), so 512 samples (0.4 MB) cover its naps at the
+  // fastest production rate (about one sample per µs). Every slot is
+  // constructed (touched) up front, and a page fault costs tens of µs on a
+  // virtual machine: a 4096-sample ring was 60 % of a --fast run's page
+  // faults (perf record -e page-faults).
+  gpt::runtime::TelemetryRing rec_ring(fast ? 1u << 9 : 1u << 14);
   gpt::runtime::TelemetryRing status_ring(status ? 256 : 2);
   gpt::runtime::CommandMailbox mailbox;
   std::unique_ptr<gpt::runtime::TelemetryRing> dds_ring;  // only with DDS
@@ -435,7 +438,7 @@ int main(int argc, char** argv) {
     bo.params = cfg.params;
     bo.software_version = GPT_VERSION_STRING;
     bo.backend = devices.name();
-    bo.config_digest = gpt::config::digest(cfg);
+    bo.config_digest = config_digest;
     bo.rt_status = "starting";
     try {
       // Two producer rings: the second is the Stop / ManualReelStop lane, so a
@@ -460,12 +463,15 @@ int main(int argc, char** argv) {
   meta.software_version = GPT_VERSION_STRING;
   meta.backend = devices.name();
   meta.config_source = cfg.source;
-  meta.config_digest = gpt::config::digest(cfg);
-  meta.config_yaml = gpt::config::to_yaml(cfg);
+  meta.config_digest = config_digest;
+  // The canonical YAML copies go only into trial files: without --record
+  // they are not made (yaml-cpp's emitter is most of the start-up's own
+  // work, and a long script's copy would stay resident for the whole run).
+  if (!record_dir.empty()) meta.config_yaml = gpt::config::to_yaml(cfg);
   if (scenario) {
     meta.scenario_source = scenario->source;
     meta.scenario_name = scenario->name;
-    meta.scenario_yaml = gpt::plant::to_yaml(*scenario);
+    if (!record_dir.empty()) meta.scenario_yaml = gpt::plant::to_yaml(*scenario);
     meta.seed = scenario->seed;
   }
   if (bridge) {

@@ -64,10 +64,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include "gpt/yamlcheck/emit.hpp"
 #include "gpt/yamlcheck/reader.hpp"
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
 
 namespace gpt::plant {
 
@@ -377,7 +382,164 @@ bool read_command(yc::Reader& r, ScriptCommand& c, const ScriptCheck& check) {
   return ok;
 }
 
-Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorList& errs, const ScriptCheck& check) {
+// ---- the script, one command at a time ------------------------------------
+//
+// yaml-cpp's tree costs about 3 KB per script command (a 10^4-command
+// scenario peaked at 59 MB while loading). A streaming pass over the text
+// with yaml-cpp's event parser (no tree) finds where each element of the
+// top-level block sequence `script:` starts; each element is then parsed on
+// its own, and the rest of the document with the sequence replaced by `[]`
+// and as many newlines, so that every line and column stays where it was.
+// Anything unusual (anchors or aliases, a flow-style or repeated `script`,
+// an element that is not a plain mapping, more than one document) falls back
+// to parsing the whole document as one tree, which then also reports any
+// error with its usual words.
+
+struct ScriptSplit {
+  struct Element {
+    std::size_t pos = 0, end = 0;  ///< byte range [pos, end) of the element's text
+    int line = 0, column = 0;      ///< 0-based position of `pos`
+  };
+  std::vector<Element> elements;
+  std::size_t seq_pos = 0, seq_end = 0;  ///< byte range of the whole sequence
+};
+
+class ScriptFinder : public YAML::EventHandler {
+ public:
+  bool usable = true;
+  int script_keys = 0;
+  bool in_script = false, after_script = false;
+  std::size_t next_key_pos = std::string::npos;  ///< the first top-level key after the script
+  ScriptSplit split;
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override {
+    if (depth_ == 1 && expect_key_) key_.clear();
+    node(m, a, false, false);
+  }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { usable = false; }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a, const std::string& v) override {
+    if (depth_ == 1 && expect_key_) key_ = v;
+    node(m, a, false, false);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                       YAML::EmitterStyle::value style) override {
+    if (depth_ == 1 && !expect_key_ && key_ == "script") {
+      if (style == YAML::EmitterStyle::Flow) usable = false;
+      in_script = true;
+      split.seq_pos = static_cast<std::size_t>(m.pos);
+      // An indentless sequence (`-` under the key's own column) would leave
+      // `[]` where a key belongs.
+      if (m.column <= key_column_) usable = false;
+    }
+    node(m, a, true, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
+    node(m, a, true, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  void node(const YAML::Mark& m, YAML::anchor_t anchor, bool container, bool map) {
+    if (anchor != YAML::NullAnchor) usable = false;
+    if (depth_ == 0 && !map) usable = false;  // top level not a mapping: the tree reports it
+    if (depth_ == 1) {
+      if (expect_key_) {
+        if (container) usable = false;  // a complex key
+        if (after_script && next_key_pos == std::string::npos) next_key_pos = static_cast<std::size_t>(m.pos);
+        if (key_ == "script") {
+          ++script_keys;
+          key_column_ = m.column;
+        }
+      } else if (!container) {
+        if (key_ == "script") usable = false;  // `script:` without a block sequence
+      }
+      if (!container) expect_key_ = !expect_key_;
+      else if (expect_key_) expect_key_ = false;
+    } else if (depth_ == 2 && in_script) {
+      split.elements.push_back({static_cast<std::size_t>(m.pos), 0, m.line, m.column});
+    }
+    if (container) ++depth_;
+  }
+  void close() {
+    --depth_;
+    if (depth_ == 1) {
+      expect_key_ = true;
+      if (in_script) {
+        in_script = false;
+        after_script = true;
+      }
+    }
+  }
+  int depth_ = 0;
+  int key_column_ = 0;
+  bool expect_key_ = true;
+  std::string key_;
+};
+
+/// The element ranges of `script:`, or nullopt when the whole tree must be
+/// parsed (see above). Each element ends at the last line break before the
+/// next element (or the next top-level key, or the end of the text).
+std::optional<ScriptSplit> split_script(const std::string& text) {
+  ScriptFinder f;
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    if (!parser.HandleNextDocument(f)) return std::nullopt;
+    ScriptFinder second;
+    if (parser.HandleNextDocument(second)) return std::nullopt;  // a second document
+  } catch (const YAML::Exception&) {
+    return std::nullopt;  // the tree parse reports the syntax error
+  }
+  if (!f.usable || f.script_keys != 1 || f.split.elements.empty()) return std::nullopt;
+  ScriptSplit& s = f.split;
+  const std::size_t stop = f.next_key_pos == std::string::npos ? text.size() : f.next_key_pos;
+  // Marks must be byte offsets into `text` (they are for UTF-8 input without
+  // a byte-order mark): check each element's line and column against them.
+  std::size_t line = 0, line_start = 0, scanned = 0;
+  auto locate = [&](std::size_t pos) {
+    for (; scanned < pos && scanned < text.size(); ++scanned) {
+      if (text[scanned] == '\n') {
+        ++line;
+        line_start = scanned + 1;
+      }
+    }
+  };
+  for (std::size_t i = 0; i < s.elements.size(); ++i) {
+    ScriptSplit::Element& e = s.elements[i];
+    if (e.pos >= text.size() || (i > 0 && e.pos <= s.elements[i - 1].pos)) return std::nullopt;
+    locate(e.pos);
+    if (static_cast<int>(line) != e.line || static_cast<int>(e.pos - line_start) != e.column) return std::nullopt;
+    const std::size_t next = i + 1 < s.elements.size() ? s.elements[i + 1].pos : stop;
+    if (next == text.size() && i + 1 == s.elements.size()) {
+      e.end = text.size();
+    } else {
+      const std::size_t nl = text.rfind('\n', next == 0 ? 0 : next - 1);
+      if (nl == std::string::npos || nl < e.pos) return std::nullopt;  // two elements on one line
+      e.end = nl + 1;
+    }
+  }
+  if (s.seq_pos > s.elements.front().pos) return std::nullopt;
+  s.seq_end = s.elements.back().end;
+  return s;
+}
+
+/// One script element's text, padded to its column, as its own document
+/// (marks shifted by `e.line` lines); a null node (not a map) when it is not
+/// a plain mapping without problems of its own.
+YAML::Node parse_element(const std::string& text, const ScriptSplit::Element& e, const std::string& file) {
+  std::string t(static_cast<std::size_t>(e.column), ' ');
+  t.append(text, e.pos, e.end - e.pos);
+  yc::ErrorList errs;
+  YAML::Node n = yc::parse_string(t, file, errs);
+  if (!errs.empty() || !n.IsMap() || n.size() == 0) return YAML::Node();
+  return n;
+}
+
+Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorList& errs, const ScriptCheck& check,
+                   const std::string* text = nullptr, const ScriptSplit* split = nullptr) {
   Scenario s;
   s.source = file;
   s.name = stem_of(file);
@@ -415,9 +577,8 @@ Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorLis
   std::stable_sort(s.faults.begin(), s.faults.end(),
                    [](const FaultEvent& a, const FaultEvent& b) { return a.t_s < b.t_s; });
 
-  auto cmds = r.sequence("script");
   double last_t = -1.0;
-  for (auto& cr : cmds) {
+  auto one_command = [&](yc::Reader& cr) {
     ScriptCommand c;
     const bool ok = read_command(cr, c, check);
     if (cr.has("t_s") && ok) {
@@ -427,9 +588,59 @@ Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorLis
       last_t = std::max(last_t, c.t_s);
     }
     s.script.push_back(c);
+  };
+  if (split == nullptr) {
+    auto cmds = r.sequence("script");
+    for (auto& cr : cmds) one_command(cr);
+  } else {
+    (void)r.sequence("script");  // the `[]` left in its place: consumed
+    s.script.reserve(split->elements.size());
+    for (std::size_t i = 0; i < split->elements.size(); ++i) {
+      const ScriptSplit::Element& e = split->elements[i];
+      yc::ErrorList mine;
+      yc::Reader cr(parse_element(*text, e, file), file, "script[" + std::to_string(i) + "]", mine);
+      one_command(cr);
+      for (yc::Issue is : mine.issues()) {
+        if (is.line > 0) is.line += e.line;
+        errs.add(std::move(is));
+      }
+    }
   }
   r.finish();
   return s;
+}
+
+/// Parse and load `text`, one script command at a time when split_script()
+/// allows it (the result and every message are the same either way).
+Scenario load_text(const std::string& text, const std::string& file, yc::ErrorList& errs, const ScriptCheck& check) {
+  std::optional<ScriptSplit> split = split_script(text);
+  if (split) {
+    // Every element must parse as a plain mapping on its own; else the tree.
+    bool ok = true;
+    for (const ScriptSplit::Element& e : split->elements) {
+      if (!parse_element(text, e, file).IsMap()) {
+        ok = false;
+        break;
+      }
+    }
+    if (!ok) split.reset();
+  }
+  if (!split) {
+    YAML::Node root = yc::parse_string(text, file, errs);
+    if (!errs.empty()) return {};
+    return from_node(root, file, errs, check);
+  }
+  std::string rest;
+  rest.reserve(split->seq_pos + 2 + (text.size() - split->seq_end) + 64);
+  rest.append(text, 0, split->seq_pos);
+  rest += "[]";
+  rest.append(static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(split->seq_pos),
+                                                  text.begin() + static_cast<std::ptrdiff_t>(split->seq_end), '\n')),
+              '\n');
+  rest.append(text, split->seq_end, std::string::npos);
+  YAML::Node root = yc::parse_string(rest, file, errs);
+  if (!errs.empty()) return {};
+  return from_node(root, file, errs, check, &text, &*split);
 }
 
 // ---- canonical YAML writer --------------------------------------------------
@@ -508,9 +719,9 @@ const char* to_string(FaultKind k) noexcept {
 
 Scenario load_scenario(const std::string& path, const ScriptCheck& check) {
   yc::ErrorList errs;
-  YAML::Node root = yc::parse_file(path, errs);
-  if (!errs.empty()) throw yc::LoadError(std::move(errs));
-  Scenario s = from_node(root, path, errs, check);
+  std::string text;
+  if (!yc::read_file(path, text, errs)) throw yc::LoadError(std::move(errs));
+  Scenario s = load_text(text, path, errs, check);
   if (!errs.empty()) throw yc::LoadError(std::move(errs));
   return s;
 }
@@ -518,9 +729,7 @@ Scenario load_scenario(const std::string& path, const ScriptCheck& check) {
 Scenario load_scenario_string(const std::string& text, const std::string& display_name,
                               const ScriptCheck& check) {
   yc::ErrorList errs;
-  YAML::Node root = yc::parse_string(text, display_name, errs);
-  if (!errs.empty()) throw yc::LoadError(std::move(errs));
-  Scenario s = from_node(root, display_name, errs, check);
+  Scenario s = load_text(text, display_name, errs, check);
   if (!errs.empty()) throw yc::LoadError(std::move(errs));
   return s;
 }

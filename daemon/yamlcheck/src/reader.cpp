@@ -92,25 +92,49 @@ YAML::Node parse_impl(std::istream& in, const std::string& name, ErrorList& errs
 
 }  // namespace
 
-YAML::Node parse_file(const std::string& file, ErrorList& errs) {
-  // Only a regular file: a directory would be read as garbage, a FIFO or a
-  // device could block forever.
+namespace {
+/// Only a regular file: a directory would be read as garbage, a FIFO or a
+/// device could block forever.
+bool check_regular(const std::string& file, ErrorList& errs) {
   struct stat st {};
   if (::stat(file.c_str(), &st) != 0) {
     errs.add({file, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)});
-    return YAML::Node();
+    return false;
   }
   if (!S_ISREG(st.st_mode)) {
     errs.add({file, 0, 0, "",
               S_ISDIR(st.st_mode) ? "is a directory, not a YAML file" : "is not a regular file (FIFO, socket or device)"});
-    return YAML::Node();
+    return false;
   }
+  return true;
+}
+}  // namespace
+
+YAML::Node parse_file(const std::string& file, ErrorList& errs) {
+  if (!check_regular(file, errs)) return YAML::Node();
   std::ifstream in(file);
   if (!in) {
     errs.add({file, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)});
     return YAML::Node();
   }
   return parse_impl(in, file, errs);
+}
+
+bool read_file(const std::string& file, std::string& out, ErrorList& errs) {
+  if (!check_regular(file, errs)) return false;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    errs.add({file, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)});
+    return false;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) {
+    errs.add({file, 0, 0, "", std::string("cannot read file: ") + std::strerror(errno)});
+    return false;
+  }
+  out = std::move(ss).str();
+  return true;
 }
 
 YAML::Node parse_string(const std::string& text, const std::string& name, ErrorList& errs) {

@@ -445,3 +445,102 @@ TEST(ShippedScenarios, HemipareticAndFaultExamples) {
       EXPECT_EQ(e.duration_s, 0.0);     // until the end: Motor Error is latched
     }
 }
+
+// ---- the script loaded one command at a time --------------------------------
+// load_scenario_string parses a block-sequence script element by element (a
+// long script never becomes one yaml-cpp tree); an anchor anywhere makes it
+// parse the whole tree instead. Both must give the same values and the same
+// messages at the same lines and columns.
+
+namespace {
+
+const char* kSplitBody =
+    "end_time_s: 30\n"
+    "rig: {kind: gpt}\n"
+    "script:   # block sequence, mixed styles\n"
+    "  - {t_s: 1, command: start, subject: 2, percent_bl: 40, baseline_N: 140}\n"
+    "  # a comment between commands\n"
+    "  - t_s: 5\n"
+    "    command: set\n"
+    "    param: ramp_time_s\n"
+    "    value: 0.06\n"
+    "\n"
+    "  - {t_s: 18, command: stop}\n"
+    "faults:\n"
+    "  - {t_s: 3, kind: radio_burst, duration_s: 0.2}\n";
+
+const char* kSplitBad =
+    "end_time_s: 30\n"
+    "script:\n"
+    "  - {t_s: 1, command: start, subject: 2, force_N: 50, colour: red}\n"
+    "  - t_s: 5\n"
+    "    command: sing\n"
+    "  - {t_s: 0.5, command: stop}\n"
+    "  - {t_s: 40, command: reel, mask: 3}\n"
+    "unknown_top: 1\n";
+
+/// The same text with an anchored (and unknown) key after it.
+std::string with_anchor(const std::string& text) { return text + "anchored: &a 1\n"; }
+
+std::string issues_text(const std::vector<yc::Issue>& is) {
+  std::string s;
+  for (const auto& i : is) s += i.str() + "\n";
+  return s;
+}
+
+}  // namespace
+
+TEST(ScenarioScript, ElementByElementGivesTheTreesValues) {
+  const gp::Scenario a = gp::load_scenario_string(kSplitBody, "split.yaml");
+  ASSERT_EQ(a.script.size(), 3u);
+  EXPECT_EQ(a.script[0].kind, gp::ScriptKind::kStart);
+  EXPECT_EQ(a.script[0].subject, 2);
+  EXPECT_DOUBLE_EQ(a.script[0].force_N, 56.0);
+  EXPECT_EQ(a.script[1].kind, gp::ScriptKind::kSet);
+  EXPECT_EQ(a.script[1].param, "ramp_time_s");
+  EXPECT_DOUBLE_EQ(a.script[1].value, 0.06);
+  EXPECT_DOUBLE_EQ(a.script[2].t_s, 18.0);
+  ASSERT_EQ(a.faults.size(), 1u);
+  // The tree (forced by an anchor, which then is an unknown key) reads the
+  // same script.
+  const std::string tree_text = std::string(kSplitBody) + "x: &a 1\n";
+  const auto tree_issues = issues_of(tree_text);
+  ASSERT_EQ(tree_issues.size(), 1u) << issues_text(tree_issues);
+  EXPECT_EQ(tree_issues[0].path, "x");
+  const gp::Scenario round = gp::load_scenario_string(gp::to_yaml(a), "canonical.yaml");
+  EXPECT_EQ(gp::to_yaml(round), gp::to_yaml(a));
+}
+
+TEST(ScenarioScript, ElementByElementGivesTheTreesMessages) {
+  const auto split = issues_of(kSplitBad);
+  const auto tree = issues_of(with_anchor(kSplitBad));
+  ASSERT_FALSE(split.empty());
+  // The anchored text has one more (unknown) key at its end; everything
+  // before it is the same issue for issue.
+  ASSERT_EQ(tree.size(), split.size() + 1) << "split:\n" << issues_text(split) << "tree:\n" << issues_text(tree);
+  for (std::size_t i = 0; i < split.size(); ++i) EXPECT_EQ(split[i].str(), tree[i].str());
+  EXPECT_TRUE(has_issue(split, "script[0].colour", 3, 55, "unknown key"));
+  EXPECT_TRUE(has_issue(split, "script[1].command", 5, 14, ""));
+  EXPECT_TRUE(has_issue(split, "script[2].t_s", 6, 11, "not sorted"));
+  EXPECT_TRUE(has_issue(split, "script[3].mask", 7, 30, "unknown key"));
+  EXPECT_TRUE(has_issue(split, "unknown_top", 8, 1, "unknown key"));
+  // A repeated key inside one command: the whole tree reports it.
+  const auto dup = issues_of("end_time_s: 30\nscript:\n  - {t_s: 1, command: reel, t_s: 2}\n");
+  EXPECT_TRUE(has_issue(dup, "script[0].t_s", 3, 29, "duplicate key"));
+}
+
+TEST(ScenarioScript, UnusualLayoutsStillLoad) {
+  // A flow sequence, an indentless sequence and a second document take the
+  // whole-tree path; a last command without a line break the element path.
+  const char* flow = "end_time_s: 30\nscript: [{t_s: 1, command: stop}, {t_s: 2, command: reel}]\n";
+  const char* indentless = "end_time_s: 30\nscript:\n- {t_s: 1, command: stop}\n- {t_s: 2, command: reel}\n";
+  const char* last = "end_time_s: 30\nscript:\n  - {t_s: 1, command: stop}\n  - {t_s: 2, command: reel}";
+  const char* two_docs = "end_time_s: 30\nscript:\n  - {t_s: 1, command: stop}\n  - {t_s: 2, command: reel}\n---\na: 1\n";
+  for (const char* t : {flow, indentless, last, two_docs}) {
+    SCOPED_TRACE(t);
+    const gp::Scenario s = gp::load_scenario_string(t, "x.yaml");
+    ASSERT_EQ(s.script.size(), 2u);
+    EXPECT_EQ(s.script[0].kind, gp::ScriptKind::kStop);
+    EXPECT_EQ(s.script[1].kind, gp::ScriptKind::kReel);
+  }
+}

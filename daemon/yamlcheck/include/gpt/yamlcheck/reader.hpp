@@ -67,6 +67,9 @@ inline Range between(double lo, double hi) { return Range{lo, hi, false, false};
 /// an Issue and returns a null node.
 YAML::Node parse_file(const std::string& file, ErrorList& errs);
 YAML::Node parse_string(const std::string& text, const std::string& display_name, ErrorList& errs);
+/// The whole text of a regular file (the checks and messages of parse_file);
+/// false with an Issue otherwise.
+bool read_file(const std::string& file, std::string& out, ErrorList& errs);
 
 class Reader {
  public:
