@@ -473,6 +473,9 @@ int main(int argc, char** argv) {
     meta.scenario_name = scenario->name;
     if (!record_dir.empty()) meta.scenario_yaml = gpt::plant::to_yaml(*scenario);
     meta.seed = scenario->seed;
+    // From here on the script lives only in the session, as translated
+    // commands (the plant keeps none of it): one copy for the run.
+    std::vector<gpt::plant::ScriptCommand>().swap(scenario->script);
   }
   if (bridge) {
     meta.on_trial = [b = bridge.get()](bool saved, std::uint32_t trial, const std::string& file, double t_s) {
@@ -493,9 +496,9 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  // Loading a long scenario builds a large yaml-cpp tree (about 3 KB per
-  // script command) that is gone by now: hand the freed heap back to the
-  // system before the run (and before mlockall pins it).
+  // What loading needed (the files' text, yaml-cpp's nodes, the script as
+  // loaded) is freed by now: hand the heap back to the system before the run
+  // (and before mlockall pins it).
   malloc_trim(0);
 
   gpt::runtime::LoopOptions lo;

@@ -28,8 +28,7 @@ ModelParams params_for(const Scenario& s) {
 
 struct VirtualPlant::Impl {
   Impl(const Scenario& s, double dt, double rtol)
-      : scen(s),
-        dt_s(dt),
+      : dt_s(dt),
         p(params_for(s)),
         faults(s.faults),
         sensors(s.sensors, s.rig, faults, s.seed),
@@ -123,7 +122,6 @@ struct VirtualPlant::Impl {
     sensors.update(truth);
   }
 
-  Scenario scen;
   double dt_s;
   ModelParams p;
   FaultTimeline faults;
