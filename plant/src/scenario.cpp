@@ -539,7 +539,8 @@ YAML::Node parse_element(const std::string& text, const ScriptSplit::Element& e,
 }
 
 Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorList& errs, const ScriptCheck& check,
-                   const std::string* text = nullptr, const ScriptSplit* split = nullptr) {
+                   const std::string* text = nullptr, const ScriptSplit* split = nullptr,
+                   bool* split_failed = nullptr) {
   Scenario s;
   s.source = file;
   s.name = stem_of(file);
@@ -597,8 +598,13 @@ Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorLis
     s.script.reserve(split->elements.size());
     for (std::size_t i = 0; i < split->elements.size(); ++i) {
       const ScriptSplit::Element& e = split->elements[i];
+      YAML::Node node = parse_element(*text, e, file);
+      if (!node.IsMap()) {
+        *split_failed = true;  // the caller parses the whole tree instead
+        return s;
+      }
       yc::ErrorList mine;
-      yc::Reader cr(parse_element(*text, e, file), file, "script[" + std::to_string(i) + "]", mine);
+      yc::Reader cr(node, file, "script[" + std::to_string(i) + "]", mine);
       one_command(cr);
       for (yc::Issue is : mine.issues()) {
         if (is.line > 0) is.line += e.line;
@@ -610,37 +616,45 @@ Scenario from_node(const YAML::Node& root, const std::string& file, yc::ErrorLis
   return s;
 }
 
+Scenario load_split(const std::string& text, const ScriptSplit& split, const std::string& file, yc::ErrorList& errs,
+                    const ScriptCheck& check, bool& failed);
+
 /// Parse and load `text`, one script command at a time when split_script()
 /// allows it (the result and every message are the same either way).
 Scenario load_text(const std::string& text, const std::string& file, yc::ErrorList& errs, const ScriptCheck& check) {
   std::optional<ScriptSplit> split = split_script(text);
   if (split) {
-    // Every element must parse as a plain mapping on its own; else the tree.
-    bool ok = true;
-    for (const ScriptSplit::Element& e : split->elements) {
-      if (!parse_element(text, e, file).IsMap()) {
-        ok = false;
-        break;
-      }
+    // Every element must parse as a plain mapping on its own, and the rest
+    // of the document without errors of its own; else the tree.
+    yc::ErrorList mine;
+    bool failed = false;
+    Scenario s = load_split(text, *split, file, mine, check, failed);
+    if (!failed) {
+      for (const yc::Issue& is : mine.issues()) errs.add(is);
+      return s;
     }
-    if (!ok) split.reset();
   }
-  if (!split) {
-    YAML::Node root = yc::parse_string(text, file, errs);
-    if (!errs.empty()) return {};
-    return from_node(root, file, errs, check);
-  }
-  std::string rest;
-  rest.reserve(split->seq_pos + 2 + (text.size() - split->seq_end) + 64);
-  rest.append(text, 0, split->seq_pos);
-  rest += "[]";
-  rest.append(static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(split->seq_pos),
-                                                  text.begin() + static_cast<std::ptrdiff_t>(split->seq_end), '\n')),
-              '\n');
-  rest.append(text, split->seq_end, std::string::npos);
-  YAML::Node root = yc::parse_string(rest, file, errs);
+  YAML::Node root = yc::parse_string(text, file, errs);
   if (!errs.empty()) return {};
-  return from_node(root, file, errs, check, &text, &*split);
+  return from_node(root, file, errs, check);
+}
+
+Scenario load_split(const std::string& text, const ScriptSplit& split, const std::string& file, yc::ErrorList& errs,
+                    const ScriptCheck& check, bool& failed) {
+  std::string rest;
+  rest.reserve(split.seq_pos + 2 + (text.size() - split.seq_end) + 64);
+  rest.append(text, 0, split.seq_pos);
+  rest += "[]";
+  rest.append(static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(split.seq_pos),
+                                                  text.begin() + static_cast<std::ptrdiff_t>(split.seq_end), '\n')),
+              '\n');
+  rest.append(text, split.seq_end, std::string::npos);
+  YAML::Node root = yc::parse_string(rest, file, errs);
+  if (!errs.empty()) {
+    failed = true;
+    return {};
+  }
+  return from_node(root, file, errs, check, &text, &split, &failed);
 }
 
 // ---- canonical YAML writer --------------------------------------------------
