@@ -388,13 +388,13 @@ int main(int argc, char** argv) {
 
   // --- rings, recorder
   // Real time: 16 s of samples ride out a disk stall without a drop. Virtual
-  // time: the loop waits for the recorder, which naps only 0.1 ms there
-  // (RecorderMeta::fast), so 512 samples (0.4 MB) cover its naps at the
-  // fastest production rate (about one sample per µs). Every slot is
+  // time: the loop waits for the recorder, which naps only 0.5 ms there
+  // (RecorderMeta::fast), so 1024 samples (0.8 MB) cover two of its naps at
+  // the fastest production rate (about one sample per µs). Every slot is
   // constructed (touched) up front, and a page fault costs tens of µs on a
   // virtual machine: a 4096-sample ring was 60 % of a --fast run's page
-  // faults (perf record -e page-faults).
-  gpt::runtime::TelemetryRing rec_ring(fast ? 1u << 9 : 1u << 14);
+  // faults (perf record -e page-faults); shorter naps cost more wake-ups.
+  gpt::runtime::TelemetryRing rec_ring(fast ? 1u << 10 : 1u << 14);
   gpt::runtime::TelemetryRing status_ring(status ? 256 : 2);
   gpt::runtime::CommandMailbox mailbox;
   std::unique_ptr<gpt::runtime::TelemetryRing> dds_ring;  // only with DDS

@@ -282,7 +282,7 @@ void Recorder::run(const std::atomic<bool>& producer_done) {
       if (producer_done.load(std::memory_order_acquire) && ring_.empty()) break;
       // Virtual time: the loop waits for this thread when the ring is full,
       // so a short nap keeps it from idling (a small ring suffices).
-      std::this_thread::sleep_for(meta_.fast ? std::chrono::microseconds(100) : std::chrono::microseconds(2000));
+      std::this_thread::sleep_for(meta_.fast ? std::chrono::microseconds(500) : std::chrono::microseconds(2000));
     }
   }
   if (trial_ != nullptr) end_trial(last_);  // producer ended without closing: finalise anyway

@@ -33,7 +33,7 @@ namespace gpt::runtime {
 
 struct RecorderMeta {
   std::string dir;                 ///< "" = do not record (events are still logged)
-  bool fast = false;               ///< virtual time: no wall-clock values in files; 0.1 ms naps on an empty ring (2 ms otherwise)
+  bool fast = false;               ///< virtual time: no wall-clock values in files; 0.5 ms naps on an empty ring (2 ms otherwise)
   bool sim = false;                ///< write the ground-truth columns
   double period_s = 1e-3;
   std::string software_version;
