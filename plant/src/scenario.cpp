@@ -528,13 +528,18 @@ std::optional<ScriptSplit> split_script(const std::string& text) {
 
 /// One script element's text, padded to its column, as its own document
 /// (marks shifted by `e.line` lines); a null node (not a map) when it is not
-/// a plain mapping without problems of its own.
+/// a flat mapping of scalars without problems of its own.
 YAML::Node parse_element(const std::string& text, const ScriptSplit::Element& e, const std::string& file) {
   std::string t(static_cast<std::size_t>(e.column), ' ');
   t.append(text, e.pos, e.end - e.pos);
   yc::ErrorList errs;
   YAML::Node n = yc::parse_string(t, file, errs);
   if (!errs.empty() || !n.IsMap() || n.size() == 0) return YAML::Node();
+  // A command is a flat mapping of scalars; anything nested is left to the
+  // whole tree (whose depth limit counts from the document's root).
+  for (const auto& kv : n) {
+    if (!kv.first.IsScalar() || !(kv.second.IsScalar() || kv.second.IsNull())) return YAML::Node();
+  }
   return n;
 }
 

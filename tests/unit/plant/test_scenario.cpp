@@ -544,3 +544,16 @@ TEST(ScenarioScript, UnusualLayoutsStillLoad) {
     EXPECT_EQ(s.script[1].kind, gp::ScriptKind::kReel);
   }
 }
+
+TEST(ScenarioScript, ANestedValueGivesTheTreesMessage) {
+  // A command with a nested value is left to the whole tree: the same
+  // message as with an anchor elsewhere in the file.
+  const std::string text = "end_time_s: 30\nscript:\n  - {t_s: 1, command: stop}\n  - {t_s: [2], command: reel}\n";
+  const auto split = issues_of(text);
+  const auto tree = issues_of(with_anchor(text));
+  ASSERT_EQ(split.size(), 1u) << issues_text(split);
+  ASSERT_EQ(tree.size(), 2u) << issues_text(tree);
+  EXPECT_EQ(split[0].str(), tree[0].str());
+  EXPECT_EQ(split[0].path, "script[1].t_s");
+  EXPECT_EQ(split[0].line, 4);
+}
