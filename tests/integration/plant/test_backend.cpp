@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -43,7 +44,29 @@ TEST(VirtualPlant, DeterministicSameSeedSameBytes) {
   const RunResult a = run_closed_loop(s, seed_params(), 30.0);
   const RunResult b = run_closed_loop(s, seed_params(), 30.0);
   ASSERT_EQ(a.samples.size(), b.samples.size());
-  EXPECT_EQ(0, std::memcmp(a.samples.data(), b.samples.data(), a.samples.size() * sizeof(Sample)));
+  // Field by field, bit for bit (a memcmp of the structs would also compare
+  // their padding bytes, which the aggregate initialisation leaves unset).
+  auto bits = [](double v) {
+    std::uint64_t u = 0;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+  };
+  std::size_t differing = 0;
+  for (std::size_t k = 0; k < a.samples.size(); ++k) {
+    const Sample& x = a.samples[k];
+    const Sample& y = b.samples[k];
+    const bool same = bits(x.t_s) == bits(y.t_s) && x.r_contact == y.r_contact && x.ur_contact == y.ur_contact &&
+                      x.wearable == y.wearable && bits(x.tension_N) == bits(y.tension_N) &&
+                      bits(x.path_force_N) == bits(y.path_force_N) && bits(x.v_m_s) == bits(y.v_m_s) &&
+                      bits(x.x_m) == bits(y.x_m) && bits(x.brake_cmd_A) == bits(y.brake_cmd_A) &&
+                      bits(x.motor_cmd_A) == bits(y.motor_cmd_A) && bits(x.omega_rad_s) == bits(y.omega_rad_s) &&
+                      bits(x.theta_rad) == bits(y.theta_rad) && bits(x.grf_r_N) == bits(y.grf_r_N) &&
+                      bits(x.grf_ur_N) == bits(y.grf_ur_N) && x.state == y.state && x.mode == y.mode &&
+                      x.attached == y.attached && x.faults == y.faults && bits(x.force_des_N) == bits(y.force_des_N) &&
+                      bits(x.brake_torque_Nm) == bits(y.brake_torque_Nm);
+    if (!same) ++differing;
+  }
+  EXPECT_EQ(differing, 0u) << "samples differing between two runs of the same scenario and seed";
   EXPECT_EQ(a.stats.rhs_evals, b.stats.rhs_evals);
   s.seed += 1;  // a different seed changes the run (the test above could fail)
   const RunResult c = run_closed_loop(s, seed_params(), 30.0);
