@@ -18,7 +18,7 @@
 //   subject:  { mass_kg, speed_m_s, cadence_steps_min, stance_fraction,
 //               paretic_propulsion_share, paretic_stance_scale, paretic_is_resisted,
 //               walking_angle_rad, reaction_time_s, stride_variability,
-//               regulator_gain, max_propulsion_scale }
+//               regulator_gain, max_propulsion_scale, load_response_gain, load_response_lag_s }
 //   walk:     { kind: walker|hand, start_x_m, distance_m, detach_delay_s,
 //               return_speed_m_s, hand_speed_m_s, hand_travel_m, hand_pause_s,
 //               hand_speed_step_m_s }
@@ -137,13 +137,36 @@ void read_subject(yc::Reader r, SubjectParams& p) {
   r.opt("cadence_steps_min", p.cadence_steps_min, yc::between(20.0, 200.0));
   r.opt("stance_fraction", p.stance_fraction, yc::Range{0.5, 0.9, true, true});
   r.opt("paretic_propulsion_share", p.paretic_propulsion_share, yc::between(0.0, 1.0));
-  r.opt("paretic_stance_scale", p.paretic_stance_scale, yc::Range{0.0, 1.0, true, false});
+  const bool have_scale = r.opt("paretic_stance_scale", p.paretic_stance_scale, yc::Range{0.0, 1.5, true, false});
   r.opt("paretic_is_resisted", p.paretic_is_resisted);
   r.opt("walking_angle_rad", p.walking_angle_rad, yc::Range{-1.2, 1.2, false, false});
   r.opt("reaction_time_s", p.reaction_time_s, yc::between(0.0, 10.0));
   r.opt("stride_variability", p.stride_variability, yc::between(0.0, 0.2));
   r.opt("regulator_gain", p.regulator_gain, yc::between(0.0, 1.0));
   r.opt("max_propulsion_scale", p.max_propulsion_scale, yc::between(1.0, 5.0));
+  r.opt("load_response_gain", p.load_response_gain, yc::between(0.0, 3.0));
+  r.opt("load_response_lag_s", p.load_response_lag_s, yc::between(0.001, 0.5));
+  // The gait as a whole: heel strikes alternate every half stride, so each
+  // leg's stance must outlast half a stride or both feet are off the ground
+  // (a flight phase: running, not walking), and leave a swing.
+  const double paretic_stance = p.stance_fraction * p.paretic_stance_scale;
+  const double stride_s = 120.0 / std::max(1.0, p.cadence_steps_min);
+  if (paretic_stance <= 0.5) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "paretic stance = stance_fraction × paretic_stance_scale = %.3g of the stride, at most half a "
+                  "stride: both feet would be off the ground for %.0f ms per stride (a flight phase; walking "
+                  "keeps a foot down); use stance_fraction × paretic_stance_scale > 0.5",
+                  paretic_stance, (0.5 - paretic_stance) * stride_s * 1000.0);
+    r.error(msg, have_scale ? "paretic_stance_scale" : "stance_fraction");
+  } else if (paretic_stance >= 0.9) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "paretic stance = stance_fraction × paretic_stance_scale = %.3g of the stride leaves a swing "
+                  "of %.0f ms; keep it below 0.9 (a swing of more than 10 %% of the stride)",
+                  paretic_stance, (1.0 - paretic_stance) * stride_s * 1000.0);
+    r.error(msg, have_scale ? "paretic_stance_scale" : "stance_fraction");
+  }
   r.finish();
 }
 
@@ -592,6 +615,8 @@ std::string to_yaml(const Scenario& s) {
       .real("stride_variability", p.stride_variability)
       .real("regulator_gain", p.regulator_gain)
       .real("max_propulsion_scale", p.max_propulsion_scale)
+      .real("load_response_gain", p.load_response_gain)
+      .real("load_response_lag_s", p.load_response_lag_s)
       .end();
   const WalkPlan& w = s.walk;
   o.begin("walk")

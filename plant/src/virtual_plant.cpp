@@ -180,8 +180,8 @@ void VirtualPlant::truth(GroundTruth& g) const noexcept {
   g.path_force_N = m.out.path_force_N;
   g.pelvis_x_m = x[kPos];
   g.pelvis_v_m_s = x[kVel];
-  g.grf_r_N = m.walker.grf_N(0, t);
-  g.grf_ur_N = m.walker.grf_N(1, t);
+  g.grf_r_N = m.walker.grf_N(0, t, x[kVel]);
+  g.grf_ur_N = m.walker.grf_N(1, t, x[kVel]);
   g.brake_torque_Nm = m.out.brake_torque_Nm;
   g.motor_torque_Nm = m.out.motor_torque_Nm;
   g.shaft_angle_rad = x[kTheta];
@@ -196,8 +196,10 @@ void VirtualPlant::truth(GroundTruth& g) const noexcept {
 // [control thread]
 void VirtualPlant::cue(OperatorCue c, double now_s) noexcept {
   // The person sets off when told the trial has started (walker reaction
-  // time); the plant's script already says when they stop and turn back.
+  // time) and, told to stop while walking, comes to a halt in two steps;
+  // the walk plan says when they unhook and turn back.
   if (c == OperatorCue::kStart) impl_->walker.on_start(now_s);
+  if (c == OperatorCue::kStop) impl_->walker.on_stop(now_s);
 }
 
 double VirtualPlant::time_s() const noexcept { return impl_->stepper.time_s(); }

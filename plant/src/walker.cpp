@@ -12,11 +12,33 @@ constexpr double kG = 9.81;
 constexpr double kForever = 1e9;
 // Peak AP-GRF of steady walking ≈ 0.2 body weight (Fig. 3.8: the seed's
 // subject peaked at 133.3 N; the verification baseline is 140 N, §3.4.1).
+// This is the push-off capacity scale; the braking lobe is bounded below.
 constexpr double kPeakPropulsionBW = 0.20;
-// Fraction of the previous step's cable impulse the person adds to the next
-// push-off (walking against fore-aft resistance raises propulsion roughly in
-// proportion, NOTES "Gait"; < 1 lets speed sag under sustained resistance).
-constexpr double kResistanceCompensation = 0.6;
+// Braking bounded by speed (docs/plant.md §Walker "Braking and speed"): the
+// braking impulse of a step at the preferred speed takes out at most this
+// fraction of the forward momentum. 0.35 is what a 0.2 BW braking peak over a
+// 0.65 s stance removes at 1.2 m/s (28.5 N·s of 84 kg·m/s), i.e. the healthy
+// default is unchanged; at slower speeds the peak falls in proportion to
+// speed, as the AP-GRF peaks do in Nilsson & Thorstensson (1989) and in
+// Fukuchi et al. (2018)'s speed series, so the pelvis slows in early stance
+// but never walks backwards.
+constexpr double kBrakeMomentumFraction = 0.35;
+// Stance-phase load response (docs/plant.md §Walker "Answering resistance"):
+// the stance leg adds push-off in proportion to the cable load it feels,
+// after a lag (reflex latency + activation + force build-up: Geyer & Herr
+// 2010 use 20 ms loop delays and 10 ms activation for the ankle
+// plantarflexors), from mid-stance to toe-off.
+constexpr double kLoadWindowStart = 0.20;   ///< of stance: the window sin(π (ph − a)/(1 − a))
+// A release the person did not expect: the unbalanced push (load response
+// still working against a tension that is gone) above this fraction of body
+// weight makes the next step a quick balance step.
+constexpr double kReleaseJoltBW = 0.08;
+// Balance step: the swing foot comes down this soon after the jolt at the
+// earliest, and at least this share of a stride after its own toe-off.
+constexpr double kBalanceStepDelay_s = 0.12;
+constexpr double kMinSwingStride = 0.25;
+// Braking AP-GRF fades out linearly below this forward speed.
+constexpr double kBrakeFadeSpeed_m_s = 0.02;
 // Standing: the pelvis is held by the legs like a critically damped 1 Hz spring.
 constexpr double kStandHz = 1.0;
 // Returning (harness off): speed servo time constant.
@@ -56,6 +78,8 @@ const char* to_string(WalkerMode m) noexcept {
 Walker::Walker(const Scenario& s, std::uint64_t seed) : subj_(s.subject), plan_(s.walk), rng_(seed ^ 0x5741'4C4B'4552ull) {
   stride0_s_ = 120.0 / std::max(1.0, subj_.cadence_steps_min);
   prop0_N_ = kPeakPropulsionBW * subj_.mass_kg * kG;
+  const double stance0 = subj_.stance_fraction * stride0_s_;
+  brake0_N_ = std::min(prop0_N_, kBrakeMomentumFraction * subj_.mass_kg * subj_.speed_m_s * kPi / stance0);
   x_hold_m_ = plan_.start_x_m;
   for (auto& st : steps_) {
     st.on_s = 0.0;
@@ -72,13 +96,32 @@ void Walker::on_start(double t) noexcept {
 }
 
 // [control thread]
+void Walker::on_stop(double /*t*/) noexcept {
+  if (mode_ == WalkerMode::kWaiting) {
+    mode_ = WalkerMode::kStandAttached;  // not set off yet: stays standing (same holding law)
+  } else if (mode_ == WalkerMode::kWalking && stop_steps_ == 0) {
+    stop_requested_ = true;
+  }
+}
+
+// [control thread]
 void Walker::depart(double t0) noexcept {
   mode_ = WalkerMode::kWaiting;
   t_depart_s_ = t0 + subj_.reaction_time_s;
   pending_start_ = false;
   stop_steps_ = 0;
+  stop_requested_ = false;
   impulse_Ns_ = 0.0;
   hs_count_ = 0;
+}
+
+// [control thread] Mean pelvis speed over the last step (the last stride for
+// a hemiparetic gait) up to (t_s, x); v for the first step of a walk.
+double Walker::mean_speed(double t_s, double x, double v) const noexcept {
+  const bool hemi = std::fabs(subj_.paretic_propulsion_share - 0.5) > 1e-9 || subj_.paretic_stance_scale != 1.0;
+  if (hemi && hs_count_ >= 2 && t_s - hs_t_s_[1] > 1e-3) return (x - hs_x_m_[1]) / (t_s - hs_t_s_[1]);
+  if (hs_count_ >= 1 && t_s - hs_t_s_[0] > 1e-3) return (x - hs_x_m_[0]) / (t_s - hs_t_s_[0]);
+  return v;
 }
 
 // [control thread] Plan the step that begins at heel strike t_hs of leg next_leg_;
@@ -99,9 +142,8 @@ void Walker::plan_step(double t_hs, double t_s, double x, double v) noexcept {
   // instantaneous speed for the first step of a walk). The speed at heel
   // strike sits near the top of the within-step swing (the braking lobe
   // follows); regulating it settled the stride-mean speed ~15 % low.
-  double v_reg = v;
-  if (hemi && hs_count_ >= 2 && t_s - hs_t_s_[1] > 1e-3) v_reg = (x - hs_x_m_[1]) / (t_s - hs_t_s_[1]);
-  else if (hs_count_ >= 1 && t_s - hs_t_s_[0] > 1e-3) v_reg = (x - hs_x_m_[0]) / (t_s - hs_t_s_[0]);
+  const double v_reg = mean_speed(t_s, x, v);
+  if (hs_count_ >= 1 && t_s - hs_t_s_[0] > 1e-3) drag_N_ = impulse_Ns_ / (t_s - hs_t_s_[0]);
   hs_t_s_[1] = hs_t_s_[0];
   hs_x_m_[1] = hs_x_m_[0];
   hs_t_s_[0] = t_s;
@@ -119,14 +161,23 @@ void Walker::plan_step(double t_hs, double t_s, double x, double v) noexcept {
   // paretic stance only shortens the lobes); over a stride braking and
   // propulsion balance, and the regulator's net impulse is not scaled by leg.
   const double shape0 = subj_.stance_fraction * stride / kPi;
-  st.brake_N = prop0_N_ * std::clamp(v_reg / std::max(0.1, vdes), 0.0, 1.5) * shape0 / shape;
+  // A balance step after a sudden release brakes the speed it has now.
+  const double v_brake = balance_pending_ ? std::max(v_reg, v) : v_reg;
+  st.brake_N = brake0_N_ * std::clamp(v_brake / std::max(0.1, vdes), 0.0, 1.5) * shape0 / shape;
   const double v_target = stop_steps_ > 0 ? 0.0 : vdes;
-  const double net_Ns = kResistanceCompensation * impulse_Ns_ + subj_.regulator_gain * subj_.mass_kg * (v_target - v_reg);
+  // The cable load is answered within the stance that feels it (grf_N), so the
+  // stride-to-stride regulator sees only what that answer leaves.
+  const double net_Ns = subj_.regulator_gain * subj_.mass_kg * (v_target - v_reg);
   double prop_Ns = leg_prop_scale * st.brake_N * shape + net_Ns;
+  st.load_response = stop_steps_ == 0;
   if (stop_steps_ > 0) {
     // Stopping: no push-off; braking takes out half the remaining momentum per step.
     prop_Ns = 0.0;
     st.brake_N = std::max(0.0, 0.5 * subj_.mass_kg * v / shape);
+  }
+  if (balance_pending_) {
+    balance_pending_ = false;
+    ++balance_steps_;
   }
   st.prop_N = std::clamp(prop_Ns / shape, 0.0, subj_.max_propulsion_scale * prop0_N_ * leg_prop_scale * shape0 / shape);
   if (stop_steps_ == 2) st.off_s = kForever;  // the last stop step: this foot stays down
@@ -134,6 +185,7 @@ void Walker::plan_step(double t_hs, double t_s, double x, double v) noexcept {
     st.off_s = kForever;
     st.brake_N = st.prop_N = 0.0;
     st.g_off_s = st.g_on_s;
+    st.load_response = false;
   }
   steps_[leg] = st;
   impulse_Ns_ = 0.0;
@@ -145,6 +197,7 @@ void Walker::plan_step(double t_hs, double t_s, double x, double v) noexcept {
 // [control thread]
 bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
   just_attached_ = false;
+  t_period0_s_ = t0;
   bool reinit = false;
   if (plan_.kind == SubjectKind::kHand) {
     // A new Start begins another away/back move once the previous one is over
@@ -186,6 +239,8 @@ bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
         steps_[0].g_off_s = td + 0.5 * stride0_s_;
         steps_[0].brake_N = 0.0;
         steps_[0].prop_N = 0.35 * subj_.mass_kg * subj_.speed_m_s * kPi / stride0_s_;
+        steps_[0].load_response = true;
+        steps_[1].load_response = false;
         next_leg_ = 1;
         next_hs_s_ = td + 0.4 * stride0_s_;
         mode_ = WalkerMode::kWalking;
@@ -196,9 +251,18 @@ bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
     case WalkerMode::kWalking:
     case WalkerMode::kStopping:
       while (next_hs_s_ < t1 && stop_steps_ < 3) {
-        if (stop_steps_ == 0 && x + v * stride0_s_ >= plan_.start_x_m + plan_.distance_m) stop_steps_ = 1;
-        else if (stop_steps_ > 0) ++stop_steps_;
-        plan_step(std::max(next_hs_s_, t0), t0, x, v);
+        // Stop at the first heel strike from which the stopping steps would
+        // bring the person to rest at or beyond the end of the walkway (or
+        // when told to stop).
+        const double t_hs = std::max(next_hs_s_, t0);
+        const double end_x = plan_.start_x_m + plan_.distance_m;
+        const bool near_end = x + 2.0 * std::max(0.0, v) * stride0_s_ >= end_x;
+        if (stop_steps_ == 0 && (stop_requested_ || (near_end && predict_stop_x(t_hs, t0, x, v) >= end_x))) {
+          stop_steps_ = 1;
+        } else if (stop_steps_ > 0) {
+          ++stop_steps_;
+        }
+        plan_step(t_hs, t0, x, v);
         if (stop_steps_ == 3) {
           mode_ = WalkerMode::kStopping;
           stop_end_s_ = std::max(steps_[0].g_off_s, steps_[1].g_off_s);
@@ -233,19 +297,75 @@ bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
   return reinit;
 }
 
-// [control thread]
-void Walker::end_period(double /*t1*/, double /*x*/, double /*v*/, double cable_impulse_Ns) noexcept {
-  impulse_Ns_ += cable_impulse_Ns;
+// [control thread] Where the pelvis would come to rest if the stopping steps
+// began with the heel strike at t_hs (pelvis at x, v at the period start t0):
+// the walker's own force law run forward on a copy of it (same planned
+// strides, same random draws), semi-implicit Euler at 2 ms, the cable as the
+// mean pull of the last step; the rest position is where the holding law settles.
+double Walker::predict_stop_x(double t_hs, double t0, double x, double v) const noexcept {
+  Walker w = *this;
+  w.stop_steps_ = 1;
+  w.plan_step(t_hs, t0, x, v);
+  const double h = 2e-3;
+  double t = t0;
+  for (int k = 0; k < 5000; ++k) {
+    while (w.stop_steps_ < 3 && w.next_hs_s_ < t + h) {
+      ++w.stop_steps_;
+      w.plan_step(std::max(w.next_hs_s_, t), t, x, v);
+    }
+    const double a = (w.grf_N(0, t, v) + w.grf_N(1, t, v) - (v > 0.0 ? drag_N_ : 0.0)) / subj_.mass_kg;
+    v += a * h;
+    x += v * h;
+    t += h;
+    if (w.stop_steps_ == 3 && t >= std::max(w.steps_[0].g_off_s, w.steps_[1].g_off_s)) break;
+  }
+  return x + v / (2.0 * kPi * kStandHz);
 }
 
 // [control thread]
-double Walker::grf_N(int leg, double t) const noexcept {
+void Walker::end_period(double t1, double /*x*/, double /*v*/, double cable_impulse_Ns) noexcept {
+  impulse_Ns_ += cable_impulse_Ns;
+  const double dt = t1 - t_period0_s_;
+  if (dt <= 0.0) return;
+  const double tension = cable_impulse_Ns / dt;
+  const bool walking = mode_ == WalkerMode::kWalking;
+  if (walking && stop_steps_ == 0 && !balance_pending_) {
+    // The unbalanced push: what the load response still adds against a tension that has gone.
+    const double push = subj_.load_response_gain * std::max(0.0, felt_N_ - tension) *
+                        (window(0, t1) + window(1, t1));
+    if (push > kReleaseJoltBW * subj_.mass_kg * kG) {
+      balance_pending_ = true;
+      // The swing foot comes down early (not before its own toe-off + a short swing).
+      const int leg = next_leg_;
+      const double earliest = std::max(t1 + kBalanceStepDelay_s, steps_[leg].off_s + kMinSwingStride * stride0_s_);
+      if (steps_[leg].off_s < t1 && earliest < next_hs_s_) next_hs_s_ = earliest;
+    }
+  }
+  const double lag = std::max(1e-3, subj_.load_response_lag_s);
+  felt_N_ += (tension - felt_N_) * (1.0 - std::exp(-dt / lag));
+}
+
+// [control thread] The load-response window of a leg at t: sin(π (ph − a)/(1 − a))
+// over the stance phase ph ∈ [a, 1] of a step that answers load, else 0.
+double Walker::window(int leg, double t) const noexcept {
+  const Step& st = steps_[leg];
+  if (!st.load_response || t < st.g_on_s || t > st.g_off_s || st.g_off_s <= st.g_on_s) return 0.0;
+  const double ph = (t - st.g_on_s) / (st.g_off_s - st.g_on_s);
+  if (ph <= kLoadWindowStart) return 0.0;
+  return std::sin(kPi * (ph - kLoadWindowStart) / (1.0 - kLoadWindowStart));
+}
+
+// [control thread]
+double Walker::grf_N(int leg, double t, double v) const noexcept {
   if (mode_ != WalkerMode::kWalking && mode_ != WalkerMode::kStopping) return 0.0;
   const Step& st = steps_[leg];
   if (t < st.g_on_s || t > st.g_off_s || st.g_off_s <= st.g_on_s) return 0.0;
   const double ph = (t - st.g_on_s) / (st.g_off_s - st.g_on_s);
   const double s = std::sin(2.0 * kPi * ph);
-  return ph < 0.5 ? -st.brake_N * s : -st.prop_N * s;
+  // A braking force only decelerates a body moving forward: it fades out
+  // below kBrakeFadeSpeed (it cannot push a person who has stopped backwards).
+  const double lobe = ph < 0.5 ? -st.brake_N * s * std::clamp(v / kBrakeFadeSpeed_m_s, 0.0, 1.0) : -st.prop_N * s;
+  return lobe + subj_.load_response_gain * felt_N_ * window(leg, t);
 }
 
 // [control thread]
@@ -280,7 +400,7 @@ double Walker::force_N(double t, double x, double v) const noexcept {
   }
   switch (mode_) {
     case WalkerMode::kWalking:
-    case WalkerMode::kStopping: return grf_N(0, t) + grf_N(1, t);
+    case WalkerMode::kStopping: return grf_N(0, t, v) + grf_N(1, t, v);
     case WalkerMode::kReturning: {
       const double vr = -plan_.return_speed_m_s * std::clamp((x - plan_.start_x_m) / 0.5, 0.0, 1.0);
       return m * (vr - v) / kReturnTau_s;

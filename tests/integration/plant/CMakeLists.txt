@@ -5,7 +5,7 @@ if(NOT TARGET gpt_plant OR NOT TARGET gpt_core)
   return()
 endif()
 gpt_add_gtest(NAME gpt_plant_integration_test
-  SOURCES test_verification.cpp test_physics.cpp test_backend.cpp test_walker.cpp test_same_loop.cpp
+  SOURCES test_verification.cpp test_physics.cpp test_backend.cpp test_walker.cpp test_walker_gait.cpp test_same_loop.cpp
   LIBS gpt_assembly gpt_plant gpt_core gpt_recording
   LABELS integration
   TIMEOUT 200)
@@ -34,3 +34,21 @@ gpt_add_gtest(NAME gpt_fault_matrix_test
   LABELS integration
   TIMEOUT 600)
 target_compile_definitions(gpt_fault_matrix_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The pilot study of §3.4.2 on the simulated participant and on other walkers:
+# gptd --sim --fast on config/scenarios/pilot-*.yaml, gpt-analyze --json on the
+# recordings, the §3.5.2 pattern asserted (pytest; skipped without the Python
+# packages of tools/setup).
+execute_process(COMMAND ${GPT_PYTHON3} -c "import pytest, yaml" RESULT_VARIABLE _gpt_pilot_py_rc
+  OUTPUT_QUIET ERROR_QUIET)
+if(GPT_ANALYSIS_PYTHON_OK AND _gpt_pilot_py_rc EQUAL 0)
+  add_test(NAME plant.pilot_pattern
+    COMMAND ${GPT_PYTHON3} -m pytest -rs -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_pilot_pattern.py)
+  set_tests_properties(plant.pilot_pattern PROPERTIES
+    LABELS integration TIMEOUT 600
+    ENVIRONMENT "GPT_BUILD_DIR=${CMAKE_BINARY_DIR};GPT_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg"
+    SKIP_REGULAR_EXPRESSION "= [0-9]+ skipped in")
+else()
+  add_test(NAME plant.pilot_pattern COMMAND ${CMAKE_COMMAND} -E echo
+    "skipped: ${GPT_PYTHON3} lacks numpy/scipy/pandas/matplotlib/yaml/pytest (see tools/setup)")
+  set_tests_properties(plant.pilot_pattern PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "skipped:")
+endif()

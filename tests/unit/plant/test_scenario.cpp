@@ -445,3 +445,22 @@ TEST(ShippedScenarios, HemipareticAndFaultExamples) {
       EXPECT_EQ(e.duration_s, 0.0);     // until the end: Motor Error is latched
     }
 }
+
+// The gait as a whole: both stances must outlast half a stride (no flight
+// phase while walking) and leave a swing; the paretic stance may be longer
+// than the other leg's (scale up to 1.5).
+TEST(ScenarioLoader, GaitWithAFlightPhaseOrNoSwingIsAnError) {
+  const std::string head = "end_time_s: 10\nsubject:\n  stance_fraction: 0.6\n";
+  // 0.6 × 0.8 = 0.48 of the stride: both feet off the ground 2 % of it.
+  EXPECT_TRUE(has_issue(issues_of(head + "  paretic_stance_scale: 0.8\n"), "subject.paretic_stance_scale", 4, 25,
+                        "flight phase"));
+  // 0.6 × 1.5 = 0.9: no swing worth the name.
+  EXPECT_TRUE(has_issue(issues_of(head + "  paretic_stance_scale: 1.5\n"), "subject.paretic_stance_scale", 4, 25,
+                        "swing"));
+  EXPECT_TRUE(has_issue(issues_of(head + "  paretic_stance_scale: 1.6\n"), "subject.paretic_stance_scale", 4, 25,
+                        "out of range"));
+  // A longer paretic stance (0.6 × 1.3 = 0.78) loads.
+  const gp::Scenario s = gp::load_scenario_string(head + "  paretic_stance_scale: 1.3\n", "ok.yaml");
+  EXPECT_DOUBLE_EQ(s.subject.paretic_stance_scale, 1.3);
+  EXPECT_TRUE(issues_of(head + "  paretic_stance_scale: 0.85\n").empty()) << "0.6 × 0.85 = 0.51: short double support, no flight";
+}

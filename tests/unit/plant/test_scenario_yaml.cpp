@@ -55,6 +55,8 @@ void expect_same_values(const gp::Scenario& a, const gp::Scenario& b) {
   SAME(subject.stride_variability);
   SAME(subject.regulator_gain);
   SAME(subject.max_propulsion_scale);
+  SAME(subject.load_response_gain);
+  SAME(subject.load_response_lag_s);
   SAME(walk.kind);
   SAME(walk.start_x_m);
   SAME(walk.distance_m);

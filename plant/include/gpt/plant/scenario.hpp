@@ -71,9 +71,12 @@ struct SubjectParams {
   double cadence_steps_min = 110.0;        ///< steps per minute (two steps per stride)
   double stance_fraction = 0.60;           ///< of the stride, DESIGN §7
   /// Hemiparesis (Bowden et al. 2006): paretic share of total propulsion;
-  /// 0.5 = symmetric. The paretic leg also gets a shorter single-limb stance.
+  /// 0.5 = symmetric. The paretic stance may be shorter or longer.
   double paretic_propulsion_share = 0.5;
-  double paretic_stance_scale = 1.0;       ///< paretic stance duration × this (≤ 1)
+  /// Paretic stance duration × this, in (0, 1.5]; the loader requires
+  /// stance_fraction × paretic_stance_scale in (0.5, 0.9): walking has no
+  /// flight phase (both stances longer than half a stride) and some swing.
+  double paretic_stance_scale = 1.0;
   bool paretic_is_resisted = true;         ///< the resisted leg is the paretic one
   double walking_angle_rad = 0.0;          ///< §3.7 angle α to the device axis
   double reaction_time_s = 0.5;            ///< Start pressed → first step
@@ -84,6 +87,12 @@ struct SubjectParams {
   /// the person can find (× normal).
   double regulator_gain = 0.5;
   double max_propulsion_scale = 2.0;
+  /// Stance-phase load response (docs/plant.md §Walker "Answering resistance"):
+  /// the leg in stance adds load_response_gain × the felt cable tension to its
+  /// AP-GRF from mid-stance to toe-off (a sin window over 20–100 % of stance);
+  /// the felt tension is the cable tension through a first-order lag.
+  double load_response_gain = 1.3;
+  double load_response_lag_s = 0.05;
 };
 
 enum class SubjectKind : std::uint8_t { kWalker = 0, kHand = 1 };

@@ -51,14 +51,18 @@ struct Step {
   double g_off_s = 0.0;
   double brake_N = 0.0;   ///< peak braking (first half of the window)
   double prop_N = 0.0;    ///< peak propulsion (second half)
+  bool load_response = false;  ///< the leg answers the cable load it works against (not in stopping steps)
 };
 
 class Walker {
  public:
   Walker(const Scenario& s, std::uint64_t seed);
 
-  /// [control thread] Start pressed (other trial events are ignored: the person walks to the end).
+  /// [control thread] Start pressed.
   void on_start(double t_s) noexcept;
+  /// [control thread] Stop pressed: a walking person comes to a halt in the
+  /// next two steps (stopping steps planned from the next heel strike).
+  void on_stop(double t_s) noexcept;
 
   /// [control thread] Before integrating [t0, t1]: plan steps, change modes.
   /// Returns true when the external force law changes discontinuously
@@ -69,10 +73,14 @@ class Walker {
 
   /// [control thread] External (ground/hand) force on the pelvis at t, + away.
   double force_N(double t_s, double x_m, double v_m_s) const noexcept;
-  /// [control thread] GRF of one leg at t (+ propulsion); 0 when not walking.
-  double grf_N(int leg, double t_s) const noexcept;
+  /// [control thread] GRF of one leg at t with pelvis speed v (+ propulsion); 0 when not walking.
+  double grf_N(int leg, double t_s, double v_m_s) const noexcept;
   bool contact(int leg, double t_s) const noexcept;
   const Step& last_step(int leg) const noexcept { return steps_[leg]; }
+  /// The cable tension the person feels (low-passed, docs/plant.md §Walker) [N].
+  double felt_tension_N() const noexcept { return felt_N_; }
+  /// Steps to regain balance taken so far (after a sudden release).
+  int balance_steps() const noexcept { return balance_steps_; }
 
   WalkerMode mode() const noexcept { return mode_; }
   bool attached() const noexcept { return attached_; }
@@ -89,6 +97,9 @@ class Walker {
  private:
   void plan_step(double t_hs, double t_s, double x, double v) noexcept;
   void depart(double t0) noexcept;
+  double window(int leg, double t_s) const noexcept;
+  double mean_speed(double t_s, double x, double v) const noexcept;
+  double predict_stop_x(double t_hs, double t0, double x, double v) const noexcept;
 
   SubjectParams subj_;
   WalkPlan plan_;
@@ -108,6 +119,13 @@ class Walker {
   int stop_steps_ = 0;      ///< 0 = walking; 1, 2 = stop steps planned; 3 = closing step planned
   double stop_end_s_ = 0.0;
   double impulse_Ns_ = 0.0; ///< cable impulse since the last planned step
+  double drag_N_ = 0.0;     ///< mean cable pull over the last step
+  double brake0_N_ = 137.0; ///< nominal peak braking at the preferred speed (bounded by speed)
+  double t_period0_s_ = 0.0;  ///< start of the current control period
+  double felt_N_ = 0.0;       ///< cable tension felt through the pelvis, first-order lag
+  bool stop_requested_ = false;
+  bool balance_pending_ = false;  ///< a sudden release was felt: the next step is a balance step
+  int balance_steps_ = 0;
   int hs_count_ = 0;           ///< steps planned in this walk (up to 2 remembered)
   double hs_t_s_[2] = {0, 0};  ///< times and pelvis positions where the last two steps were planned ([0] newest)
   double hs_x_m_[2] = {0, 0};
