@@ -454,9 +454,9 @@ TEST(ScenarioLoader, GaitWithAFlightPhaseOrNoSwingIsAnError) {
   // 0.6 × 0.8 = 0.48 of the stride: both feet off the ground 2 % of it.
   EXPECT_TRUE(has_issue(issues_of(head + "  paretic_stance_scale: 0.8\n"), "subject.paretic_stance_scale", 4, 25,
                         "flight phase"));
-  // 0.6 × 1.5 = 0.9: no swing worth the name.
-  EXPECT_TRUE(has_issue(issues_of(head + "  paretic_stance_scale: 1.5\n"), "subject.paretic_stance_scale", 4, 25,
-                        "swing"));
+  // 0.65 × 1.4 = 0.91: no swing worth the name.
+  EXPECT_TRUE(has_issue(issues_of("end_time_s: 10\nsubject:\n  stance_fraction: 0.65\n  paretic_stance_scale: 1.4\n"),
+                        "subject.paretic_stance_scale", 4, 25, "swing"));
   EXPECT_TRUE(has_issue(issues_of(head + "  paretic_stance_scale: 1.6\n"), "subject.paretic_stance_scale", 4, 25,
                         "out of range"));
   // A longer paretic stance (0.6 × 1.3 = 0.78) loads.
