@@ -1,8 +1,9 @@
 // The simulated walker's steady state in the closed loop (plant + control core
 // with the seed's settings): without resistance the person walks at the
 // preferred speed (SubjectParams::speed_m_s, stride-mean), sustained resistance
-// makes the speed sag and raises the resisted leg's push-off, and the
-// hemiparetic subject keeps its paretic propulsion share (Bowden et al. 2006).
+// makes the speed sag and raises the resisted leg's push-off (its stance-phase
+// load response) but not the unresisted leg's, and the hemiparetic subject
+// keeps its paretic propulsion share (Bowden et al. 2006).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -90,8 +91,9 @@ TEST(Walker, SteadySpeedWithoutResistanceIsPreferredSpeed) {
   EXPECT_NEAR(st.mean(), s.subject.speed_m_s, 0.03 * s.subject.speed_m_s);
 }
 
-// Sustained resistance: the compensation (kResistanceCompensation < 1) lets
-// speed sag, and the person pushes off harder with the resisted leg.
+// Sustained resistance: the resisted leg answers the cable load within its own
+// stance (docs/plant.md §Walker "Answering resistance"), not all of it, so
+// speed sags; the unresisted leg's push-off stays within 10 %.
 TEST(Walker, SustainedResistanceLowersSpeedAndRaisesResistedPropulsion) {
   const Scenario s0 = load("verification-0bl.yaml");
   const Scenario s60 = load("verification-60bl.yaml");
@@ -102,6 +104,8 @@ TEST(Walker, SustainedResistanceLowersSpeedAndRaisesResistedPropulsion) {
   EXPECT_LT(b.mean(), 0.95 * a.mean()) << "speed sags under 84 N";
   EXPECT_GT(b.mean(), 0.5 * a.mean()) << "but the person keeps walking";
   EXPECT_GT(b.prop_r_per_stride(), 1.1 * a.prop_r_per_stride()) << "resisted-leg propulsion impulse rises";
+  const double ur_a = a.prop_ur_Ns / a.strides, ur_b = b.prop_ur_Ns / b.strides;
+  EXPECT_NEAR(ur_b, ur_a, 0.10 * ur_a) << "the unresisted leg does not make up the lost speed";
 }
 
 // Moderate hemiparesis (Bowden et al. 2006: paretic share 0.36), 0.5 m/s:

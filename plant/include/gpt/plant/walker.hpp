@@ -1,15 +1,18 @@
 // gpt/plant/walker.hpp — the simulated person: a gait clock, per-leg
-// anterior–posterior ground reaction forces on a point-mass pelvis, a
-// stride-to-stride speed regulator, optional hemiparesis, and the trial
-// structure (stand, walk away, stop, detach, walk back). For the force
-// display (§2.5) a hand-held user moving away and back.
+// anterior–posterior ground reaction forces on a point-mass pelvis (braking
+// bounded by speed, a stance-phase response to the cable load the leg works
+// against), a stride-to-stride speed regulator, optional hemiparesis, and
+// the trial structure (stand, walk away, stop at the end of the walkway or
+// when told, detach, walk back), with a balance step after a sudden
+// release. For the force display (§2.5) a hand-held user moving away and
+// back. docs/plant.md §Walker.
 //
-// Inputs: trial events (Start), the pelvis state at each control-period
+// Inputs: trial events (Start, Stop), the pelvis state at each control-period
 // boundary, the cable impulse of each period. Outputs: the external force on
 // the pelvis F(t, x, v) for the model (a pure function between period
 // boundaries), true foot contacts and stance intervals, attach/detach.
-// State: the mode, the planned steps, the RNG. Deterministic given the seed.
-// Legs: 0 = resisted, 1 = unresisted.
+// State: the mode, the planned steps, the felt cable tension, the RNG.
+// Deterministic given the seed. Legs: 0 = resisted, 1 = unresisted.
 #pragma once
 
 #include <cstdint>
