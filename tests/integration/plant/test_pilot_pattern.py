@@ -30,6 +30,7 @@ GPTD = os.path.join(BUILD_DIR, "bin", "gptd")
 ANALYZE = os.path.join(BUILD_DIR, "bin", "gpt-analyze")
 
 LEVELS = (0, 20, 30, 40, 50, 60)
+OTHER_TRIALS = 3
 P_MAX = 0.05
 UR_PEAK_TOL = 0.10
 
@@ -51,12 +52,19 @@ def _need(path):
 
 
 def _scenario(level, overrides, outdir):
+    """The shipped pilot scenario, or for another walker its subject
+    overridden and its script cut to the first OTHER_TRIALS trials (to keep
+    the test's run time down; each trial still gives 20-30 steps per leg)."""
     src = os.path.join(SOURCE_DIR, "config", "scenarios", f"pilot-{level}bl.yaml")
     if not overrides:
         return src
     with open(src) as f:
         s = yaml.safe_load(f)
     s["subject"].update(overrides)
+    starts = [c["t_s"] for c in s["script"] if c["command"] == "start"]
+    cut = starts[OTHER_TRIALS]
+    s["script"] = [c for c in s["script"] if c["t_s"] < cut]
+    s["end_time_s"] = cut - 1
     path = os.path.join(outdir, f"pilot-{level}bl.yaml")
     with open(path, "w") as f:
         yaml.safe_dump(s, f, sort_keys=False)
