@@ -18,7 +18,8 @@
 //   subject:  { mass_kg, speed_m_s, cadence_steps_min, stance_fraction,
 //               paretic_propulsion_share, paretic_stance_scale, paretic_is_resisted,
 //               walking_angle_rad, reaction_time_s, stride_variability,
-//               regulator_gain, max_propulsion_scale, load_response_gain, load_response_lag_s }
+//               regulator_gain, max_propulsion_scale, load_response_gain, load_response_lag_s,
+//               adaptation_rate }
 //   walk:     { kind: walker|hand, start_x_m, distance_m, detach_delay_s,
 //               return_speed_m_s, hand_speed_m_s, hand_travel_m, hand_pause_s,
 //               hand_speed_step_m_s }
@@ -146,6 +147,7 @@ void read_subject(yc::Reader r, SubjectParams& p) {
   r.opt("max_propulsion_scale", p.max_propulsion_scale, yc::between(1.0, 5.0));
   r.opt("load_response_gain", p.load_response_gain, yc::between(0.0, 3.0));
   r.opt("load_response_lag_s", p.load_response_lag_s, yc::between(0.001, 0.5));
+  r.opt("adaptation_rate", p.adaptation_rate, yc::between(0.0, 1.0));
   // The gait as a whole: heel strikes alternate every half stride, so each
   // leg's stance must outlast half a stride or both feet are off the ground
   // (a flight phase: running, not walking), and leave a swing.
@@ -617,6 +619,7 @@ std::string to_yaml(const Scenario& s) {
       .real("max_propulsion_scale", p.max_propulsion_scale)
       .real("load_response_gain", p.load_response_gain)
       .real("load_response_lag_s", p.load_response_lag_s)
+      .real("adaptation_rate", p.adaptation_rate)
       .end();
   const WalkPlan& w = s.walk;
   o.begin("walk")

@@ -169,6 +169,9 @@ void Walker::plan_step(double t_hs, double t_s, double x, double v) noexcept {
   // stride-to-stride regulator sees only what that answer leaves.
   const double net_Ns = subj_.regulator_gain * subj_.mass_kg * (v_target - v_reg);
   double prop_Ns = leg_prop_scale * st.brake_N * shape + net_Ns;
+  // Use-dependent adaptation carried from earlier trials (off by default):
+  // the resisted leg keeps part of the push-off it learned against the cable.
+  if (leg == 0) prop_Ns += adapt_Ns_;
   st.load_response = stop_steps_ == 0;
   if (stop_steps_ > 0) {
     // Stopping: no push-off; braking takes out half the remaining momentum per step.
@@ -179,6 +182,7 @@ void Walker::plan_step(double t_hs, double t_s, double x, double v) noexcept {
     balance_pending_ = false;
     ++balance_steps_;
   }
+  if (leg == 0 && stop_steps_ == 0) ++load_steps_;
   st.prop_N = std::clamp(prop_Ns / shape, 0.0, subj_.max_propulsion_scale * prop0_N_ * leg_prop_scale * shape0 / shape);
   if (stop_steps_ == 2) st.off_s = kForever;  // the last stop step: this foot stays down
   if (stop_steps_ == 3) {                     // closing step: the other foot comes down and stays
@@ -272,6 +276,11 @@ bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
       if (mode_ == WalkerMode::kStopping && t0 >= stop_end_s_) {
         mode_ = WalkerMode::kHold;
         t_mode_s_ = t0;
+        // The walk is over: move the carried-over push-off toward the load
+        // response the resisted leg gave per step in this walk.
+        if (load_steps_ > 0) adapt_Ns_ += subj_.adaptation_rate * (load_Ns_ / load_steps_ - adapt_Ns_);
+        load_Ns_ = 0.0;
+        load_steps_ = 0;
         x_hold_m_ = x + v / (2.0 * kPi * kStandHz);
         reinit = true;
       }
@@ -341,6 +350,7 @@ void Walker::end_period(double t1, double /*x*/, double /*v*/, double cable_impu
       if (steps_[leg].off_s < t1 && earliest < next_hs_s_) next_hs_s_ = earliest;
     }
   }
+  if (walking && stop_steps_ == 0) load_Ns_ += subj_.load_response_gain * felt_N_ * window(0, t1) * dt;
   const double lag = std::max(1e-3, subj_.load_response_lag_s);
   felt_N_ += (tension - felt_N_) * (1.0 - std::exp(-dt / lag));
 }

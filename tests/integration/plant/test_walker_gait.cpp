@@ -239,4 +239,29 @@ TEST(WalkerGait, SuddenReleaseGivesABoundedLurchAndABalanceStep) {
   }
 }
 
+// Adaptation across trials (SubjectParams::adaptation_rate, off by default):
+// three trials at 60 % BL, then two at 0 N. Off, the 0 N trials are as
+// symmetric as ever; on, the resisted leg keeps part of the push-off it
+// learned (an after-effect, as the seed's post-training θ, §3.5.2).
+TEST(WalkerGait, AdaptationCarriesPushOffIntoLaterTrials) {
+  Scenario s = load("pilot-60bl.yaml");
+  for (auto& c : s.script)
+    if (c.kind == ScriptKind::kStart && c.t_s > 150.0) c.force_N = 0.0;
+  auto theta_after = [](const std::vector<Sample>& v, double t0) {
+    double pr = 0.0, pu = 0.0;
+    for (const Sample& a : v)
+      if (a.t_s >= t0 && a.mode == WalkerMode::kWalking) {
+        pr += std::max(0.0, a.grf_r_N);
+        pu += std::max(0.0, a.grf_ur_N);
+      }
+    return (pr - pu) / (pr + pu);
+  };
+  const double off = theta_after(run_closed_loop(s, seed_params()).samples, 181.0);
+  s.subject.adaptation_rate = 0.5;
+  const double on = theta_after(run_closed_loop(s, seed_params()).samples, 181.0);
+  std::printf("[adaptation] θ of the two 0 N trials after three at 60 %% BL: off %+.3f, rate 0.5 %+.3f\n", off, on);
+  EXPECT_LT(std::fabs(off), 0.03) << "no carry-over when off (the subject's unresisted share is 0.49)";
+  EXPECT_GT(on, off + 0.03);
+}
+
 }  // namespace

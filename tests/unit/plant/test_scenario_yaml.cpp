@@ -57,6 +57,7 @@ void expect_same_values(const gp::Scenario& a, const gp::Scenario& b) {
   SAME(subject.max_propulsion_scale);
   SAME(subject.load_response_gain);
   SAME(subject.load_response_lag_s);
+  SAME(subject.adaptation_rate);
   SAME(walk.kind);
   SAME(walk.start_x_m);
   SAME(walk.distance_m);

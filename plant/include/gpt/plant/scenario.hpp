@@ -93,6 +93,11 @@ struct SubjectParams {
   /// the felt tension is the cable tension through a first-order lag.
   double load_response_gain = 1.3;
   double load_response_lag_s = 0.05;
+  /// Adaptation across trials (0 = off): after each walk the resisted leg's
+  /// carried-over push-off moves this fraction of the way toward the mean
+  /// load-response impulse it gave per step in that walk, and is added to
+  /// its push-off in later walks (an after-effect; docs/plant.md §Walker).
+  double adaptation_rate = 0.0;
 };
 
 enum class SubjectKind : std::uint8_t { kWalker = 0, kHand = 1 };

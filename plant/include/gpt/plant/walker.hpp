@@ -84,6 +84,8 @@ class Walker {
   double felt_tension_N() const noexcept { return felt_N_; }
   /// Steps to regain balance taken so far (after a sudden release).
   int balance_steps() const noexcept { return balance_steps_; }
+  /// Push-off impulse per resisted-leg step carried over from earlier trials [N·s] (0 unless adaptation_rate > 0).
+  double adaptation_Ns() const noexcept { return adapt_Ns_; }
 
   WalkerMode mode() const noexcept { return mode_; }
   bool attached() const noexcept { return attached_; }
@@ -127,6 +129,9 @@ class Walker {
   double t_period0_s_ = 0.0;  ///< start of the current control period
   double felt_N_ = 0.0;       ///< cable tension felt through the pelvis, first-order lag
   bool stop_requested_ = false;
+  double load_Ns_ = 0.0;    ///< resisted leg's load-response impulse in this walk
+  int load_steps_ = 0;      ///< resisted-leg steps in this walk
+  double adapt_Ns_ = 0.0;   ///< push-off impulse per resisted step carried across trials (SubjectParams::adaptation_rate)
   bool balance_pending_ = false;  ///< a sudden release was felt: the next step is a balance step
   int balance_steps_ = 0;
   int hs_count_ = 0;           ///< steps planned in this walk (up to 2 remembered)
