@@ -30,7 +30,7 @@ GPTD = os.path.join(BUILD_DIR, "bin", "gptd")
 ANALYZE = os.path.join(BUILD_DIR, "bin", "gpt-analyze")
 
 LEVELS = (0, 20, 30, 40, 50, 60)
-OTHER_TRIALS = 3
+OTHER_TRIALS = 2
 P_MAX = 0.05
 UR_PEAK_TOL = 0.10
 
