@@ -136,7 +136,9 @@ namespace {
 TEST(ShippedScripts, FitTheWalker) {
   const char* files[] = {"default.yaml",           "fault-example.yaml",     "hemiparetic-example.yaml",
                          "verification-0bl.yaml",  "verification-20bl.yaml", "verification-30bl.yaml",
-                         "verification-40bl.yaml", "verification-50bl.yaml", "verification-60bl.yaml"};
+                         "verification-40bl.yaml", "verification-50bl.yaml", "verification-60bl.yaml",
+                         "pilot-0bl.yaml",         "pilot-20bl.yaml",        "pilot-30bl.yaml",
+                         "pilot-40bl.yaml",        "pilot-50bl.yaml",        "pilot-60bl.yaml"};
   for (const char* file : files) {
     SCOPED_TRACE(file);
     const Scenario s = load(file);
