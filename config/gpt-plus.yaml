@@ -41,6 +41,7 @@ gait:
   link_timeout_s: 0.1           # radio frame older than this = link lost (frames at 100 Hz, §3.3.1)
   check_plausibility: true      # switch pattern vs gait: stuck/dead switch = fault, no resistance (DESIGN §9.9)
   plausible_strides: 2          # resisted strides without a violation before resistance resumes
+  dead_switch_strides: 2        # a switch that worked, then unchanged over 2 strides of its own foot: dead (0 = off)
 
 supervisor:
   resisting_timer_s: 0.1        # Fig. 3.6 Resisting Timer delay (not printed in the seed; see params.hpp)

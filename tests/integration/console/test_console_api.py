@@ -194,14 +194,16 @@ def test_a_console_killed_mid_trial_leaves_the_trial_running_and_another_console
     # The other console stops it; the trial's recording is complete.
     accepted(console, {"kind": "stop"})
     console.wait(state_is("Idle"), 10, "Idle after the other console's Stop")
-    t_end = time.monotonic() + 15
+    # The trial's YAML says "status: recording" until its recording has ended
+    # (after the release), then complete.
+    t_end = time.monotonic() + 20
     while True:
-        done = [y for y in daemon["record_dir"].glob("*.yaml") if "subject: 7" in y.read_text()]
-        if done or time.monotonic() > t_end:
+        mine = [y for y in daemon["record_dir"].glob("*.yaml") if "subject: 7" in y.read_text()]
+        if (mine and "status: recording" not in mine[-1].read_text()) or time.monotonic() > t_end:
             break
         time.sleep(0.2)
-    assert done, f"no trial YAML of subject 7 in {daemon['record_dir']}"
-    text = done[-1].read_text()
+    assert mine, f"no trial YAML of subject 7 in {daemon['record_dir']}"
+    text = mine[-1].read_text()
     assert "status: complete" in text, text[:800]
 
 
