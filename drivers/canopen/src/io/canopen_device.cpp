@@ -94,6 +94,14 @@ CanopenDevice::~CanopenDevice() {
   if (transport_) transport_->close();
 }
 
+std::string CanopenDevice::detail() const {
+  if (!error_text_.empty()) return error_text_;
+  const CanopenStats s = stats();
+  if (s.link_lost) return std::string("canopen ") + c_.name + ": link lost";
+  if (s.fault == MasterFault::kNone) return {};
+  return std::string("canopen ") + c_.name + ": " + to_string(s.fault);
+}
+
 CanopenStats CanopenDevice::stats() const noexcept {
   CanopenStats s{};
   (void)latest_.read(s, 64);

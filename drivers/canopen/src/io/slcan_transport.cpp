@@ -99,8 +99,27 @@ LinkStatus SlcanTransport::open() {
   }
   split_.reset();
   at_ = len_ = 0;
-  // Close first (a channel left open refuses S), answer ignored: BEL when closed.
+  // Close first (a channel left open refuses S), answer ignored: BEL when
+  // closed. Then drop whatever the adapter still sends until it has been
+  // quiet for a while: frames of the channel it had open, and answers meant
+  // for a previous host (a stale answer read as the answer to S or O would
+  // shift every answer by one).
   LinkStatus r = command("C\r", false);
+  if (r == LinkStatus::kOk) {
+    const double quiet_s = 0.02, until = now_s() + 10 * c_.answer_timeout_s;
+    while (now_s() < until) {
+      at_ = len_ = 0;
+      const LinkStatus f = fill(quiet_s);
+      if (f == LinkStatus::kTimeout) break;  // quiet
+      if (f != LinkStatus::kOk) {
+        r = f;
+        error_ = "slcan " + c_.path + ": draining the adapter: " + port_.error();
+        break;
+      }
+    }
+    at_ = len_ = 0;
+    split_.reset();
+  }
   if (r == LinkStatus::kOk) {
     const char bitrate_cmd[] = {'S', static_cast<char>('0' + code), '\r', '\0'};
     r = command(bitrate_cmd, true);

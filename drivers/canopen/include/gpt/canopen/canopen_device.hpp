@@ -121,6 +121,9 @@ class CanopenDevice : public Device {
   CanopenStats stats() const noexcept;
   /// Service thread: why the last configure/activate failed ("" if none).
   const std::string& last_error_text() const noexcept { return error_text_; }
+  /// Device::detail: the last bring-up failure, else the master's fault of a
+  /// running link (heartbeat lost, EMCY, ...), else "".
+  std::string detail() const override;
   /// Motor current → 0x6071 per mille (direction, rated current, max), NaN → 0.
   std::int16_t torque_permille(double motor_current_A) const noexcept;
   /// 0x6064 increments → gptd encoder counts (direction, counts per rev).
