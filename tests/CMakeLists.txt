@@ -1,8 +1,10 @@
 include(GoogleTest)
 
-# gpt_add_gtest(NAME name SOURCES ... LIBS ... LABELS ...)
+# gpt_add_gtest(NAME name SOURCES ... LIBS ... LABELS ... [RESOURCE_LOCK lock])
+# RESOURCE_LOCK: the executable's tests never run at the same time as any
+# other test holding the same lock (tests sharing one DDS domain).
 function(gpt_add_gtest)
-  cmake_parse_arguments(A "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "" "NAME;TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${A_NAME} ${A_SOURCES})
   target_link_libraries(${A_NAME} PRIVATE ${A_LIBS} GTest::gtest GTest::gtest_main gpt_warnings)
   target_include_directories(${A_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
@@ -10,7 +12,11 @@ function(gpt_add_gtest)
     set(A_TIMEOUT 300)
   endif()
   # Every test that touches DDS stays on the loopback interface.
-  gtest_discover_tests(${A_NAME} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT}
+  set(lock)
+  if(A_RESOURCE_LOCK)
+    set(lock RESOURCE_LOCK ${A_RESOURCE_LOCK})
+  endif()
+  gtest_discover_tests(${A_NAME} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT} ${lock}
     ENVIRONMENT "CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/config/dds/loopback.xml"
     DISCOVERY_TIMEOUT 60)
 endfunction()
