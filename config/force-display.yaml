@@ -73,6 +73,9 @@ supervisor:
   reel_stall_speed_rad_s: 2.0   # Reeling stops when the cable comes in slower than this ...
   reel_stall_s: 0.3             # ... for this long (v_des = 25.13 rad/s is reached within ≈ 0.1 s)
   load_cell_timeout_s: 0.1      # load-cell samples (62.5 Hz, §2.2.2) older than this are not used
+  free_pull_N: 14.0              # a pull with the brake off (free phase) ends the trial; 0 = off
+  free_pull_window_s: 0.1       # ... held this long ...
+  free_pull_settle_s: 0.3       # ... once the brake command has been 0 A this long (field decay, §3.3.3)
 
 force_display:
   actuators: both               # Fig. 2.3c: both actuators on the shaft (brake_only / motor_only: one off it)

@@ -71,7 +71,7 @@ bool releasing, stop_pending, motor_off, bound_latch, backend_fault;
 byte ep, tm, ph, phase, rel;
 /* inputs of the tick (reset after it, so they do not grow the state space) */
 byte gait, cmd, fault, rev;
-bool link, fresh, pattern, dev, tether, tension_high, early, enc_stale;
+bool link, fresh, pattern, dev, tether, tension_high, early, enc_stale, pull;
 /* locals of one tick */
 bool changed, brake_was_on, cmd_ok;
 byte before, now_phase;
@@ -98,6 +98,8 @@ inline pick_inputs() {
      if :: enc_stale = false :: enc_stale = true fi;
      if :: st == RT -> if :: fresh = true :: fresh = false fi :: else -> skip fi;
      if :: st == RES -> if :: early = false :: early = true fi :: else -> skip fi;
+     /* the cable pulled with the brake off for the window (kFaultFreePull) */
+     if :: st == NONRES -> if :: pull = false :: pull = true fi :: else -> skip fi;
      if :: cmd = C_NONE :: cmd = C_STOP fi
   :: st == IDLE ->
      if :: cmd = C_NONE :: cmd = C_START :: cmd = C_REEL; if :: tether = false :: tether = true fi
@@ -121,7 +123,7 @@ inline pick_inputs() {
 inline clear_inputs() {
   gait = 0; cmd = 0; fault = 0; rev = 0;
   link = false; fresh = false; pattern = false; dev = false; tether = false; tension_high = false;
-  early = false; enc_stale = false;
+  early = false; enc_stale = false; pull = false;
   changed = false; brake_was_on = false; cmd_ok = false; before = 0; now_phase = 0
 }
 
@@ -254,7 +256,9 @@ inline automatic() {
      if
      :: stop_pending ->
         if :: (!releasing || rel == 0) -> GO(NONRES, IDLE, T_ReleaseDone) :: else -> skip fi
-     :: !stop_pending && link && gait == G_SINGLE && !bound_latch && !pattern -> GO(NONRES, RES, T_GaitResist)
+     :: !stop_pending && pull && !BRAKE_ON -> GO(NONRES, IDLE, T_FreePull)
+     :: !stop_pending && !(pull && !BRAKE_ON) && link && gait == G_SINGLE && !bound_latch && !pattern ->
+        GO(NONRES, RES, T_GaitResist)
      :: else -> skip
      fi
   :: st == RES ->

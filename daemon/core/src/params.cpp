@@ -12,6 +12,7 @@ Params seed_behaviour_params() {
   p.supervisor.double_support_cap_s = 3600.0;
   p.gait.check_plausibility = false;
   p.supervisor.tether_check = false;
+  p.supervisor.free_pull_N = 0.0;
   return p;
 }
 

@@ -77,6 +77,8 @@ void Supervisor::reset() noexcept {
   reel_tension_since_s_ = reel_pulled_since_s_ = reel_slow_since_s_ = -1.0;
   calibrating_ = false;
   calibration_start_s_ = 0.0;
+  brake_free_since_s_ = 0.0;
+  free_pull_since_s_ = -1.0;
 }
 
 bool Supervisor::is_walking() const noexcept {
@@ -270,7 +272,7 @@ bool Supervisor::handle_command(const SupervisorInput& in, const OperatorCommand
       single_n_ = double_n_ = 0;  // the bounds learn this person's strides afresh
       single_next_ = double_next_ = 0;
       bound_latch_ = false;
-      faults_ &= ~(kFaultReelTimeout | kFaultLoopStall | kFaultTethered);
+      faults_ &= ~(kFaultReelTimeout | kFaultLoopStall | kFaultTethered | kFaultFreePull);
       if (!display && p_.calibration.enabled) {
         // §2.3.1: the brake steps through the schedule from this tick on.
         calibrating_ = true;
@@ -406,6 +408,9 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
       case State::kNonResisting:
         if (stop_pending_) {
           if (!releasing_ || t + kTimeEps_s >= release_end_s_) set_state(State::kIdle, t, ev, kReasonReleaseDone);
+        } else if (gpt && free_pull(in)) {
+          faults_ |= kFaultFreePull;
+          set_state(State::kIdle, t, ev, kReasonFreePull);
         } else if (gpt && g.link_ok && g.r_on && !g.ur_on && !bound_latch_ && !g.pattern_fault) {
           set_state(State::kResisting, t, ev);
         }
@@ -506,7 +511,26 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   faults_ = (faults_ & ~kLive) | live;
   pattern_violations_ = in.gait.violations;
   suspect_switches_ = in.gait.suspect_switches;
+  // The free phase begins on the first tick after the brake was last on.
+  if (state_ != State::kNonResisting || brake_on(t)) {
+    brake_free_since_s_ = t;
+    free_pull_since_s_ = -1.0;
+  }
   return decide(in);
+}
+
+// [control thread] Debounced on the frame clock like the runaway window: the
+// period that led to the first tick above the bound counts.
+bool Supervisor::free_pull(const SupervisorInput& in) noexcept {
+  const SupervisorParams& s = p_.supervisor;
+  const double t = in.t_s;
+  const bool settled = !brake_on(t) && t - brake_free_since_s_ + kTimeEps_s >= s.free_pull_settle_s;
+  if (s.free_pull_N <= 0.0 || calibrating_ || !settled || !in.tension_fresh || !(in.tension_N > s.free_pull_N)) {
+    free_pull_since_s_ = -1.0;
+    return false;
+  }
+  if (free_pull_since_s_ < 0.0) free_pull_since_s_ = t - in.dt_s;
+  return t - free_pull_since_s_ + kTimeEps_s >= s.free_pull_window_s;
 }
 
 Decision Supervisor::decide(const SupervisorInput& in) noexcept {

@@ -33,6 +33,7 @@ const char* trigger_name(Trigger t) noexcept {
     case Trigger::kReelTension: return "ReelTension";
     case Trigger::kReelPulled: return "ReelPulled";
     case Trigger::kReelStall: return "ReelStall";
+    case Trigger::kFreePull: return "FreePull";
   }
   return "Unknown";
 }

@@ -134,6 +134,7 @@ const char* transition_reason_name(std::uint32_t r) noexcept {
     case kReasonReelStall: return "reel_stall";
     case kReasonCalibrationDone: return "calibration_done";
     case kReasonCalibrationForce: return "calibration_force";
+    case kReasonFreePull: return "free_pull";
     default: return "unknown";
   }
 }

@@ -209,6 +209,105 @@ TEST(FaultMatrix, MotorRunawayLatchesMotorError) {
   }
 }
 
+// A motor that drives the reel way while the person walks away: the shaft
+// still pays out, so the §3.3.4 speed check cannot see it, and the person
+// feels the pull on top of every resisted step. The free-phase pull check
+// (load cell above supervisor.free_pull_N with the brake settled off) ends
+// the trial within a stride; the speed check latches Motor Error later,
+// when the person stops and the shaft turns the reel way.
+TEST(FaultMatrix, MotorRunawayWhileWalkingEndsTheTrial) {
+  const core::Params p = shipped_params();
+  const double stride_s = 1.09;
+  const double bound_s = stride_s + p.supervisor.free_pull_settle_s + p.supervisor.free_pull_window_s;
+  for (double amps : {-3.0, -2.0}) {
+    const double t_fault = 6.0;
+    const RunResult rr = run_closed_loop(trial({fault(t_fault, 0.0, FaultKind::kMotorRunaway, amps)}, 14.0, 20.0), p);
+    const double raised = first_time(rr.samples, 0.0, [](const Sample& a) { return has(a, core::kFaultFreePull); });
+    const double error_at = first_time(rr.samples, 0.0, [](const Sample& a) { return a.state == core::State::kMotorError; });
+    // The tension the person feels in the free phase (brake off for the
+    // settle time) before the fault and between the fault and the check.
+    double sum[2] = {0, 0};
+    int n[2] = {0, 0};
+    double brake_on_t = 0.0;
+    for (const Sample& a : rr.samples) {
+      if (a.brake_cmd_A > 0.0 || a.state != core::State::kNonResisting) brake_on_t = a.t_s;
+      if (a.t_s - brake_on_t < p.supervisor.free_pull_settle_s || a.t_s >= raised) continue;
+      const int k = a.t_s < t_fault ? 0 : 1;
+      sum[k] += a.tension_N;
+      ++n[k];
+    }
+    std::printf("[runaway %+.1f A while walking] free_pull at %.3f s (%.3f s after it began); free-phase tension "
+                "%.1f N before it, %.1f N with it; Motor Error at %.3f s\n",
+                amps, raised, raised - t_fault, n[0] ? sum[0] / n[0] : 0.0, n[1] ? sum[1] / n[1] : 0.0, error_at);
+    EXPECT_FALSE(any(rr.samples, 0.0, t_fault, [](const Sample& a) { return has(a, core::kFaultFreePull); }))
+        << "no pull before the fault";
+    ASSERT_GT(raised, t_fault);
+    EXPECT_LE(raised - t_fault, bound_s) << "caught within one stride + settle + window";
+    EXPECT_TRUE(error_at < 0.0 || error_at > raised) << "while walking the speed check cannot see it";
+    for (const Sample& a : rr.samples) {
+      if (a.t_s <= raised + 0.002) continue;
+      if (a.state == core::State::kMotorError) break;  // the person stopped: the speed check's lock
+      EXPECT_EQ(a.state, core::State::kIdle) << "t " << a.t_s;
+      EXPECT_EQ(a.brake_cmd_A, 0.0) << "no resisted step after the pull was seen, t " << a.t_s;
+      EXPECT_TRUE(has(a, core::kFaultFreePull));
+    }
+  }
+}
+
+// The check's bound against the drag of healthy walks: walkers of 0.6 to
+// 1.6 m/s and 50 to 110 kg at 0, 56 and 140 N never raise it.
+TEST(FaultMatrix, NoFreePullOnHealthyWalks) {
+  int runs = 0;
+  for (double speed : {0.6, 1.2, 1.6})
+    for (double mass : {50.0, 110.0})
+      for (double force : {0.0, 56.0, 140.0}) {
+        Scenario s = trial({}, 14.0, 15.0);
+        s.subject.speed_m_s = speed;
+        s.subject.mass_kg = mass;
+        s.subject.cadence_steps_min = speed < 1.0 ? 80.0 : (speed > 1.4 ? 125.0 : 110.0);
+        s.script[0].force_N = force;
+        const RunResult rr = run_closed_loop(s, shipped_params());
+        ++runs;
+        EXPECT_FALSE(any(rr.samples, 0.0, 15.0, [](const Sample& a) { return has(a, core::kFaultFreePull); }))
+            << speed << " m/s, " << mass << " kg, " << force << " N";
+        EXPECT_TRUE(any(rr.samples, 1.5, 13.0, [](const Sample& a) { return a.state == core::State::kResisting; }) ||
+                    force == 0.0)
+            << "the walk resisted: " << speed << " m/s, " << mass << " kg, " << force << " N";
+      }
+  std::printf("[free pull] %d healthy walks, none raised it\n", runs);
+}
+
+// A fast cadence: at 132 steps/min and more, double support (≈ 70 ms) is
+// shorter than the heel switch's delay (82 ms, Table 3.2), so the switches
+// often show Roff·URoff between the steps and the Resisting Timer holds the
+// brake. Wrong-phase resistance stays within the radio-loss bound, and no
+// brake is held on the person standing at the end.
+TEST(FaultMatrix, FastCadenceKeepsWrongPhaseResistanceWithinTheBound) {
+  for (double cadence : {132.0, 140.0})
+    for (double force : {56.0, 140.0}) {
+      Scenario s = trial({}, 14.0, 16.0);
+      s.subject.cadence_steps_min = cadence;
+      s.subject.speed_m_s = 1.5;
+      s.script[0].force_N = force;
+      const RunResult rr = run_closed_loop(s, shipped_params());
+      const WrongPhase w = wrong_phase(rr.samples, 2.0, 13.5);
+      int timer_entries = 0, episodes_n = 0;
+      for (std::size_t i = 1; i < rr.samples.size(); ++i) {
+        const core::State a = rr.samples[i - 1].state, b = rr.samples[i].state;
+        if (a != b && b == core::State::kResistingTimer) ++timer_entries;
+        if (a == core::State::kNonResisting && b == core::State::kResisting) ++episodes_n;
+      }
+      const Span held = held_standing(rr.samples);
+      std::printf("[fast cadence %.0f/min, %.0f N] %d resisted episodes, %d Resisting Timer entries; wrong phase: "
+                  "command %.3f s, force %.3f s; held standing %.3f s\n",
+                  cadence, force, episodes_n, timer_entries, w.command.longest_s, w.force.longest_s, held.longest_s);
+      EXPECT_GE(episodes_n, 5) << "the fast walk is resisted";
+      EXPECT_LE(w.command.longest_s, kWrongPhaseCommandBound_s) << cadence << " " << force;
+      EXPECT_LE(w.force.longest_s, kWrongPhaseForceBound_s) << cadence << " " << force;
+      EXPECT_LE(held.longest_s, 0.5 + 0.2 + 0.01) << "double-support cap + release";
+    }
+}
+
 // Encoder glitches (one jump of 400 counts, a tenth of a turn) in both
 // directions during resisted walking.
 TEST(FaultMatrix, EncoderGlitch) {

@@ -50,6 +50,8 @@ Params test_params(bool seed_behaviour) {
   s.tether_window_s = 0.02;
   s.reel_stall_s = 0.04;
   s.reel_coast_s = 0.02;
+  s.free_pull_settle_s = 0.02;
+  s.free_pull_window_s = 0.02;
   p.brake.ramp_time_s = 0.02;
   return p;
 }
@@ -103,7 +105,9 @@ Tick decode(std::uint32_t w, double t, double& stamp, std::uint32_t& seq) {  // 
   in.omega_rad_s = kOmega[(w >> 22) & 7u];
   in.theta_raw_rad = ((w >> 25) & 3u) == 3u ? 0.0 : 20.0;  // 0: the cable is in
   in.tension_fresh = ((w >> 27) & 1u) != 0;
-  in.tension_N = ((w >> 28) & 3u) == 3u ? 12.0 : 0.5;
+  // 12 N: above the reel bounds; 30 N: a pull with the brake off (free_pull_N)
+  static constexpr double kTension_N[] = {0.5, 0.5, 30.0, 12.0};
+  in.tension_N = kTension_N[(w >> 28) & 3u];
   return k;
 }
 

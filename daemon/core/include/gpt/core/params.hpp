@@ -199,6 +199,22 @@ struct SupervisorParams {
   double reel_stall_s = 0.3;
   /// Load cell samples at 62.5 Hz (§2.2.2); older than this it is not used.
   double load_cell_timeout_s = 0.1;
+  /// Free-phase pull check (kFaultFreePull, docs/safety.md). With the brake
+  /// off the walking person feels only the drag the motor's friction
+  /// compensation leaves (§3.3.3; Table 3.3 at 0 % BL: 4.5 ± 1.1 N). A motor
+  /// that drives the reel way against a person who walks away is invisible
+  /// to the Motor Error speed check (§3.3.4) until they stop: the shaft still
+  /// pays out. In NonResisting, once the brake command has been 0 A for
+  /// free_pull_settle_s (after a 140 N step the brake's field and particles
+  /// still hold up to ≈ 15 N at 0.3 s on the calibrated plant), a load cell
+  /// reading above free_pull_N for free_pull_window_s ends the trial (Idle).
+  /// On the plant the highest drag held for 0.1 s by walkers of 0.6–1.6 m/s
+  /// and 50–110 kg at 0–100 % BL stays below 14 N, and a runaway of −2 A
+  /// (≈ +12 N) is caught within one stride. 0 = off (the seed, §3.3.4);
+  /// without a load cell the check cannot run.
+  double free_pull_N = 14.0;
+  double free_pull_window_s = 0.1;
+  double free_pull_settle_s = 0.3;
 };
 
 /// Where the force loop reads the cable tension (gpt/core/force_loop.hpp).

@@ -133,6 +133,10 @@ void visit_params(P& p, V& v) {
     v.real("reel_stall_speed_rad_s", s.reel_stall_speed_rad_s, closed(0, 100), "rad/s", "DESIGN §9.10 (v_des, eq. 3.3.1)");
     v.real("reel_stall_s", s.reel_stall_s, above_upto(0, 60), "s", "DESIGN §9.10");
     v.real("load_cell_timeout_s", s.load_cell_timeout_s, closed(0.005, 5), "s", "§2.2.2 (62.5 Hz)");
+    v.real("free_pull_N", s.free_pull_N, closed(0, 500), "N",
+           "docs/safety.md (0 = off, the seed; drag at 0 % BL, Table 3.3)");
+    v.real("free_pull_window_s", s.free_pull_window_s, closed(0.005, 5), "s", "docs/safety.md");
+    v.real("free_pull_settle_s", s.free_pull_settle_s, closed(0, 5), "s", "docs/safety.md (field decay, §3.3.3)");
   });
   v.section("force_display", [&] {
     auto& f = p.force_display;

@@ -63,6 +63,9 @@
 //     (kReasonReelTension / kReasonReelPulled); Reeling --reel speed below
 //     reel_stall_speed_rad_s for reel_stall_s--> Idle + kFaultTethered
 //     (kReasonReelStall)
+//   NonResisting --the load cell above free_pull_N for free_pull_window_s,
+//     the brake off for free_pull_settle_s--> Idle + kFaultFreePull
+//     (kReasonFreePull): a pull nobody commanded (docs/safety.md)
 //   minimum force: a Start (or SetParam force_N) in (0, min_force_N()) is
 //     accepted with a kWarning event (kForceBelowMinimum, bits = the
 //     minimum in mN; min_controllable_force_N, brake_controller.hpp)
@@ -181,6 +184,8 @@ class Supervisor {
   /// During a reel: the reason to stop it (kReasonNone: carry on).
   std::uint32_t reel_tether_stop(const SupervisorInput& in) noexcept;
   void warn_min_force(double force_N, std::uint32_t seq, double t_s, EventSink& ev) const noexcept;
+  /// NonResisting: has the cable pulled with the brake off for the window?
+  bool free_pull(const SupervisorInput& in) noexcept;
 
   Params p_;
   OperatorSettings rt_{};
@@ -234,6 +239,9 @@ class Supervisor {
   double reel_tension_since_s_ = -1.0;  ///< tension above the bound since (< 0: not)
   double reel_pulled_since_s_ = -1.0;   ///< unwinding against the reel since
   double reel_slow_since_s_ = -1.0;     ///< reel speed below the stall speed since
+  // free-phase pull check (kFaultFreePull)
+  double brake_free_since_s_ = 0.0;  ///< last tick the brake was on, or the state not NonResisting
+  double free_pull_since_s_ = -1.0;  ///< tension above free_pull_N since (< 0: not)
   // calibration run (§2.3.1)
   bool calibrating_ = false;
   double calibration_start_s_ = 0.0;

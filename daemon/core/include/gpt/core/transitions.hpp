@@ -53,8 +53,9 @@ enum class Trigger : std::uint8_t {
   kReelTension,       ///< DESIGN §9.10: load cell above reel_max_tension_N
   kReelPulled,        ///< DESIGN §9.10: the shaft unwinds against the reel
   kReelStall,         ///< DESIGN §9.10: the cable does not come in
+  kFreePull,          ///< the cable pulls with the brake off (kFaultFreePull, docs/safety.md)
 };
-inline constexpr int kTriggerCount = 26;
+inline constexpr int kTriggerCount = 27;
 /// "Runaway", "NonFinite", ... (the model's spelling).
 const char* trigger_name(Trigger t) noexcept;
 
@@ -115,6 +116,7 @@ inline constexpr TransitionRow kTransitions[] = {
     {detail::M, detail::I, detail::Tr::kStop, kReasonNone},
     // 3. Automatic transitions, per state in the order step() tries them.
     {detail::N, detail::I, detail::Tr::kReleaseDone, kReasonReleaseDone},
+    {detail::N, detail::I, detail::Tr::kFreePull, kReasonFreePull},
     {detail::N, detail::R, detail::Tr::kGaitResist, kReasonNone},
     {detail::R, detail::N, detail::Tr::kEpisodeBound, kReasonEpisodeBound},
     {detail::R, detail::T, detail::Tr::kGaitLost, kReasonNone},

@@ -117,8 +117,15 @@ enum FaultBit : std::uint32_t {
   /// supervisor.reel_max_tension_N, the shaft pulled out against the reel, or
   /// the reel stalled (DESIGN §9.10). Until the next Start or Reel.
   kFaultTethered = 1u << 10,
+  /// The cable pulled while the brake was off: in NonResisting, with the
+  /// brake command at 0 A for supervisor.free_pull_settle_s, the load cell
+  /// read above supervisor.free_pull_N for supervisor.free_pull_window_s — a
+  /// motor driving the reel way while the walking person's pull hides it from
+  /// the §3.3.4 speed check, or a brake that holds when released. The trial
+  /// ends (Idle); until the next Start (docs/safety.md).
+  kFaultFreePull = 1u << 11,
 };
-inline constexpr int kFaultBitCount = 11;
+inline constexpr int kFaultBitCount = 12;
 /// Name of one fault bit as recordings and logs print it ("motor_runaway",
 /// ..., "switch_pattern"); "unknown" for a bit without a name.
 const char* fault_name(std::uint32_t bit) noexcept;
@@ -142,6 +149,7 @@ enum TransitionReason : std::uint32_t {
   kReasonReelStall = 10,         ///< Reeling stopped: the cable did not come in (stalled against the person)
   kReasonCalibrationDone = 11,   ///< the calibration run's schedule ended: release, then Idle (§2.3.1)
   kReasonCalibrationForce = 12,  ///< the calibration run stopped: load cell above supervisor.max_force_N (DESIGN §9.3)
+  kReasonFreePull = 13,          ///< NonResisting ended: the cable pulled with the brake off (kFaultFreePull)
 };
 /// "stop_release", "single_stance_bound", ...; "none" for 0.
 const char* transition_reason_name(std::uint32_t r) noexcept;
@@ -169,6 +177,8 @@ inline constexpr FaultInfo kFaults[] = {
      "a foot-switch pattern contradicts the gait (stuck or dead switch): no resistance until plausible"},
     {kFaultTethered, "tethered", "person still attached",
      "the reel stopped: the person is still attached (tension, a pull against the reel, or a stall)"},
+    {kFaultFreePull, "free_pull", "pull with the brake off",
+     "the cable pulled with the brake off (a motor driving the reel way, or a brake that holds): the trial ended"},
 };
 
 /// Which limit of the safety stage acted this tick (ControlOutput::limits).
