@@ -3,6 +3,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include "gpt/dds/bridge.hpp"  // gpt::dds::command_allowed (the bridge's Fig. 3.6 table)
 #include "gpt/dds/json.hpp"
 #include "gpt/dds/names.hpp"
+#include "operator_link.hpp"
 
 namespace gpt::console {
 
@@ -67,8 +69,28 @@ std::vector<std::string> allowed_commands(std::uint8_t state) {
   return v;
 }
 
-Hub::Hub(std::uint32_t domain, std::string sender, Broadcast broadcast)
-    : domain_(domain), client_(domain, gpt::dds::kClientAll, std::move(sender)), broadcast_(std::move(broadcast)) {}
+Hub::Hub(std::uint32_t domain, std::string sender, Broadcast broadcast, bool own_commands,
+         const dds_qos_t* participant_qos)
+    : domain_(domain),
+      client_(domain,
+              own_commands ? gpt::dds::kClientAll
+                           : (gpt::dds::kClientTelemetry | gpt::dds::kClientEvents | gpt::dds::kClientStatus),
+              std::move(sender), participant_qos),
+      broadcast_(std::move(broadcast)),
+      own_commands_(own_commands) {
+  own_senders_.push_back(client_.sender());
+}
+
+void Hub::add_sender(const std::string& sender) {
+  std::lock_guard lk(mu_);
+  own_senders_.push_back(sender);
+}
+
+void Hub::forget_sender(const std::string& sender) {
+  std::lock_guard lk(mu_);
+  std::erase(own_senders_, sender);
+  for (auto it = acks_.begin(); it != acks_.end();) it = it->first.first == sender ? acks_.erase(it) : std::next(it);
+}
 
 Hub::~Hub() { stop(); }
 
@@ -93,7 +115,7 @@ json Hub::event_json(const StoredEvent& s) const {
   j["id"] = s.console_id;  // the console's own numbering, continuous across daemon restarts
   j["daemon_event_id"] = e.id;
   j["wall_time_s"] = wall_of(e, s.received_wall_s);
-  j["own"] = str(e.sender) == client_.sender();
+  j["own"] = std::find(own_senders_.begin(), own_senders_.end(), str(e.sender)) != own_senders_.end();
   if (e.kind == ev(EventKind::kHeelStrike) || e.kind == ev(EventKind::kToeOff))
     j["side"] = e.side == 0 ? "resisted" : "unresisted";
   return j;
@@ -262,7 +284,7 @@ Hub::FileLookup Hub::trial_file(std::uint64_t id, bool yaml) {
   return r;
 }
 
-CommandOutcome Hub::command(const gpt_dds_Command& c, double timeout_s) {
+CommandOutcome Hub::command(const gpt_dds_Command& c, double timeout_s, OperatorLink* via) {
   CommandOutcome out;
   {
     std::lock_guard lk(mu_);
@@ -279,12 +301,24 @@ CommandOutcome Hub::command(const gpt_dds_Command& c, double timeout_s) {
       return out;
     }
   }
-  if (!client_.wait_command_reader(0.0)) {
-    out.reason = "the daemon's command reader on DDS domain " + std::to_string(domain_) + " is not matched";
+  if (via == nullptr && !own_commands_) {
+    out.reason = "this console sends commands only for a logged-in operator";
+    return out;
+  }
+  // An operator's own participant may still be finishing its DDS Security
+  // handshake with the daemon just after the login: it gets the
+  // acknowledgement timeout to be matched.
+  const bool matched = via != nullptr ? via->wait_command_reader(timeout_s) : client_.wait_command_reader(0.0);
+  if (!matched) {
+    out.reason = "the daemon's command reader on DDS domain " + std::to_string(domain_) + " is not matched" +
+                 (via != nullptr ? " by identity " + via->identity() : std::string());
     return out;
   }
   std::uint32_t seq = 0;
-  {
+  const std::string sender = via != nullptr ? via->sender() : client_.sender();
+  if (via != nullptr) {
+    seq = via->send(c);
+  } else {
     std::lock_guard lk(send_mu_);
     seq = client_.send(c);
   }
@@ -292,8 +326,9 @@ CommandOutcome Hub::command(const gpt_dds_Command& c, double timeout_s) {
     out.reason = "could not write the command to DDS";
     return out;
   }
+  const std::pair<std::string, std::uint32_t> key{sender, seq};
   std::unique_lock lk(mu_);
-  const bool got = ack_cv_.wait_for(lk, std::chrono::duration<double>(timeout_s), [&] { return acks_.count(seq) > 0; });
+  const bool got = ack_cv_.wait_for(lk, std::chrono::duration<double>(timeout_s), [&] { return acks_.count(key) > 0; });
   if (!got) {
     char b[192];
     const bool stop = c.kind == static_cast<std::uint8_t>(gpt::core::CommandKind::kStop) ||
@@ -304,8 +339,8 @@ CommandOutcome Hub::command(const gpt_dds_Command& c, double timeout_s) {
     out.reason = b;
     return out;
   }
-  out.event = acks_[seq];
-  acks_.erase(seq);
+  out.event = acks_[key];
+  acks_.erase(key);
   const bool accepted = out.event["kind_id"] == ev(EventKind::kCommandAccepted);
   out.result = accepted ? CommandOutcome::kAccepted : CommandOutcome::kRejected;
   if (!accepted) out.reason = out.event.value("reason", std::string("unknown reason"));
@@ -318,8 +353,8 @@ void Hub::on_event(const gpt_dds_Event& e) {
   while (events_.size() > kEventHistory) events_.pop_front();
 
   if ((e.kind == ev(EventKind::kCommandAccepted) || e.kind == ev(EventKind::kCommandRejected)) &&
-      str(e.sender) == client_.sender()) {
-    acks_[e.seq] = event_json(s);
+      std::find(own_senders_.begin(), own_senders_.end(), str(e.sender)) != own_senders_.end()) {
+    acks_[{str(e.sender), e.seq}] = event_json(s);
     while (acks_.size() > 256) acks_.erase(acks_.begin());
     ack_cv_.notify_all();
   }

@@ -33,6 +33,8 @@
 
 namespace gpt::console {
 
+class OperatorLink;
+
 using nlohmann::json;
 
 inline constexpr std::size_t kEventHistory = 2000;
@@ -62,7 +64,13 @@ class Hub {
   using Broadcast = std::function<void(const std::string& message)>;
 
   /// Joins `domain` (throws std::runtime_error if DDS cannot be set up).
-  Hub(std::uint32_t domain, std::string sender, Broadcast broadcast);
+  /// `own_commands`: the hub's participant also writes commands (the
+  /// console without logins); with logins each operator's OperatorLink
+  /// writes them and the hub's participant only reads.
+  /// `participant_qos` (may be null): the DDS Security identity of the
+  /// hub's participant (identity_qos, operator_link.hpp).
+  Hub(std::uint32_t domain, std::string sender, Broadcast broadcast, bool own_commands = true,
+      const dds_qos_t* participant_qos = nullptr);
   ~Hub();
   Hub(const Hub&) = delete;
   Hub& operator=(const Hub&) = delete;
@@ -91,9 +99,14 @@ class Hub {
   };
   FileLookup trial_file(std::uint64_t id, bool yaml);
 
-  /// Send one validated command and wait up to timeout_s for the daemon's
-  /// acknowledgement.
-  CommandOutcome command(const gpt_dds_Command& c, double timeout_s);
+  /// Send one validated command (through `via`, an operator's own
+  /// participant, or the hub's when null) and wait up to timeout_s for the
+  /// daemon's acknowledgement.
+  CommandOutcome command(const gpt_dds_Command& c, double timeout_s, OperatorLink* via = nullptr);
+  /// Acknowledgements naming `sender` are this console's own (an
+  /// OperatorLink's label); forget_sender when the link goes.
+  void add_sender(const std::string& sender);
+  void forget_sender(const std::string& sender);
 
  private:
   struct StoredEvent {
@@ -128,7 +141,9 @@ class Hub {
 
   mutable std::mutex mu_;
   std::condition_variable ack_cv_;
-  std::map<std::uint32_t, json> acks_;  // seq -> ack event json (own commands)
+  std::map<std::pair<std::string, std::uint32_t>, json> acks_;  // (sender, seq) -> ack event (own commands)
+  std::vector<std::string> own_senders_;  // the hub's and every operator link's sender label
+  bool own_commands_ = true;
   bool daemon_alive_ = false;
   gpt_dds_Status status_{};
   std::optional<gpt_dds_Telemetry> latest_;

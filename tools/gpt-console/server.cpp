@@ -6,8 +6,12 @@
 #include <unistd.h>
 
 #include <civetweb.h>
+#include <dlfcn.h>
+#include <openssl/err.h>
+#include <openssl/ssl.h>
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
@@ -26,6 +30,7 @@ const char* status_text(int s) {
     case 200: return "OK";
     case 204: return "No Content";
     case 400: return "Bad Request";
+    case 401: return "Unauthorized";
     case 403: return "Forbidden";
     case 404: return "Not Found";
     case 405: return "Method Not Allowed";
@@ -126,6 +131,41 @@ int ws_data_cb(mg_connection* c, int bits, char* d, std::size_t n, void* self) {
   return static_cast<Server*>(self)->on_ws_data(c, bits, d, n);
 }
 void ws_close_cb(const mg_connection* c, void* self) { static_cast<Server*>(self)->on_ws_close(c); }
+int init_ssl_cb(void* ssl_ctx, void* self) { return static_cast<Server*>(self)->on_init_ssl(ssl_ctx); }
+
+std::string openssl_errors() {
+  std::string s;
+  char buf[256];
+  while (const unsigned long e = ERR_get_error()) {
+    ERR_error_string_n(e, buf, sizeof buf);
+    s += s.empty() ? "" : "; ";
+    s += buf;
+  }
+  return s.empty() ? "no OpenSSL error recorded" : s;
+}
+
+/// Reads a JSON body of at most kMaxCommandBody bytes; 0 when read, else the
+/// refusal already sent.
+int read_json_body(mg_connection* conn, std::string& body) {
+  const mg_request_info* ri = mg_get_request_info(conn);
+  const char* ct = mg_get_header(conn, "Content-Type");
+  const std::string cts = ct ? ct : "";
+  if (cts != "application/json" && cts.rfind("application/json;", 0) != 0)
+    return refuse(conn, 415, "Content-Type must be application/json (got '" + cts.substr(0, 60) + "')");
+  if (ri->content_length > static_cast<long long>(kMaxCommandBody))
+    return refuse(conn, 413,
+                  "body of " + std::to_string(ri->content_length) + " bytes is larger than " +
+                      std::to_string(kMaxCommandBody));
+  char buf[1024];
+  for (;;) {
+    const int n = mg_read(conn, buf, sizeof buf);
+    if (n <= 0) break;
+    body.append(buf, static_cast<std::size_t>(n));
+    if (body.size() > kMaxCommandBody)
+      return refuse(conn, 413, "body is larger than " + std::to_string(kMaxCommandBody) + " bytes");
+  }
+  return 0;
+}
 
 int log_cb(const mg_connection*, const char* message) {
   std::fprintf(stderr, "gpt-console: http: %s\n", message);
@@ -181,9 +221,22 @@ struct Server::WsClient {
   }
 };
 
-Server::Server(ServerOptions opt) : opt_(std::move(opt)) {
-  mg_init_library(MG_FEATURES_WEBSOCKET);
-  const std::string ports = opt_.address + ":" + std::to_string(opt_.port);
+Server::Server(ServerOptions opt) : opt_(std::move(opt)), sessions_(opt_.session_lifetime_s) {
+  if (logins()) dummy_hash_ = hash_password("not a password of anyone");
+  unsigned features = MG_FEATURES_WEBSOCKET;
+  if (tls()) {
+    // Debian's civetweb finds OpenSSL 3 only through this library
+    // (civetweb_openssl3.c); it must be loaded before civetweb looks.
+    if (dlopen(opt_.tls_shim.c_str(), RTLD_NOW) == nullptr)
+      throw std::runtime_error("cannot load " + opt_.tls_shim + " (civetweb's OpenSSL 3 adapter): " + dlerror());
+    features |= MG_FEATURES_SSL;
+  }
+  const unsigned got = mg_init_library(features);
+  if (tls() && (got & MG_FEATURES_SSL) == 0)
+    throw std::runtime_error("civetweb could not load OpenSSL (libssl.so) for TLS: mg_init_library answered " +
+                             std::to_string(got) + " without MG_FEATURES_SSL (mg_check_feature(2) = " +
+                             std::to_string(mg_check_feature(MG_FEATURES_SSL)) + ")");
+  const std::string ports = opt_.address + ":" + std::to_string(opt_.port) + (tls() ? "s" : "");
   const std::string threads = std::to_string(opt_.threads);
   const char* options[] = {
       "listening_ports", ports.c_str(),
@@ -197,16 +250,22 @@ Server::Server(ServerOptions opt) : opt_(std::move(opt)) {
       "enable_websocket_ping_pong", "yes",
       "enable_keep_alive", "no",
       "max_request_size", "16384",
+      // With TLS: TLS 1.2 or newer (the certificate and key are loaded by
+      // on_init_ssl, which also sets this floor).
+      "ssl_protocol_version", "4",
       nullptr,
   };
   mg_callbacks cb{};
   cb.log_message = log_cb;
+  if (tls()) cb.init_ssl = init_ssl_cb;
   char err[256] = "";
   unsigned code = 0;
   mg_error_data ed{&code, err, sizeof err};
   mg_init_data init{&cb, this, options};
   ctx_ = mg_start2(&init, &ed);
-  if (ctx_ == nullptr) throw std::runtime_error("cannot listen on " + ports + ": " + (err[0] ? err : "civetweb failed"));
+  if (ctx_ == nullptr)
+    throw std::runtime_error("cannot listen on " + ports + ": " + (err[0] ? err : "civetweb failed") +
+                             (tls_error_.empty() ? "" : " (" + tls_error_ + ")"));
   mg_server_port sp[4]{};
   const int n = mg_get_server_ports(ctx_, 4, sp);
   port_ = n > 0 ? static_cast<unsigned>(sp[0].port) : opt_.port;
@@ -224,7 +283,133 @@ void Server::stop() {
   ctx_ = nullptr;
 }
 
-std::string Server::url() const { return "http://" + opt_.address + ":" + std::to_string(port_) + "/"; }
+std::string Server::url() const {
+  return std::string(tls() ? "https://" : "http://") + opt_.address + ":" + std::to_string(port_) + "/";
+}
+
+int Server::on_init_ssl(void* ssl_ctx) {
+  // Separate certificate (with its chain) and key files, checked to belong
+  // together; TLS 1.2 at least.
+  auto* ctx = static_cast<SSL_CTX*>(ssl_ctx);
+  ERR_clear_error();
+  if (SSL_CTX_use_certificate_chain_file(ctx, opt_.tls_cert.c_str()) != 1) {
+    tls_error_ = "--tls-cert " + opt_.tls_cert + ": " + openssl_errors();
+    return -1;
+  }
+  if (SSL_CTX_use_PrivateKey_file(ctx, opt_.tls_key.c_str(), SSL_FILETYPE_PEM) != 1) {
+    tls_error_ = "--tls-key " + opt_.tls_key + ": " + openssl_errors();
+    return -1;
+  }
+  if (SSL_CTX_check_private_key(ctx) != 1) {
+    tls_error_ = "--tls-key " + opt_.tls_key + " is not the key of --tls-cert " + opt_.tls_cert + ": " + openssl_errors();
+    return -1;
+  }
+  SSL_CTX_set_min_proto_version(ctx, TLS1_2_VERSION);
+  return 1;
+}
+
+const User* Server::user(const std::string& name) const {
+  for (const auto& u : opt_.users)
+    if (u.name == name) return &u;
+  return nullptr;
+}
+
+std::optional<std::string> Server::session_user(const mg_connection* conn, std::string* token) {
+  const std::string t = cookie_value(mg_get_header(conn, "Cookie"), kSessionCookie);
+  if (token != nullptr) *token = t;
+  if (t.empty()) return std::nullopt;
+  return sessions_.user_of(t);
+}
+
+std::shared_ptr<OperatorLink> Server::link_of(const std::string& u) {
+  std::lock_guard lk(links_mu_);
+  const auto it = links_.find(u);
+  return it == links_.end() ? nullptr : it->second;
+}
+
+void Server::drop_idle_links() {
+  std::vector<std::shared_ptr<OperatorLink>> gone;
+  {
+    std::lock_guard lk(links_mu_);
+    for (auto it = links_.begin(); it != links_.end();) {
+      if (it->second && sessions_.count(it->first) == 0) {
+        gone.push_back(std::move(it->second));
+        it = links_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  for (const auto& l : gone)
+    if (hub_ != nullptr) hub_->forget_sender(l->sender());
+}
+
+int Server::login(mg_connection* conn) {
+  drop_idle_links();
+  const mg_request_info* ri = mg_get_request_info(conn);
+  const std::string addr = ri->remote_addr;
+  if (const double wait_s = sessions_.locked_for_s(addr); wait_s > 0) {
+    const long retry = static_cast<long>(std::ceil(wait_s));
+    return refuse(conn, 429,
+                  "too many failed logins from " + addr + ": try again in " + std::to_string(retry) + " s",
+                  "Retry-After: " + std::to_string(retry) + "\r\n");
+  }
+  std::string body;
+  if (const int r = read_json_body(conn, body); r != 0) return r;
+  const json j = json::parse(body, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return refuse(conn, 400, "the body must be a JSON object {\"name\", \"password\"}");
+  for (const auto& [k, v] : j.items())
+    if (k != "name" && k != "password") return refuse(conn, 400, "unknown field '" + k.substr(0, 40) + "'");
+  if (!j.contains("name") || !j["name"].is_string() || !j.contains("password") || !j["password"].is_string())
+    return refuse(conn, 400, "'name' and 'password' must both be strings");
+  const std::string name = j["name"], password = j["password"];
+  if (name.size() > 64 || password.size() > 1024) return refuse(conn, 400, "'name' or 'password' is too long");
+  const User* u = user(name);
+  // An unknown name costs the same hash as a known one.
+  const bool ok = verify_password(password, u != nullptr ? u->hash : dummy_hash_) && u != nullptr;
+  if (!ok) {
+    sessions_.failed(addr);
+    std::fprintf(stderr, "gpt-console: failed login as '%s' from %s\n", name.substr(0, 32).c_str(), addr.c_str());
+    return refuse(conn, 401, "wrong name or password");
+  }
+  sessions_.succeeded(addr);
+  // The operator's own DDS participant, shared by that operator's sessions.
+  std::shared_ptr<OperatorLink> link;
+  {
+    std::lock_guard lk(links_mu_);
+    auto& l = links_[u->name];
+    if (!l && opt_.make_link) {
+      try {
+        l = opt_.make_link(*u);
+      } catch (const std::exception& e) {
+        links_.erase(u->name);
+        return refuse(conn, 503, std::string("cannot join DDS as identity ") + u->identity + ": " + e.what());
+      }
+      if (hub_ != nullptr) hub_->add_sender(l->sender());
+    }
+    link = l;
+  }
+  const std::string token = sessions_.create(u->name);
+  std::fprintf(stderr, "gpt-console: %s logged in from %s (DDS identity %s)\n", u->name.c_str(), addr.c_str(),
+               u->identity.c_str());
+  const long max_age = static_cast<long>(opt_.session_lifetime_s);
+  return respond_json(conn, 200,
+                      json{{"result", "ok"}, {"user", u->name}, {"identity", u->identity}, {"expires_in_s", max_age}},
+                      std::string("Set-Cookie: ") + kSessionCookie + "=" + token + "; Path=/; Max-Age=" +
+                          std::to_string(max_age) + "; Secure; HttpOnly; SameSite=Strict\r\n");
+}
+
+int Server::logout(mg_connection* conn) {
+  std::string token;
+  const auto u = session_user(conn, &token);
+  if (!u) return refuse(conn, 401, "not logged in");
+  (void)sessions_.end(token);
+  drop_idle_links();  // the operator's participant goes with the last session
+  std::fprintf(stderr, "gpt-console: %s logged out\n", u->c_str());
+  return respond_json(conn, 200, json{{"result", "ok"}, {"user", *u}},
+                      std::string("Set-Cookie: ") + kSessionCookie +
+                          "=; Path=/; Max-Age=0; Secure; HttpOnly; SameSite=Strict\r\n");
+}
 
 void Server::broadcast(const std::string& message) {
   std::lock_guard lk(ws_mu_);
@@ -243,14 +428,22 @@ bool Server::host_ok(const mg_connection* conn, std::string& why) const {
   }
   const std::string p = ":" + std::to_string(port_);
   const std::string h = host;
-  const bool ok_host = h == opt_.address + p || h == "localhost" + p || h == "127.0.0.1" + p;
+  const bool loopback = opt_.address.rfind("127.", 0) == 0;
+  bool ok_host = h == opt_.address + p || (loopback && (h == "localhost" + p || h == "127.0.0.1" + p));
+  // --server-name NAME or NAME:PORT; a bare NAME also matches the scheme's
+  // default port, where browsers leave the port out of Host.
+  const bool default_port = port_ == (tls() ? 443u : 80u);
+  for (const auto& n : opt_.server_names)
+    ok_host = ok_host || h == n || h == n + p || (default_port && n.find(':') == std::string::npos && h == n);
   if (!ok_host) {
-    why = "Host '" + h.substr(0, 80) + "' is not this console (" + opt_.address + p + ")";
+    why = "Host '" + h.substr(0, 80) + "' is not this console (" + opt_.address + p +
+          (opt_.server_names.empty() ? std::string() : " or a --server-name") + ")";
     return false;
   }
+  const std::string scheme = tls() ? "https://" : "http://";
   const char* origin = mg_get_header(conn, "Origin");
-  if (origin != nullptr && std::string(origin) != "http://" + h) {
-    why = "Origin '" + std::string(origin).substr(0, 80) + "' is not this console's page (http://" + h + ")";
+  if (origin != nullptr && std::string(origin) != scheme + h) {
+    why = "Origin '" + std::string(origin).substr(0, 80) + "' is not this console's page (" + scheme + h + ")";
     return false;
   }
   return true;
@@ -272,6 +465,29 @@ int Server::on_request(mg_connection* conn) {
   }
   if (uri == "/favicon.ico") return respond(conn, 204, "text/plain", "");  // the page has no icon
   if (hub_ == nullptr) return refuse(conn, 503, "the console is starting");
+
+  // Operator logins: everything below needs a live session, but the login.
+  std::optional<std::string> who;
+  if (logins()) {
+    if (uri == "/api/login") {
+      if (method != "POST") return refuse(conn, 405, "only POST is allowed on " + uri, "Allow: POST\r\n");
+      return login(conn);
+    }
+    who = session_user(conn);
+    if (!who) return refuse(conn, 401, "log in first (POST /api/login with name and password)");
+    if (uri == "/api/logout") {
+      if (method != "POST") return refuse(conn, 405, "only POST is allowed on " + uri, "Allow: POST\r\n");
+      return logout(conn);
+    }
+    if (uri == "/api/session") {
+      if (!get) return refuse(conn, 405, "only GET is allowed on " + uri, "Allow: GET\r\n");
+      const User* u = user(*who);
+      return respond_json(conn, 200, json{{"user", *who}, {"identity", u ? u->identity : ""}});
+    }
+  } else if (uri == "/api/session") {
+    if (!get) return refuse(conn, 405, "only GET is allowed on " + uri, "Allow: GET\r\n");
+    return respond_json(conn, 200, json{{"user", nullptr}, {"identity", nullptr}, {"logins", false}});
+  }
 
   if (uri == "/api/status") {
     if (!get) return refuse(conn, 405, "only GET is allowed on " + uri, "Allow: GET\r\n");
@@ -331,26 +547,17 @@ int Server::on_request(mg_connection* conn) {
   }
   if (uri == "/api/command") {
     if (method != "POST") return refuse(conn, 405, "only POST is allowed on " + uri, "Allow: POST\r\n");
-    const char* ct = mg_get_header(conn, "Content-Type");
-    const std::string cts = ct ? ct : "";
-    if (cts != "application/json" && cts.rfind("application/json;", 0) != 0)
-      return refuse(conn, 415, "Content-Type must be application/json (got '" + cts.substr(0, 60) + "')");
-    if (ri->content_length > static_cast<long long>(kMaxCommandBody))
-      return refuse(conn, 413,
-                    "body of " + std::to_string(ri->content_length) + " bytes is larger than " +
-                        std::to_string(kMaxCommandBody));
     std::string body;
-    char buf[1024];
-    for (;;) {
-      const int n = mg_read(conn, buf, sizeof buf);
-      if (n <= 0) break;
-      body.append(buf, static_cast<std::size_t>(n));
-      if (body.size() > kMaxCommandBody)
-        return refuse(conn, 413, "body is larger than " + std::to_string(kMaxCommandBody) + " bytes");
-    }
+    if (const int r = read_json_body(conn, body); r != 0) return r;
     const CommandParse p = parse_command(body);
     if (!p.ok) return refuse(conn, p.http_status, p.reason);
-    const CommandOutcome o = hub_->command(p.command, opt_.ack_timeout_s);
+    // With logins the command goes out from the operator's own identity.
+    std::shared_ptr<OperatorLink> link;
+    if (who) {
+      link = link_of(*who);
+      if (!link) return refuse(conn, 503, "no DDS participant for " + *who + ": log in again");
+    }
+    const CommandOutcome o = hub_->command(p.command, opt_.ack_timeout_s, link.get());
     json j;
     switch (o.result) {
       case CommandOutcome::kAccepted: j = {{"result", "accepted"}, {"reason", nullptr}}; break;
@@ -376,6 +583,10 @@ int Server::on_ws_connect(const mg_connection* conn) {
   std::string why;
   if (!host_ok(conn, why)) {
     refuse(w, 403, why);
+    return 1;
+  }
+  if (logins() && !session_user(conn)) {
+    refuse(w, 401, "log in first (POST /api/login with name and password)");
     return 1;
   }
   std::lock_guard lk(ws_mu_);

@@ -36,9 +36,10 @@ std::string make_sender_id(const std::string& program) {
   return std::string(buf).substr(0, 48);
 }
 
-Client::Client(std::uint32_t domain, unsigned topics, std::string sender) : sender_(std::move(sender)) {
+Client::Client(std::uint32_t domain, unsigned topics, std::string sender, const dds_qos_t* participant_qos)
+    : sender_(std::move(sender)) {
   if (sender_.size() > 48) sender_.resize(48);
-  participant_ = Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant"));
+  participant_ = Entity(check(dds_create_participant(domain, participant_qos, nullptr), "dds_create_participant"));
   const dds_entity_t pp = participant_;
   waitset_ = check(dds_create_waitset(pp), "dds_create_waitset");
   auto attach = [&](dds_entity_t reader) {

@@ -32,7 +32,10 @@ std::string make_sender_id(const std::string& program);
 
 class Client {
  public:
-  Client(std::uint32_t domain, unsigned topics, std::string sender = "client");
+  /// `participant_qos` (may be null): e.g. DDS Security properties giving
+  /// this participant its own identity (gpt-console's operator logins).
+  Client(std::uint32_t domain, unsigned topics, std::string sender = "client",
+         const dds_qos_t* participant_qos = nullptr);
   ~Client();
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;
