@@ -36,3 +36,13 @@ add_test(NAME gpt_console_firefox
 set_tests_properties(gpt_console_firefox PROPERTIES LABELS integration TIMEOUT 300
   ENVIRONMENT "${_env};GPT_TEST_DOMAIN=204;GPT_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/firefox-output"
   SKIP_REGULAR_EXPRESSION "SKIPPED \\[")
+
+# Beyond loopback: TLS, operator logins, one DDS Security identity per login,
+# against a secured daemon (DDS domain 230; its own lock, as every test that
+# runs a daemon on a domain shares it with nobody).
+add_test(NAME gpt_console_remote
+  COMMAND ${_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_console_remote.py)
+set_tests_properties(gpt_console_remote PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK gpt_dds_domain_230
+  ENVIRONMENT "${_env};GPT_TEST_DOMAIN=230;GPT_DDS_SECURITY_TOOL=${PROJECT_SOURCE_DIR}/tools/dds-security"
+  SKIP_REGULAR_EXPRESSION "SKIPPED \\[")

@@ -311,7 +311,7 @@
   }
 
   function connect() {
-    const ws = new WebSocket(`ws://${location.host}/ws`);
+    const ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
     ws.onopen = () => { st.wsOpen = true; renderState(); };
     ws.onmessage = (msg) => {
       const m = JSON.parse(msg.data);
@@ -334,7 +334,11 @@
       st.daemon = null;
       st.latest = null;
       renderState();
-      setTimeout(connect, 1000);
+      // A session that ended (logout elsewhere, expiry) brings the login form back.
+      fetch('/api/session').then((r) => {
+        if (r.status === 401) location.reload();
+        else setTimeout(connect, 1000);
+      }).catch(() => setTimeout(connect, 1000));
     };
   }
 
@@ -446,13 +450,64 @@
     }
   });
 
-  // ---------------------------------------------------------------- start
-  window.addEventListener('load', () => {
+  // ---------------------------------------------------------------- login
+  // With operator logins (gpt-console --users) the page first asks for a
+  // name and password; the session cookie is HttpOnly, so the page learns
+  // who is logged in from /api/session.
+  $('login-form').addEventListener('submit', async (ev) => {
+    ev.preventDefault();
+    const res = $('login-result');
+    res.className = 'result';
+    res.textContent = 'Logging in…';
+    try {
+      const r = await fetch('/api/login', {
+        method: 'POST', headers: { 'Content-Type': 'application/json' },
+        body: JSON.stringify({ name: $('login-name').value, password: $('login-password').value }),
+      });
+      const j = await r.json();
+      if (r.status === 200) { location.reload(); return; }
+      res.className = 'result invalid';
+      res.textContent = j.reason || `HTTP ${r.status}`;
+    } catch (e) {
+      res.className = 'result invalid';
+      res.textContent = `console unreachable (${e.message})`;
+    }
+    $('login-password').value = '';
+    $('login-password').focus();
+  });
+  $('btn-logout').addEventListener('click', async () => {
+    try { await fetch('/api/logout', { method: 'POST' }); } catch (e) { /* reload shows the state */ }
+    location.reload();
+  });
+
+  function run() {
+    $('main').hidden = false;
+    $('login').hidden = true;
     chart = makeChart();
     updatePreview();
     fetch('/api/status').then((r) => r.json()).then(onStatus).catch(() => {});
     connect();
     requestAnimationFrame(frame);
+  }
+
+  // ---------------------------------------------------------------- start
+  window.addEventListener('load', async () => {
+    let r = null, j = null;
+    try {
+      r = await fetch('/api/session');
+      j = await r.json();
+    } catch (e) { /* an older console without /api/session: no logins */ }
+    if (r && r.status === 401) {
+      $('main').hidden = true;
+      $('login').hidden = false;
+      $('login-name').focus();
+      return;
+    }
+    if (j && j.user) {
+      $('who-name').textContent = `${j.user} (${j.identity})`;
+      $('who').hidden = false;
+    }
+    run();
   });
 
   // Read-only view of the page's state, for tests and for the browser console.
