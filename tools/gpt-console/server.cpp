@@ -183,7 +183,8 @@ struct Server::WsClient {
   std::mutex qmu;
   std::condition_variable cv;
   std::deque<std::string> q;
-  bool stop = false, overflow = false;
+  bool stop = false, overflow = false, ended = false;
+  std::string token;  // the session it was opened with (operator logins)
   std::mutex wmu;  // held around every write; the close handler takes it before the connection goes
   bool closed = false;
   std::thread writer;
@@ -197,11 +198,28 @@ struct Server::WsClient {
     }
     cv.notify_one();
   }
+  /// The session is over (logout, expiry): the writer closes the socket.
+  void end() {
+    {
+      std::lock_guard lk(qmu);
+      ended = true;
+    }
+    cv.notify_one();
+  }
   void run() {
     for (;;) {
       std::unique_lock lk(qmu);
-      cv.wait(lk, [&] { return stop || overflow || !q.empty(); });
+      cv.wait(lk, [&] { return stop || overflow || ended || !q.empty(); });
       if (stop) return;
+      if (ended) {
+        lk.unlock();
+        std::lock_guard w(wmu);
+        if (!closed) {
+          static const char kEnded[] = "\x03\xf0" "session ended: log in again";  // 1008
+          (void)mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE, kEnded, sizeof kEnded - 1);
+        }
+        return;
+      }
       if (overflow) {
         lk.unlock();
         std::lock_guard w(wmu);
@@ -413,8 +431,12 @@ int Server::logout(mg_connection* conn) {
 
 void Server::broadcast(const std::string& message) {
   std::lock_guard lk(ws_mu_);
-  for (auto& [conn, c] : ws_)
-    if (c->conn != nullptr) c->push(message);
+  for (auto& [conn, c] : ws_) {
+    if (c->conn == nullptr) continue;
+    // A WebSocket lives no longer than its session (the hub broadcasts every 50 ms).
+    if (logins() && !sessions_.user_of(c->token)) c->end();
+    else c->push(message);
+  }
 }
 
 bool Server::host_ok(const mg_connection* conn, std::string& why) const {
@@ -585,7 +607,8 @@ int Server::on_ws_connect(const mg_connection* conn) {
     refuse(w, 403, why);
     return 1;
   }
-  if (logins() && !session_user(conn)) {
+  std::string token;
+  if (logins() && !session_user(conn, &token)) {
     refuse(w, 401, "log in first (POST /api/login with name and password)");
     return 1;
   }
@@ -603,6 +626,7 @@ int Server::on_ws_connect(const mg_connection* conn) {
   }
   auto c = std::make_shared<WsClient>();
   c->created = now;
+  c->token = token;
   ws_[conn] = c;
   return 0;
 }

@@ -403,7 +403,8 @@ def test_refuses_to_listen_beyond_loopback():
         assert r.returncode == 2, (addr, r)
         assert r.stderr.startswith("gpt-console: "), r.stderr
     r = subprocess.run([exe, "--listen", "0.0.0.0:8080"], capture_output=True, text=True, timeout=20)
-    assert "only loopback" in r.stderr and "TLS" in r.stderr and "DDS Security" in r.stderr, r.stderr
+    assert "beyond loopback without --tls-cert and --tls-key and --users" in r.stderr, r.stderr
+    assert "TLS" in r.stderr and "DDS Security" in r.stderr, r.stderr
 
 
 def test_without_a_daemon_commands_answer_no_daemon():

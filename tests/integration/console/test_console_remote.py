@@ -178,8 +178,9 @@ class Remote:
     def login(self, name, password, source=None):
         return self.request("POST", "/api/login", {"name": name, "password": password}, source=source)
 
-    def ws_handshake(self, cookie=None):
-        """The status line of a WebSocket handshake on /ws over TLS."""
+    def ws_handshake(self, cookie=None, keep=False):
+        """The status line of a WebSocket handshake on /ws over TLS (and the
+        open socket with keep=True)."""
         raw = socket.create_connection((self.addr, self.port), timeout=10)
         s = self.ctx.wrap_socket(raw, server_hostname=self.addr)
         req = (f"GET /ws HTTP/1.1\r\nHost: {self.addr}:{self.port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
@@ -188,13 +189,42 @@ class Remote:
             req += f"Cookie: {cookie}\r\n"
         s.sendall((req + "\r\n").encode())
         data = b""
-        while b"\r\n" not in data:
-            chunk = s.recv(1024)
+        while b"\r\n\r\n" not in data:
+            chunk = s.recv(1)
             if not chunk:
                 break
             data += chunk
+        line = data.split(b"\r\n")[0].decode()
+        if keep:
+            return line, s
         s.close()
-        return data.split(b"\r\n")[0].decode()
+        return line
+
+
+def ws_frames(sock, timeout_s):
+    """(opcode, payload) of each server frame until a close frame or timeout."""
+    sock.settimeout(timeout_s)
+
+    def read(n):
+        b = b""
+        while len(b) < n:
+            c = sock.recv(n - len(b))
+            if not c:
+                raise EOFError
+            b += c
+        return b
+    t_end = time.monotonic() + timeout_s
+    while time.monotonic() < t_end:
+        h = read(2)
+        op, n = h[0] & 0x0F, h[1] & 0x7F
+        if n == 126:
+            n = int.from_bytes(read(2), "big")
+        elif n == 127:
+            n = int.from_bytes(read(8), "big")
+        payload = read(n)
+        yield op, payload
+        if op == 8:
+            return
 
 
 @pytest.fixture(scope="module")
@@ -335,6 +365,21 @@ def test_two_operators_each_command_as_their_own_identity(remote):
     assert remote.request("POST", "/api/command", {"kind": "stop"}, cookie=alice)[0] == 401
     assert remote.ws_handshake(alice).startswith("HTTP/1.1 401")
     assert remote.request("GET", "/api/status", cookie=bob)[0] == 200
+
+
+def test_an_open_websocket_closes_when_its_session_ends(remote):
+    s, j, r = remote.login("bob", PASSWORDS["bob"])
+    assert s == 200, j
+    bob = r.getheader("Set-Cookie").split(";")[0]
+    line, sock = remote.ws_handshake(bob, keep=True)
+    assert line.startswith("HTTP/1.1 101"), line
+    frames = ws_frames(sock, 15)
+    op, first = next(frames)
+    assert op == 1 and json.loads(first)["type"] == "hello"
+    assert remote.request("POST", "/api/logout", "", cookie=bob)[0] == 200
+    closes = [p for op, p in frames if op == 8]
+    sock.close()
+    assert closes and int.from_bytes(closes[0][:2], "big") == 1008 and b"session ended" in closes[0], closes
 
 
 def test_foreign_host_and_origin_still_refused(remote, material):
