@@ -129,8 +129,9 @@ unsigned default_domain() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"gpt-console — the operator's console for gptd in a browser (HTTP + WebSocket on loopback, DDS to the "
-               "daemon). Exit: 0 after SIGINT/SIGTERM, 1 cannot start, 2 usage"};
+  CLI::App app{"gpt-console — the operator's console for gptd in a browser (HTTP or HTTPS + WebSocket, DDS to the "
+               "daemon; beyond loopback only with TLS and operator logins). Exit: 0 after SIGINT/SIGTERM (or a hash "
+               "printed), 1 cannot start, 2 usage"};
   unsigned domain = default_domain();
   std::string listen = "127.0.0.1:8080";
   std::string web_root = default_web_root().string();

@@ -423,6 +423,11 @@ int Server::logout(mg_connection* conn) {
   if (!u) return refuse(conn, 401, "not logged in");
   (void)sessions_.end(token);
   drop_idle_links();  // the operator's participant goes with the last session
+  {
+    std::lock_guard lk(ws_mu_);  // WebSockets opened with this session close now
+    for (auto& [c_conn, c] : ws_)
+      if (c->token == token) c->end();
+  }
   std::fprintf(stderr, "gpt-console: %s logged out\n", u->c_str());
   return respond_json(conn, 200, json{{"result", "ok"}, {"user", *u}},
                       std::string("Set-Cookie: ") + kSessionCookie +
