@@ -282,7 +282,8 @@ Server::Server(ServerOptions opt) : opt_(std::move(opt)), sessions_(opt_.session
   mg_init_data init{&cb, this, options};
   ctx_ = mg_start2(&init, &ed);
   if (ctx_ == nullptr)
-    throw std::runtime_error("cannot listen on " + ports + ": " + (err[0] ? err : "civetweb failed") +
+    throw std::runtime_error("cannot listen on " + opt_.address + ":" + std::to_string(opt_.port) +
+                             (tls() ? " (TLS)" : "") + ": " + (err[0] ? err : "civetweb failed") +
                              (tls_error_.empty() ? "" : " (" + tls_error_ + ")"));
   mg_server_port sp[4]{};
   const int n = mg_get_server_ports(ctx_, 4, sp);

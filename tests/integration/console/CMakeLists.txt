@@ -46,3 +46,10 @@ set_tests_properties(gpt_console_remote PROPERTIES LABELS integration TIMEOUT 30
   RESOURCE_LOCK gpt_dds_domain_230
   ENVIRONMENT "${_env};GPT_TEST_DOMAIN=230;GPT_DDS_SECURITY_TOOL=${PROJECT_SOURCE_DIR}/tools/dds-security"
   SKIP_REGULAR_EXPRESSION "SKIPPED \\[")
+
+add_test(NAME gpt_console_remote_browser
+  COMMAND ${_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_console_remote_browser.py)
+set_tests_properties(gpt_console_remote_browser PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK gpt_dds_domain_230
+  ENVIRONMENT "${_env};GPT_TEST_DOMAIN=230;GPT_DDS_SECURITY_TOOL=${PROJECT_SOURCE_DIR}/tools/dds-security;GPT_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/remote-browser-output"
+  SKIP_REGULAR_EXPRESSION "SKIPPED \\[")

@@ -391,3 +391,37 @@ def test_foreign_host_and_origin_still_refused(remote, material):
     s, j, _ = remote.request("POST", "/api/command", {"kind": "stop"}, cookie=bob,
                              headers={"Origin": f"http://{remote.addr}:{remote.port}"})
     assert s == 403 and "Origin" in j["reason"], j
+
+
+def test_a_key_that_is_not_the_certificates_stops_the_start(material, tmp):
+    other = tmp / "other.key"
+    r = subprocess.run(["openssl", "ecparam", "-name", "prime256v1", "-genkey", "-noout", "-out", str(other)],
+                       capture_output=True, text=True, timeout=30)
+    assert r.returncode == 0, r.stderr
+    args = secure_args(material)
+    args[args.index("--tls-key") + 1] = str(other)
+    r = run_console(["--domain", str(DOMAIN), "--listen", f"{material['addr']}:0", *args])
+    assert r.returncode == 1, (r.stdout, r.stderr)
+    assert f"(TLS): Error initializing SSL context (--tls-key {other}: " in r.stderr, r.stderr
+    assert "key values mismatch" in r.stderr, r.stderr
+
+
+def test_a_session_ends_after_its_lifetime(material, remote):
+    # A second console on the same domain whose sessions live 3.6 s.
+    p = subprocess.Popen([env_path("GPT_CONSOLE"), "--domain", str(DOMAIN), "--listen", f"{material['addr']}:0",
+                          *secure_args(material), "--session-hours", "0.001"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        m = re.search(r"https://([0-9.]+):(\d+)/", p.stdout.readline())
+        assert m, p.stderr.read()
+        short = Remote(m.group(1), int(m.group(2)), material["cert"])
+        s, j, r = short.login("alice", PASSWORDS["alice"])
+        assert s == 200 and j["expires_in_s"] == 3, j
+        assert "Max-Age=3;" in r.getheader("Set-Cookie")
+        cookie = r.getheader("Set-Cookie").split(";")[0]
+        assert short.request("GET", "/api/session", cookie=cookie)[0] == 200
+        time.sleep(4.0)
+        s, j, _ = short.request("GET", "/api/session", cookie=cookie)
+        assert s == 401, j
+    finally:
+        stop(p)

@@ -498,6 +498,8 @@
       j = await r.json();
     } catch (e) { /* an older console without /api/session: no logins */ }
     if (r && r.status === 401) {
+      ui.state.textContent = 'LOG IN';
+      ui.daemon.textContent = '';
       $('main').hidden = true;
       $('login').hidden = false;
       $('login-name').focus();
