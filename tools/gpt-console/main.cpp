@@ -217,6 +217,13 @@ int main(int argc, char** argv) {
                  listen.c_str(), missing.c_str());
     return kUsage;
   }
+  if (so.address == "0.0.0.0" && server_names.empty()) {
+    std::fprintf(stderr,
+                 "gpt-console: --listen %s (every interface) needs --server-name: the name or address:port the "
+                 "browsers use, which their Host header must carry\n",
+                 listen.c_str());
+    return kUsage;
+  }
   if (!users_file.empty() && security_dir.empty()) {
     std::fprintf(stderr,
                  "gpt-console: --users needs --dds-security DIR: each operator's commands go out as that "

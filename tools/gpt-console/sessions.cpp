@@ -33,6 +33,17 @@ std::string Sessions::create(const std::string& user) {
   std::lock_guard lk(mu_);
   const auto now = Clock::now();
   prune(now);
+  for (;;) {
+    int n = 0;
+    auto oldest = sessions_.end();
+    for (auto it = sessions_.begin(); it != sessions_.end(); ++it) {
+      if (it->second.user != user) continue;
+      ++n;
+      if (oldest == sessions_.end() || it->second.expires < oldest->second.expires) oldest = it;
+    }
+    if (n < kMaxSessionsPerUser) break;
+    sessions_.erase(oldest);
+  }
   sessions_[token] = Session{user, now + secs(lifetime_s_)};
   return token;
 }

@@ -25,6 +25,8 @@ inline constexpr int kMaxFailures = 5;
 inline constexpr double kFailureWindow_s = 300.0;
 inline constexpr double kLockout_s = 60.0;
 inline constexpr const char* kSessionCookie = "gpt_session";
+/// Live sessions one operator may hold; a further login ends the oldest.
+inline constexpr int kMaxSessionsPerUser = 16;
 
 class Sessions {
  public:
@@ -32,7 +34,8 @@ class Sessions {
   explicit Sessions(double lifetime_s) : lifetime_s_(lifetime_s) {}
 
   double lifetime_s() const noexcept { return lifetime_s_; }
-  /// A new session for `user`; returns its token.
+  /// A new session for `user` (ending that user's oldest beyond
+  /// kMaxSessionsPerUser); returns its token.
   std::string create(const std::string& user);
   /// The user of a live session, or none.
   std::optional<std::string> user_of(const std::string& token);

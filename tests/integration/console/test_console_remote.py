@@ -115,6 +115,11 @@ def test_beyond_loopback_needs_tls_and_users(extra, missing):
     assert r.stdout == ""
 
 
+def test_every_interface_needs_a_server_name():
+    r = run_console(["--listen", "0.0.0.0:0", "--tls-cert", "c.pem", "--tls-key", "k.pem", "--users", "u"])
+    assert r.returncode == 2 and "(every interface) needs --server-name" in r.stderr, r.stderr
+
+
 def test_tls_cert_needs_key():
     r = run_console(["--listen", "127.0.0.1:0", "--tls-cert", "c.pem"])
     assert r.returncode == 2 and "--tls-key is missing" in r.stderr, r.stderr
