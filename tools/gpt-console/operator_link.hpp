@@ -36,7 +36,12 @@ namespace gpt::console {
 /// such a participant fail (dds_create_topic: Not Allowed By Security). So
 /// with operator logins every participant of gpt-console, the shared
 /// reading one too, gets its identity from these properties, and
-/// CYCLONEDDS_URI holds the network configuration only.
+/// CYCLONEDDS_URI holds the network configuration only. Cyclone's
+/// access-control plugin keeps one set of local access rights per domain
+/// (ACCESS_CONTROL_USE_ONE_PERMISSION): the first participant's, against
+/// which every later participant's local checks are made; the first (the
+/// shared reading one) must therefore hold a console grant. The daemon
+/// judges each participant by its own certificate and grant.
 dds_qos_t* identity_qos(const std::string& security_dir, const std::string& identity);
 
 class OperatorLink {

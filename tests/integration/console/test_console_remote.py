@@ -371,6 +371,18 @@ def test_two_operators_each_command_as_their_own_identity(remote):
     assert remote.ws_handshake(alice).startswith("HTTP/1.1 401")
     assert remote.request("GET", "/api/status", cookie=bob)[0] == 200
 
+    # Alice's participant went with her last session; bob's still commands,
+    # and alice's new one (a new login) is named by her identity again.
+    s, j, _ = remote.request("POST", "/api/command", {"kind": "set", "param": "ramp_time_s", "value": 0.07},
+                             cookie=bob)
+    assert s == 200 and j["result"] == "accepted" and "[from bob-pc]" in j["event"]["text"], j
+    s, j, r = remote.login("alice", PASSWORDS["alice"])
+    assert s == 200, j
+    alice2, _ = cookie_of(r)
+    s, j, _ = remote.request("POST", "/api/command", {"kind": "set", "param": "ramp_time_s", "value": 0.06},
+                             cookie=alice2)
+    assert s == 200 and j["result"] == "accepted" and "[from alice-pc]" in j["event"]["text"], j
+
 
 def test_an_open_websocket_closes_when_its_session_ends(remote):
     s, j, r = remote.login("bob", PASSWORDS["bob"])
