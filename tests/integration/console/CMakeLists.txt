@@ -3,6 +3,8 @@
 # page in headless Chromium driven by Selenium (integration, domain 202).
 gpt_add_gtest(NAME gpt_console_command_json_test SOURCES test_command_json.cpp LIBS gpt_console
   LABELS unit TIMEOUT 60)
+gpt_add_gtest(NAME gpt_console_auth_test SOURCES test_console_auth.cpp LIBS gpt_console
+  LABELS unit TIMEOUT 120)
 
 # Debian's Python 3 (python3-pytest, python3-selenium): /usr/bin/python3, not
 # whatever python3 comes first on PATH.
