@@ -195,7 +195,7 @@ void McuDevice::on_message(const Message& m) noexcept {
   if (have_seq_) {
     const std::uint16_t d = static_cast<std::uint16_t>(s.seq - last_seq_);
     if (d == 0) return;  // a repeat
-    if (d > 1 && d <= 1000) gaps_.fetch_add(static_cast<std::uint32_t>(d - 1), std::memory_order_relaxed);
+    if (d > 1 && d <= 1000) link_.gaps.fetch_add(static_cast<std::uint32_t>(d - 1), std::memory_order_relaxed);
   }
   have_seq_ = true;
   last_seq_ = s.seq;
@@ -265,8 +265,8 @@ void McuDevice::run() noexcept {
     }
     rx_.feed(buf, r.bytes, [this](const Message& m) { on_message(m); });
     const StreamCounters& rc = rx_.counters();
-    frames_.store(base_.frames + rc.frames, std::memory_order_relaxed);
-    bad_.store(base_.bad_cobs + base_.bad_crc + base_.bad_type + base_.overruns + rx_.bad(), std::memory_order_relaxed);
+    link_.frames.store(base_.frames + rc.frames, std::memory_order_relaxed);
+    link_.bad_frames.store(base_.bad_cobs + base_.bad_crc + base_.bad_type + base_.overruns + rx_.bad(), std::memory_order_relaxed);
   }
 }
 
@@ -305,12 +305,6 @@ BackendStatus McuDevice::do_write(const ActuatorCommand& cmd) noexcept {
   return BackendStatus::kOk;
 }
 
-DeviceCounters McuDevice::do_counters() const noexcept {
-  DeviceCounters c;
-  c.frames = frames_.load(std::memory_order_relaxed);
-  c.bad_frames = bad_.load(std::memory_order_relaxed);
-  c.gaps = gaps_.load(std::memory_order_relaxed);
-  return c;
-}
+DeviceCounters McuDevice::do_counters() const noexcept { return link_.snapshot(); }
 
 }  // namespace gpt::mcu

@@ -121,7 +121,7 @@ void XbeeDevice::accept(const std::uint8_t* data, std::size_t n) noexcept {
         return;
       }
       if (!seq_.accept(p.seq)) return;  // a duplicate (a retried transmission)
-      gaps_.store(seq_.gaps, std::memory_order_relaxed);
+      link_.gaps.store(seq_.gaps, std::memory_order_relaxed);
       if (p.battery_pct != kBatteryUnknown) battery_.store(p.battery_pct, std::memory_order_relaxed);
       payload_mask = p.mask;
       break;
@@ -142,7 +142,7 @@ void XbeeDevice::accept(const std::uint8_t* data, std::size_t n) noexcept {
   s.count = ++accepted_;
   s.mask = to_frame_mask(payload_mask, c_.resisted_left);
   latest_.write(s);
-  frames_.store(accepted_, std::memory_order_relaxed);
+  link_.frames.store(accepted_, std::memory_order_relaxed);
 }
 
 void XbeeDevice::run() noexcept {
@@ -162,7 +162,7 @@ void XbeeDevice::run() noexcept {
     }
     parser_.feed(buf, r.bytes, [this](const std::uint8_t* d, std::size_t n) { accept(d, n); });
     const ParserCounters& pc = parser_.counters();
-    bad_.store(base_.bad_checksum + base_.bad_length + base_.bad_escape + pc.bad_checksum + pc.bad_length +
+    link_.bad_frames.store(base_.bad_checksum + base_.bad_length + base_.bad_escape + pc.bad_checksum + pc.bad_length +
                    pc.bad_escape + bad_payload_,
                std::memory_order_relaxed);
     bad_checksum_.store(base_.bad_checksum + pc.bad_checksum, std::memory_order_relaxed);
@@ -198,12 +198,6 @@ BackendStatus XbeeDevice::do_read(double now_s, SensorFrame& out) noexcept {
   return BackendStatus::kOk;
 }
 
-DeviceCounters XbeeDevice::do_counters() const noexcept {
-  DeviceCounters c;
-  c.frames = frames_.load(std::memory_order_relaxed);
-  c.bad_frames = bad_.load(std::memory_order_relaxed);
-  c.gaps = gaps_.load(std::memory_order_relaxed);
-  return c;
-}
+DeviceCounters XbeeDevice::do_counters() const noexcept { return link_.snapshot(); }
 
 }  // namespace gpt::xbee

@@ -35,6 +35,7 @@
 #include "gpt/backend/device.hpp"
 #include "gpt/mcu/protocol.hpp"
 #include "gpt/serial/latest.hpp"
+#include "gpt/serial/link_counters.hpp"
 #include "gpt/serial/port.hpp"
 #include "gpt/yamlcheck/reader.hpp"
 
@@ -114,7 +115,8 @@ class McuDevice : public Device {
   std::uint16_t last_seq_ = 0;
   Sample cur_{};          // I/O thread
   std::uint16_t sp_seq_ = 0;
-  std::atomic<std::uint32_t> frames_{0}, bad_{0}, gaps_{0}, sent_{0}, timeouts_{0};
+  serial::LinkCounters link_;  // I/O thread writes, anyone reads
+  std::atomic<std::uint32_t> sent_{0}, timeouts_{0};
   // Control thread.
   Stamp enc_stamp_, sonar_stamp_, load_stamp_;
 };

@@ -34,6 +34,7 @@
 
 #include "gpt/backend/device.hpp"
 #include "gpt/serial/latest.hpp"
+#include "gpt/serial/link_counters.hpp"
 #include "gpt/serial/port.hpp"
 #include "gpt/xbee/codec.hpp"
 #include "gpt/yamlcheck/reader.hpp"
@@ -107,7 +108,8 @@ class XbeeDevice : public Device {
   std::atomic<std::uint8_t> battery_{kBatteryUnknown};
   // Counters (I/O thread writes, anyone reads); parser counters are added
   // to those of earlier connections.
-  std::atomic<std::uint32_t> frames_{0}, bad_{0}, gaps_{0}, bad_checksum_{0}, resyncs_{0};
+  serial::LinkCounters link_;
+  std::atomic<std::uint32_t> bad_checksum_{0}, resyncs_{0};
   ParserCounters base_{};
   std::uint32_t bad_payload_ = 0;
   // Control thread: the newest sample seen and its daemon-time stamp.
