@@ -1,9 +1,7 @@
 // gpt_bench_step — figure 1 of tools/bench: one control step without the
 // plant (sensor frame → Controller::step, the core with its safety stage →
-// actuator_command()), in a walking-like pattern at 1 kHz: 1.1 s strides
-// (stance 60 %, double support 10 % each, NOTES "Gait"), radio frames at
-// 100 Hz (§3.3.1), the encoder every tick, resistance on at 56 N (40 % of
-// the 140 N baseline, §3.4.1).
+// actuator_command()), in the walking-like pattern of walking_steps.hpp at
+// 1 kHz (1.1 s strides, 100 Hz radio, resistance on at 56 N).
 //
 // Each step is timed on its own with CLOCK_MONOTONIC (two clock reads);
 // the reference measured in the same run is the same pair of clock reads
@@ -26,6 +24,7 @@
 #include <vector>
 
 #include "gpt/core/controller.hpp"
+#include "walking_steps.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define GPT_COUNT_ALLOCS 0  // ASan owns malloc; interposing it too crashes at start-up
@@ -81,31 +80,6 @@ inline std::int64_t now_ns() noexcept {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-std::vector<SensorFrame> walking_frames(int n, double dt) {
-  std::vector<SensorFrame> v;
-  v.reserve(static_cast<std::size_t>(n));
-  SensorFrame f;
-  double theta = 0.0;
-  const double stride_s = 1.1;
-  for (int k = 0; k < n; ++k) {
-    const double t = 1.0 + k * dt;
-    const double phase = std::fmod(t, stride_s) / stride_s;  // 0 = resisted heel strike
-    const bool r_on = phase < 0.6;
-    const bool ur_on = phase < 0.1 || phase >= 0.5;
-    if (k % 10 == 0) {  // 100 Hz radio
-      f.switches = static_cast<std::uint16_t>((r_on ? 0x0031 : 0) | (ur_on ? 0x0C40 : 0));
-      f.switches_stamp_s = t;
-      ++f.radio_frames;
-    }
-    theta += 63.0 * (0.8 + 0.4 * std::sin(6.283185307 * phase)) * dt;  // ~1 m/s of cable at r = 1.59 cm
-    f.t_s = t;
-    f.encoder_counts = static_cast<std::int32_t>(theta * 4000 / 6.283185307179586);  // Table 2.1: 4000 counts/rev
-    f.encoder_stamp_s = t;
-    v.push_back(f);
-  }
-  return v;
-}
-
 double pct(std::vector<std::int64_t>& v, double q) {
   if (v.empty()) return NAN;
   const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
@@ -118,50 +92,32 @@ double pct(std::vector<std::int64_t>& v, double q) {
 int main(int argc, char** argv) {
   const long steps = argc > 1 ? std::max(1000L, std::atol(argv[1])) : 2'000'000L;
   const double dt = 0.001;
-  const std::vector<SensorFrame> frames = walking_frames(11000, dt);  // 10 strides, repeated
+  const std::vector<SensorFrame> frames = bench::walking_frames(11000, dt);  // 10 strides, repeated
   Controller c(Params{});
-  OperatorCommand start;
-  start.kind = CommandKind::kStart;
-  start.seq = 1;
-  start.force_N = 56.0;
-  (void)c.step(frames[0], start, dt);
+  bench::start_walking(c, frames, dt);
   const OperatorCommand none;
   std::vector<std::int64_t> step_ns(static_cast<std::size_t>(steps)), floor_ns(static_cast<std::size_t>(steps));
   double sink = 0.0;
-  long resisting = 0;
-  double t_offset = 0.0;
-  std::int32_t count_offset = 0;
-  std::uint32_t frame_offset = 0;
-  std::size_t k = 1;
-  const SensorFrame& last = frames.back();
+  long i = 0;
 
   g_allocs.store(0);
   g_counting.store(true);
-  for (long i = 0; i < steps; ++i) {
-    SensorFrame f = frames[k];
-    f.t_s += t_offset;
-    f.switches_stamp_s += t_offset;
-    f.encoder_stamp_s += t_offset;
-    f.encoder_counts += count_offset;
-    f.radio_frames += frame_offset;
-    const std::int64_t a = now_ns();
-    const ControlOutput& o = c.step(f, none, dt);
-    const ActuatorCommand act = c.actuator_command();
-    const std::int64_t b = now_ns();
-    step_ns[static_cast<std::size_t>(i)] = b - a;
-    sink += act.brake_current_A + act.motor_current_A;
-    resisting += (o.state == State::kResisting || o.state == State::kResistingTimer) ? 1 : 0;
-    // The measurement floor: the same two clock reads around nothing.
-    const std::int64_t c0 = now_ns();
-    const std::int64_t c1 = now_ns();
-    floor_ns[static_cast<std::size_t>(i)] = c1 - c0;
-    if (++k == frames.size()) {
-      k = 0;
-      t_offset += last.t_s - frames[0].t_s + dt;
-      count_offset += last.encoder_counts;
-      frame_offset += last.radio_frames;
-    }
-  }
+  const long resisting = bench::drive_walking(
+      frames, dt, [&] { return i < steps; },
+      [&](const SensorFrame& f) -> const ControlOutput& {
+        const std::int64_t a = now_ns();
+        const ControlOutput& o = c.step(f, none, dt);
+        const ActuatorCommand act = c.actuator_command();
+        const std::int64_t b = now_ns();
+        step_ns[static_cast<std::size_t>(i)] = b - a;
+        sink += act.brake_current_A + act.motor_current_A;
+        // The measurement floor: the same two clock reads around nothing.
+        const std::int64_t c0 = now_ns();
+        const std::int64_t c1 = now_ns();
+        floor_ns[static_cast<std::size_t>(i)] = c1 - c0;
+        ++i;
+        return o;
+      });
   g_counting.store(false);
   const long allocs = g_allocs.load();
 
