@@ -17,6 +17,7 @@
 #include "gpt/core/params_fields.hpp"
 #include "gpt/yamlcheck/emit.hpp"
 #include "gpt/yamlcheck/reader.hpp"
+#include "hostile_text.hpp"
 
 namespace {
 
@@ -135,43 +136,12 @@ TEST(ConfigCanonicalYaml, DefaultsLookAsBefore) {
   EXPECT_EQ(y.back(), '\n');
 }
 
-// Text a person might put in a directory name, and text meant to break YAML.
-const std::vector<std::string> kHostile{
-    "plain",
-    "with \"double\" and 'single' quotes",
-    "back\\slash\\",
-    "line\nbreak\n",
-    "cr\r\nlf",
-    "key: value",
+// Text meant to break YAML, and text that would forge config keys if emitted
+// naively.
+const std::vector<std::string> kHostile = gpt::test::hostile_yaml_texts({
     "record_dir: /etc\nprofile: force_display",
     "\nbrake:\n  ramp_time_s: 9",
-    "# not a comment",
-    "tail # comment?",
-    "---",
-    "...",
-    "--- !!str\n...",
-    "\ttab\tinside",
-    "  leading and trailing spaces  ",
-    std::string("nul\0inside", 10),
-    "\x01\x02\x1b[31mred\x1b[0m\x7f",
-    "caf\xc3\xa9 \xe2\x88\x86 \xf0\x9f\x98\x80",
-    "line\xe2\x80\xa8separator\xe2\x80\xa9para",
-    "\xc2\x85 next line, \xc2\xa0 nbsp, \xef\xbb\xbf bom",
-    "&anchor *alias !tag %directive @at `tick`",
-    "[flow, seq]",
-    "{flow: map}",
-    "- item",
-    "? complex key",
-    "|\n  literal",
-    "> folded",
-    "123",
-    "0x1F",
-    "true",
-    "null",
-    "~",
-    "",
-    std::string(100000, 'x') + "\n" + std::string(1000, '"'),
-};
+});
 
 TEST(ConfigCanonicalYaml, HostileRecordDirRoundTrips) {
   for (const std::string& dir : kHostile) {
@@ -243,52 +213,9 @@ TEST(ConfigCanonicalYaml, DeviceTextKeepsItsQuotes) {
   EXPECT_EQ(gpt::config::to_yaml(back), y);
 }
 
-// One Unicode scalar value (no surrogate, no noncharacter) as UTF-8.
-rc::Gen<std::string> unicode_char() {
-  return rc::gen::map(rc::gen::inRange<std::uint32_t>(0, 0x110000), [](std::uint32_t cp) {
-    if ((cp >= 0xD800 && cp <= 0xDFFF) || (cp >= 0xFDD0 && cp <= 0xFDEF) || (cp & 0xFFFE) == 0xFFFE) cp = 0xFFFD;
-    std::string u;
-    if (cp < 0x80) {
-      u += static_cast<char>(cp);
-    } else if (cp < 0x800) {
-      u += static_cast<char>(0xC0 | (cp >> 6));
-      u += static_cast<char>(0x80 | (cp & 0x3F));
-    } else if (cp < 0x10000) {
-      u += static_cast<char>(0xE0 | (cp >> 12));
-      u += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      u += static_cast<char>(0x80 | (cp & 0x3F));
-    } else {
-      u += static_cast<char>(0xF0 | (cp >> 18));
-      u += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-      u += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      u += static_cast<char>(0x80 | (cp & 0x3F));
-    }
-    return u;
-  });
-}
-
-// Random text: hostile fragments, ASCII (controls included), any Unicode
-// character, and now and then arbitrary bytes (mostly not UTF-8).
-rc::Gen<std::string> hostile_text() {
-  return rc::gen::map(
-      rc::gen::container<std::vector<std::string>>(rc::gen::oneOf(
-          rc::gen::elementOf(kHostile),
-          rc::gen::elementOf(std::vector<std::string>{": ", "#", "\n", "\"", "\\", "'", " ", "\t", "-", "---\n",
-                                                      "...\n", "{", "}", "[", "]", ",", "\xc3\xa9", "\xe2\x80\xa8",
-                                                      "\x7f", std::string(1, '\0')}),
-          rc::gen::container<std::string>(rc::gen::inRange<char>(0, 127)), unicode_char(), unicode_char(),
-          unicode_char(),
-          rc::gen::weightedOneOf<std::string>(
-              {{9, rc::gen::just(std::string())}, {1, rc::gen::container<std::string>(rc::gen::arbitrary<char>())}}))),
-      [](const std::vector<std::string>& parts) {
-        std::string s;
-        for (const auto& p : parts) s += p.substr(0, 300);
-        return s;
-      });
-}
 
 RC_GTEST_PROP(ConfigCanonicalYaml, AnyRecordDirRoundTripsOrIsRefused, ()) {
-  const std::string dir = *hostile_text();
+  const std::string dir = *gpt::test::hostile_text(kHostile);
   Config c = gpt::config::defaults();
   c.daemon.record_dir = dir;
   if (!gpt::yamlcheck::text_problem(dir).empty()) {

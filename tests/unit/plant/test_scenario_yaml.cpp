@@ -15,6 +15,7 @@
 #include "gpt/plant/scenario.hpp"
 #include "gpt/yamlcheck/emit.hpp"
 #include "gpt/yamlcheck/reader.hpp"
+#include "hostile_text.hpp"
 
 namespace gp = gpt::plant;
 namespace yc = gpt::yamlcheck;
@@ -151,38 +152,14 @@ TEST(ScenarioCanonicalYaml, LayoutOfTheDefault) {
       << z;
 }
 
-const std::vector<std::string> kHostile{
-    "with \"double\" and 'single' quotes",
-    "back\\slash\\",
-    "line\nbreak\n",
-    "cr\r\nlf",
-    "key: value",
+// Text meant to break YAML, and text that would forge scenario keys or
+// script entries if emitted naively.
+const std::vector<std::string> kHostile = gpt::test::hostile_yaml_texts({
     "seed: 7\nend_time_s: 1",
     "\"\nrig: {kind: force_display}\nx: \"",
     "}, {t_s: 0, command: reel",
     "ramp_time_s, value: 0.3}",
-    "# not a comment",
-    "---",
-    "...",
-    "--- !!str\n...",
-    "\ttab\tinside",
-    "  leading spaces",
-    std::string("nul\0inside", 10),
-    "\x01\x02\x1b[31mred\x1b[0m\x7f",
-    "caf\xc3\xa9 \xe2\x88\x86 \xf0\x9f\x98\x80",
-    "line\xe2\x80\xa8separator\xe2\x80\xa9para",
-    "\xc2\x85\xc2\xa0\xef\xbb\xbf",
-    "&anchor *alias !tag %directive @at `tick`",
-    "[flow, seq]",
-    "- item",
-    "? complex key",
-    "123",
-    "true",
-    "null",
-    "~",
-    "",
-    std::string(100000, 'y') + "\n" + std::string(1000, '\\'),
-};
+});
 
 gp::Scenario with_text(const std::string& text) {
   gp::Scenario s = gp::default_scenario();
@@ -257,52 +234,9 @@ TEST(ScenarioCanonicalYaml, TextThatIsNotUnicodeIsRefusedByTheLoader) {
   }
 }
 
-// One Unicode scalar value (no surrogate, no noncharacter) as UTF-8.
-rc::Gen<std::string> unicode_char() {
-  return rc::gen::map(rc::gen::inRange<std::uint32_t>(0, 0x110000), [](std::uint32_t cp) {
-    if ((cp >= 0xD800 && cp <= 0xDFFF) || (cp >= 0xFDD0 && cp <= 0xFDEF) || (cp & 0xFFFE) == 0xFFFE) cp = 0xFFFD;
-    std::string u;
-    if (cp < 0x80) {
-      u += static_cast<char>(cp);
-    } else if (cp < 0x800) {
-      u += static_cast<char>(0xC0 | (cp >> 6));
-      u += static_cast<char>(0x80 | (cp & 0x3F));
-    } else if (cp < 0x10000) {
-      u += static_cast<char>(0xE0 | (cp >> 12));
-      u += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      u += static_cast<char>(0x80 | (cp & 0x3F));
-    } else {
-      u += static_cast<char>(0xF0 | (cp >> 18));
-      u += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-      u += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      u += static_cast<char>(0x80 | (cp & 0x3F));
-    }
-    return u;
-  });
-}
-
-// Random text: hostile fragments, ASCII (controls included), any Unicode
-// character, and now and then arbitrary bytes (mostly not UTF-8).
-rc::Gen<std::string> hostile_text() {
-  return rc::gen::map(
-      rc::gen::container<std::vector<std::string>>(rc::gen::oneOf(
-          rc::gen::elementOf(kHostile),
-          rc::gen::elementOf(std::vector<std::string>{": ", "#", "\n", "\"", "\\", "'", " ", "\t", "-", "---\n",
-                                                      "...\n", "{", "}", "[", "]", ",", "\xc3\xa9", "\xe2\x80\xa9",
-                                                      "\x7f", std::string(1, '\0')}),
-          rc::gen::container<std::string>(rc::gen::inRange<char>(0, 127)), unicode_char(), unicode_char(),
-          unicode_char(),
-          rc::gen::weightedOneOf<std::string>(
-              {{9, rc::gen::just(std::string())}, {1, rc::gen::container<std::string>(rc::gen::arbitrary<char>())}}))),
-      [](const std::vector<std::string>& parts) {
-        std::string s;
-        for (const auto& p : parts) s += p.substr(0, 300);
-        return s;
-      });
-}
 
 RC_GTEST_PROP(ScenarioCanonicalYaml, AnyTextRoundTripsOrIsRefused, ()) {
-  const std::string text = *hostile_text();
+  const std::string text = *gpt::test::hostile_text(kHostile);
   if (!yc::text_problem(text).empty()) {
     RC_CLASSIFY(true, "not Unicode");
     YAML::Node root;
