@@ -4,12 +4,16 @@
 // long line) and a rapidcheck generator of random text built from it.
 //
 // A test adds the injections aimed at its own file (text that, emitted
-// naively, would forge keys of that file) with hostile_yaml_texts(extra).
+// naively, would forge keys of that file) with hostile_yaml_texts(extra),
+// and checks with yaml_top_keys that the emitted file has no forged key.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <rapidcheck.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -102,6 +106,15 @@ inline rc::Gen<std::string> hostile_text(const std::vector<std::string>& fragmen
         for (const auto& p : parts) s += p.substr(0, 300);
         return s;
       });
+}
+
+/// The top-level keys of a YAML document (a failure if it is not a map).
+inline std::set<std::string> yaml_top_keys(const std::string& yaml) {
+  std::set<std::string> keys;
+  const YAML::Node n = YAML::Load(yaml);
+  EXPECT_TRUE(n.IsMap());
+  for (const auto& kv : n) keys.insert(kv.first.as<std::string>());
+  return keys;
 }
 
 }  // namespace gpt::test

@@ -62,14 +62,6 @@ void expect_same_values(const Config& a, const Config& b) {
   }
 }
 
-std::set<std::string> top_keys(const std::string& yaml) {
-  std::set<std::string> keys;
-  const YAML::Node n = YAML::Load(yaml);
-  EXPECT_TRUE(n.IsMap());
-  for (const auto& kv : n) keys.insert(kv.first.as<std::string>());
-  return keys;
-}
-
 /// The top-level keys of the field list: its sections and top-level fields.
 struct Sections {
   std::set<std::string> s;
@@ -122,7 +114,7 @@ TEST(ConfigCanonicalYaml, EveryShippedConfigRoundTrips) {
 TEST(ConfigCanonicalYaml, TopLevelKeysAreTheSections) {
   const std::set<std::string> want = config_top_keys();
   EXPECT_GE(want.size(), 5u);
-  EXPECT_EQ(top_keys(gpt::config::to_yaml(gpt::config::defaults())), want);
+  EXPECT_EQ(gpt::test::yaml_top_keys(gpt::config::to_yaml(gpt::config::defaults())), want);
 }
 
 TEST(ConfigCanonicalYaml, DefaultsLookAsBefore) {
@@ -150,7 +142,7 @@ TEST(ConfigCanonicalYaml, HostileRecordDirRoundTrips) {
     c.daemon.record_dir = dir;
     const std::string y = gpt::config::to_yaml(c);
     ASSERT_NO_THROW((void)YAML::Load(y)) << y.substr(0, 400);
-    EXPECT_EQ(top_keys(y), config_top_keys());
+    EXPECT_EQ(gpt::test::yaml_top_keys(y), config_top_keys());
     const YAML::Node daemon = YAML::Load(y)["daemon"];
     EXPECT_EQ(daemon.size(), 8u);  // no forged key inside daemon: either
     const Config back = gpt::config::load_string(y, "canonical.yaml");
@@ -236,7 +228,7 @@ RC_GTEST_PROP(ConfigCanonicalYaml, AnyRecordDirRoundTripsOrIsRefused, ()) {
   const Config back = gpt::config::load_string(y, "canonical.yaml");
   RC_ASSERT(back.daemon.record_dir == dir);
   RC_ASSERT(gpt::config::to_yaml(back) == y);
-  RC_ASSERT(top_keys(y) == config_top_keys());
+  RC_ASSERT(gpt::test::yaml_top_keys(y) == config_top_keys());
 }
 
 TEST(YamlcheckText, ValidTextHasNoProblem) {

@@ -109,14 +109,6 @@ void expect_same_values(const gp::Scenario& a, const gp::Scenario& b) {
 const std::set<std::string> kTopKeys{"name",    "description", "seed",    "end_time_s", "rig",
                                      "subject", "walk",        "sensors", "faults",     "script"};
 
-std::set<std::string> top_keys(const std::string& yaml) {
-  std::set<std::string> keys;
-  const YAML::Node n = YAML::Load(yaml);
-  EXPECT_TRUE(n.IsMap());
-  for (const auto& kv : n) keys.insert(kv.first.as<std::string>());
-  return keys;
-}
-
 TEST(ScenarioCanonicalYaml, EveryShippedScenarioRoundTripsValueForValue) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(kScenarioDir)) {
@@ -124,7 +116,7 @@ TEST(ScenarioCanonicalYaml, EveryShippedScenarioRoundTripsValueForValue) {
     SCOPED_TRACE(e.path().string());
     const gp::Scenario s = gp::load_scenario(e.path().string());
     const std::string y = gp::to_yaml(s);
-    EXPECT_EQ(top_keys(y), kTopKeys);
+    EXPECT_EQ(gpt::test::yaml_top_keys(y), kTopKeys);
     const gp::Scenario back = gp::load_scenario_string(y, "canonical.yaml");
     expect_same_values(s, back);
     EXPECT_EQ(gp::to_yaml(back), y);
@@ -180,7 +172,7 @@ TEST(ScenarioCanonicalYaml, HostileTextRoundTrips) {
     const gp::Scenario s = with_text(text);
     const std::string y = gp::to_yaml(s);
     ASSERT_NO_THROW((void)YAML::Load(y)) << y.substr(0, 400);
-    EXPECT_EQ(top_keys(y), kTopKeys);
+    EXPECT_EQ(gpt::test::yaml_top_keys(y), kTopKeys);
     const YAML::Node script = YAML::Load(y)["script"];
     ASSERT_EQ(script.size(), 4u);
     EXPECT_EQ(script[1].size(), 4u);  // t_s, command, param, value: nothing forged
@@ -252,7 +244,7 @@ RC_GTEST_PROP(ScenarioCanonicalYaml, AnyTextRoundTripsOrIsRefused, ()) {
   const gp::Scenario s = with_text(text);
   const std::string y = gp::to_yaml(s);
   const gp::Scenario back = gp::load_scenario_string(y, "canonical.yaml");
-  RC_ASSERT(top_keys(y) == kTopKeys);
+  RC_ASSERT(gpt::test::yaml_top_keys(y) == kTopKeys);
   RC_ASSERT(back.name == text);
   RC_ASSERT(back.description == s.description);
   RC_ASSERT(back.script.size() == 4u);
