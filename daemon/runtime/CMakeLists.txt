@@ -9,7 +9,8 @@ add_library(gpt_runtime STATIC
   src/recorder.cpp
   src/run_summary.cpp
   src/session.cpp
-  src/status_line.cpp)
+  src/status_line.cpp
+  src/telemetry.cpp)
 target_include_directories(gpt_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gpt_runtime
   PUBLIC gpt_core gpt_backend gpt_rt gpt_recording gpt_panel Threads::Threads

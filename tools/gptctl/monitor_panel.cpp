@@ -13,6 +13,7 @@ namespace gptctl {
 namespace {
 constexpr std::uint32_t kFlagInTrial = 1u << 1;   // gpt::runtime::kSampleInTrial
 constexpr std::uint32_t kFlagFastMode = 1u << 5;  // gpt::runtime::kSampleFastMode
+constexpr std::uint32_t kFlagCalibrating = 1u << 9;  // gpt::runtime::kSampleCalibrating
 constexpr std::uint8_t kStateIdle = 0, kStateNonResisting = 1, kStateResisting = 2, kStateResistingTimer = 3;
 
 double mono_s() {
@@ -55,6 +56,7 @@ gpt::panel::PanelValues MonitorState::values(const gpt_dds_Telemetry& t) {
   v.have_sample = true;
   v.t_s = t.t_s;
   v.state = t.state;
+  v.calibrating = (t.flags & kFlagCalibrating) != 0;
   v.r_stance = t.r_stance;
   v.ur_stance = t.ur_stance;
   v.link_ok = t.link_ok || t.state == kStateIdle;

@@ -154,6 +154,10 @@ const char* state_words(int state) {
   }
 }
 
+const char* state_words(int state, bool calibrating) {
+  return calibrating && state == 2 ? "Calibrating" : state_words(state);
+}
+
 std::string feet_words(bool r_stance, bool ur_stance) {
   return std::string(r_stance ? "R stance" : "R swing") + " / " + (ur_stance ? "UR stance" : "UR swing");
 }
@@ -329,7 +333,7 @@ std::vector<std::string> render(const PanelValues& v, const Layout& l) {
 
   // 1: state, trial, steps, time, mode
   std::vector<Seg> l1;
-  l1.push_back({paint(pad(state_words(v.state), 16), state_color(v.state), c), 10});
+  l1.push_back({paint(pad(state_words(v.state, v.calibrating), 16), state_color(v.state), c), 10});
   l1.push_back({trial_field(v), 8});
   if (v.steps_resisted >= 0) l1.push_back({"steps resisted " + std::to_string(v.steps_resisted), 6});
   l1.push_back({time_field(v), 9});
@@ -376,7 +380,7 @@ std::string render_plain(const PanelValues& v) {
   if (!v.have_sample) return v.source + ": waiting for telemetry";
   std::string s = time_field(v);
   s += " | ";
-  s += state_words(v.state);
+  s += state_words(v.state, v.calibrating);
   s += " | " + trial_field(v);
   if (v.steps_resisted >= 0) s += " | steps resisted " + std::to_string(v.steps_resisted);
   s += " | " + (v.link_ok ? feet_words(v.r_stance, v.ur_stance) : std::string("feet: radio stale"));

@@ -423,10 +423,7 @@ void Recorder::end_trial(const TelemetrySample& s) {
   Trial& t = *trial_;
   t.last = s;
   if (!meta_.fast) t.end_utc = utc_now();
-  const char* reason = (s.flags & kSampleShutdown) ? "shutdown"
-                       : (s.flags & kSampleFinal)  ? "end-of-run"
-                       : (s.flags & kSampleTrialEnd) ? "stop"
-                                                      : "recorder-end";
+  const char* reason = trial_end_reason(s);
   bool saved = false;
   if (!meta_.dir.empty()) {
     if (!t.failed && !t.csv.close()) fail_trial(t.csv.error(), s.t_s);

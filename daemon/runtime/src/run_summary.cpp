@@ -171,7 +171,7 @@ void RunSummary::close_window() {
 void RunSummary::end(const TelemetrySample& s) {
   close_window();
   cur_.complete = true;
-  cur_.end_reason = (s.flags & kSampleShutdown) ? "shutdown" : (s.flags & kSampleFinal) ? "end-of-run" : "stop";
+  cur_.end_reason = trial_end_reason(s);
   done_.push_back(cur_);
   open_ = false;
   live_.in_trial = false;

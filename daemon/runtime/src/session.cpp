@@ -18,6 +18,17 @@ bool cue_of(core::CommandKind k, OperatorCue& out) noexcept {
     default: return false;
   }
 }
+
+/// The end cause a state change's reason bits name (kNone: not an end).
+TrialEnd end_of(std::uint32_t reason) noexcept {
+  switch (reason) {
+    case core::kReasonStopRelease: return TrialEnd::kStop;
+    case core::kReasonCalibrationDone: return TrialEnd::kCalibrationDone;
+    case core::kReasonCalibrationForce: return TrialEnd::kForceLimit;
+    case core::kReasonDeviceFault: return TrialEnd::kFault;
+    default: return TrialEnd::kNone;
+  }
+}
 }  // namespace
 
 Session::Session(DeviceSet& devices, core::Controller& controller, std::vector<ScriptEntry> script, SimLink* sim,
@@ -71,21 +82,32 @@ TelemetrySample& Session::tick(std::uint64_t tick, double t_s, double dt_s) noex
                                   rejected ? static_cast<core::RejectReason>(e.b) : core::RejectReason::kNone,
                                   from_script->expect_rejected};
     }
+    if (e.kind == core::EventKind::kStateChanged && in_trial_ && trial_end_ == TrialEnd::kNone)
+      trial_end_ = end_of(e.bits);
     if (e.kind != core::EventKind::kCommandAccepted) continue;
     const auto kind = static_cast<core::CommandKind>(e.a);
     if (kind == core::CommandKind::kStart) {
       ++trial_;
       in_trial_ = true;
+      trial_end_ = TrialEnd::kNone;
       flags |= kSampleTrialBegin;
+    } else if (kind == core::CommandKind::kStop && in_trial_ && trial_end_ == TrialEnd::kNone) {
+      trial_end_ = TrialEnd::kStop;
     }
     OperatorCue cue{};
     if (sim_ != nullptr && cue_of(kind, cue)) sim_->cue(cue, t_s);
   }
   if (in_trial_) flags |= kSampleInTrial;
+  s.trial_end = TrialEnd::kNone;
   if (in_trial_ && out.state == core::State::kIdle) {
     flags |= kSampleTrialEnd;
     in_trial_ = false;  // this Idle row closes the trial
+    // Back in Idle with no cause named (a stalled loop, a device lost with
+    // the brake off): a fault if one is raised, else the operator's Stop.
+    if (trial_end_ == TrialEnd::kNone) trial_end_ = out.faults != 0 ? TrialEnd::kFault : TrialEnd::kStop;
+    s.trial_end = trial_end_;
   }
+  if (ctl_.calibrating()) flags |= kSampleCalibrating;
   if (rs != BackendStatus::kOk || ws != BackendStatus::kOk) flags |= kSampleBackendError;
   const bool display = ctl_.params().profile == core::DeviceProfile::kForceDisplay;
   if (display) flags |= kSampleHaptic;
@@ -140,6 +162,7 @@ TelemetrySample& Session::finish(std::uint64_t tick, double t_s, bool shutdown) 
   if (ctl_.params().profile == core::DeviceProfile::kForceDisplay) flags |= kSampleHaptic;
   if (in_trial_) flags |= kSampleInTrial | kSampleTrialEnd;
   in_trial_ = false;
+  s.trial_end = TrialEnd::kNone;  // the run ended it (kSampleFinal says so)
   s.flags = flags;
   fill_truth();
   return s;

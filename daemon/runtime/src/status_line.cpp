@@ -55,6 +55,7 @@ panel::PanelValues panel_values(const TelemetrySample& s, const RunSummary::Live
   v.have_sample = true;
   v.t_s = s.t_s;
   v.state = static_cast<int>(s.state);
+  v.calibrating = (s.flags & kSampleCalibrating) != 0;
   v.r_stance = s.r_on;
   v.ur_stance = s.ur_on;
   v.link_ok = s.link_ok || s.state == core::State::kIdle;  // Idle: no trial, no radio needed

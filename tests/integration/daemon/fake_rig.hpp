@@ -23,6 +23,7 @@ class FakeDevice final : public Device {
   ActuatorCommand last{};
   int writes = 0;
   double runaway_from_s = -1.0;         ///< the shaft turns the reel way from then on
+  double load_cell_N = -1.0;            ///< >= 0: a load cell reads this tension (every tick)
   std::atomic<bool> fail_reads{false};  ///< unplugged: every read fails
   std::atomic<bool> plugged{true};      ///< configure (recovery) succeeds only when plugged
   std::atomic<int> configures{0};
@@ -46,6 +47,10 @@ class FakeDevice final : public Device {
     if (runaway_from_s >= 0.0 && now_s > runaway_from_s)  // reel direction at 10 rad/s (4000 counts/rev)
       f.encoder_counts -= static_cast<std::int32_t>((now_s - runaway_from_s) * 10.0 * 4000.0 / 6.283185307179586);
     f.encoder_stamp_s = now_s;
+    if (load_cell_N >= 0.0) {
+      f.load_cell_N = load_cell_N;
+      f.load_cell_stamp_s = now_s;
+    }
     return BackendStatus::kOk;
   }
   BackendStatus do_write(const ActuatorCommand& c) noexcept override {

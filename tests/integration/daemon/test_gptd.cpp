@@ -503,6 +503,21 @@ TEST_F(GptdFast, DefaultScenarioRecordsOneCompleteTrial) {
   EXPECT_EQ(y.find("utc:"), std::string::npos);
 }
 
+TEST_F(GptdFast, ACalibrationRunSaysItEndedByItsSchedule) {
+  // §2.3.1 run: back in Idle by itself when the schedule is over, not by a Stop.
+  const fs::path dir = fresh_dir("fast-calibration");
+  const Result r = run({"--sim", "--fast", "--no-dds", "--config",
+                        (kSource / "config" / "gpt-calibration.yaml").string(), "--scenario",
+                        (kSource / "config" / "scenarios" / "brake-calibration.yaml").string(), "--record",
+                        dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string y = slurp(dir / "trial-0001.yaml");
+  EXPECT_NE(y.find("status: complete"), std::string::npos) << y.substr(0, 2000);
+  EXPECT_NE(y.find("reason: calibration-done"), std::string::npos) << y.substr(0, 2000);
+  EXPECT_NE(r.out.find("ended by calibration-done"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("ended by stop"), std::string::npos) << r.out;
+}
+
 TEST_F(GptdFast, StateSequenceOfTheDefaultScenario) {
   const Rec& x = default_run();
   ASSERT_EQ(x.r.code, 0) << x.r.err;

@@ -448,6 +448,16 @@ TEST(StatusLine, ShowsStatePhaseForcesLatencyAndDegraded) {
   EXPECT_NE(l.find("R stance / UR stance"), std::string::npos) << l;
 }
 
+TEST(StatusLine, ACalibrationRunShowsCalibrating) {
+  TelemetrySample s;
+  s.state = gpt::core::State::kResisting;
+  EXPECT_NE(format_status_line(s).find("| Resisting |"), std::string::npos) << format_status_line(s);
+  s.flags |= kSampleCalibrating;  // Session: Controller::calibrating()
+  const std::string l = format_status_line(s);
+  EXPECT_NE(l.find("| Calibrating |"), std::string::npos) << l;
+  EXPECT_EQ(l.find("Resisting"), std::string::npos) << l;
+}
+
 TEST(RtSetup, DescribesWhatWasRefused) {
   RtRequest req;
   req.priority = 80;

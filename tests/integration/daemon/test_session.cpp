@@ -106,6 +106,8 @@ TEST(Session, AStalledLoopRaisesTheFaultAndZeroesTheOutputsOnTheFirstTickBack) {
   EXPECT_EQ(v[back].state, core::State::kIdle);
   EXPECT_NE(v[back].faults & core::kFaultLoopStall, 0u);
   EXPECT_NE(v[back].flags & kSampleTrialEnd, 0u) << "the trial ends with the stall";
+  EXPECT_EQ(v[back].trial_end, TrialEnd::kFault);
+  EXPECT_STREQ(trial_end_reason(v[back]), "fault");
   for (std::size_t i = back; i < v.size(); ++i) ASSERT_EQ(v[i].brake_cmd_A, 0.0) << "no resistance after a stall";
 }
 
@@ -130,6 +132,8 @@ TEST(Session, AFailedDeviceRaisesTheFaultRecoversWithBackoffAndNeedsConsent) {
   EXPECT_EQ(s.state, core::State::kIdle);
   EXPECT_NE(s.faults & core::kFaultBackend, 0u);
   EXPECT_EQ(s.brake_cmd_A, 0.0);
+  EXPECT_NE(s.flags & kSampleTrialEnd, 0u);
+  EXPECT_STREQ(trial_end_reason(s), "fault") << "a trial a lost device ended did not end by Stop";
   // Recovery fails while unplugged and backs off: 0.1 s, 0.2 s, ...
   EXPECT_EQ(rig.set->service(10.0), 1u);
   EXPECT_EQ(rig.set->service(10.05), 1u);  // within the back-off: no new attempt
@@ -150,4 +154,91 @@ TEST(Session, AFailedDeviceRaisesTheFaultRecoversWithBackoffAndNeedsConsent) {
   EXPECT_EQ(tick().faults & core::kFaultBackend, 0u);
   ++k;
   EXPECT_EQ(rig.set->device(0).failures(), 1u);
+}
+
+namespace {
+
+/// Ticks a Session in virtual time until `end_s`; every sample.
+std::vector<TelemetrySample> tick_session(const core::Params& p, std::vector<ScriptEntry> script, double end_s,
+                                          double load_cell_N = -1.0) {
+  FakeRig rig;
+  rig.dev->load_cell_N = load_cell_N;
+  EXPECT_EQ(rig.start(), BackendStatus::kOk);
+  core::Controller ctl(p);
+  ctl.reset();
+  Session session(*rig.set, ctl, std::move(script), &rig.sim, nullptr);
+  std::vector<TelemetrySample> v;
+  const double dt = 1e-3;
+  for (std::uint64_t k = 0; static_cast<double>(k) * dt <= end_s + 1e-9; ++k)
+    v.push_back(session.tick(k, static_cast<double>(k) * dt, dt));
+  return v;
+}
+
+ScriptEntry stop_at(double t_s) {
+  ScriptEntry e;
+  e.t_s = t_s;
+  e.cmd.kind = core::CommandKind::kStop;
+  e.cmd.seq = 2;
+  return e;
+}
+
+/// A short calibration run (§2.3.1): 2 levels up, 1 down, 0.5 s each (1.5 s).
+core::Params calibration_params() {
+  core::Params p = core::seed_behaviour_params();
+  p.calibration.enabled = true;
+  p.calibration.steps = 2;
+  p.calibration.dwell_s = 0.5;
+  return p;
+}
+
+/// The trial's closing sample (kSampleTrialEnd); null if none.
+const TelemetrySample* trial_end_sample(const std::vector<TelemetrySample>& v) {
+  for (const auto& s : v)
+    if ((s.flags & kSampleTrialEnd) != 0) return &s;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(Session, ACalibrationRunIsFlaggedAndEndsByItsSchedule) {
+  const auto v = tick_session(calibration_params(), {start_at(0.1)}, 2.5);
+  int calibrating_resisting = 0;
+  for (const auto& s : v) {
+    if (s.t_s < 0.1 - 1e-9) {
+      EXPECT_EQ(s.flags & kSampleCalibrating, 0u) << s.t_s;
+    }
+    if (s.state == core::State::kResisting && (s.flags & kSampleCalibrating) != 0) ++calibrating_resisting;
+  }
+  EXPECT_GE(calibrating_resisting, 1490) << "the 1.5 s schedule is flagged as a calibration run";
+  const TelemetrySample* end = trial_end_sample(v);
+  ASSERT_NE(end, nullptr) << "the run returns to Idle by itself";
+  EXPECT_EQ(end->state, core::State::kIdle);
+  EXPECT_EQ(end->trial_end, TrialEnd::kCalibrationDone);
+  EXPECT_STREQ(trial_end_reason(*end), "calibration-done");
+  EXPECT_EQ(v.back().flags & kSampleCalibrating, 0u) << "Idle again: no longer calibrating";
+}
+
+TEST(Session, AStopDuringACalibrationRunEndsItByStop) {
+  const auto v = tick_session(calibration_params(), {start_at(0.1), stop_at(0.5)}, 2.5);
+  const TelemetrySample* end = trial_end_sample(v);
+  ASSERT_NE(end, nullptr);
+  EXPECT_LT(end->t_s, 1.5) << "ended before the schedule's end (1.6 s)";
+  EXPECT_STREQ(trial_end_reason(*end), "stop");
+}
+
+TEST(Session, AWalkingTrialEndsByStopAndIsNeverFlaggedCalibrating) {
+  const auto v = tick_session(core::seed_behaviour_params(), {start_at(0.1), stop_at(0.8)}, 1.2);
+  for (const auto& s : v) ASSERT_EQ(s.flags & kSampleCalibrating, 0u) << s.t_s;
+  const TelemetrySample* end = trial_end_sample(v);
+  ASSERT_NE(end, nullptr);
+  EXPECT_STREQ(trial_end_reason(*end), "stop");
+}
+
+TEST(Session, ACalibrationRunAboveTheForceLimitEndsByForceLimit) {
+  core::Params p = calibration_params();
+  const auto v = tick_session(p, {start_at(0.1)}, 2.5, p.supervisor.max_force_N + 10.0);
+  const TelemetrySample* end = trial_end_sample(v);
+  ASSERT_NE(end, nullptr);
+  EXPECT_LT(end->t_s, 1.5) << "ended before the schedule's end (1.6 s)";
+  EXPECT_STREQ(trial_end_reason(*end), "force-limit");
 }

@@ -189,6 +189,9 @@ TEST(PanelWords, StableNumbersInWords) {
   EXPECT_STREQ(state_words(4), "Reeling in");
   EXPECT_STREQ(state_words(5), "Manual reel");
   EXPECT_STREQ(state_words(6), "MOTOR ERROR");
+  EXPECT_STREQ(state_words(2, true), "Calibrating");
+  EXPECT_STREQ(state_words(2, false), "Resisting");
+  EXPECT_STREQ(state_words(1, true), "Not resisting") << "the release after a calibration run";
   EXPECT_EQ(feet_words(true, true), "R stance / UR stance");
   EXPECT_EQ(feet_words(false, false), "R swing / UR swing");
   EXPECT_EQ(fault_words(0), "");
@@ -207,6 +210,17 @@ TEST(PanelPlain, OneLineSameWordsNoControlCharacters) {
                         "overruns 3", "last: 9.5 s evil?[2J??text"}) {
     EXPECT_NE(p.find(k), std::string::npos) << k << "\n" << p;
   }
+}
+
+TEST(PanelState, ACalibrationRunReadsCalibratingInBothForms) {
+  PanelValues v = walking_sample();
+  v.calibrating = true;
+  const std::string p = render_plain(v);
+  EXPECT_NE(p.find("| Calibrating |"), std::string::npos) << p;
+  EXPECT_EQ(p.find("Resisting"), std::string::npos) << p;
+  const std::vector<std::string> lines = render(v, Layout{80, false, true});
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[0].rfind("Calibrating", 0), 0u) << lines[0];
 }
 
 TEST(PanelRecording, AFailedRecordingIsShownInBothForms) {

@@ -4,7 +4,8 @@
 // those).
 //
 // What the panel shows (a few lines, each at most Layout::width columns):
-//   1  the state in words (Fig. 3.6, §3.3.4), the trial number and time into
+//   1  the state in words (Fig. 3.6, §3.3.4; "Calibrating" while a brake
+//      calibration run, §2.3.1, holds Resisting), the trial number and time into
 //      the trial, resisted steps so far, the daemon's time, sim/real time
 //   2  which foot is down (Ron/URon, §3.3.4: "R stance / UR swing"), the
 //      force asked (desired cable force after the t_r ramp, §3.3.3), the
@@ -43,6 +44,7 @@ struct PanelValues {
   bool have_sample = false;     ///< false: nothing received yet ("waiting for telemetry")
   double t_s = 0.0;             ///< daemon time (virtual or monotonic since start)
   int state = 0;                ///< stable state number: 0 Idle .. 6 MotorError
+  bool calibrating = false;     ///< a brake calibration run (§2.3.1): its Resisting reads "Calibrating"
   bool r_stance = false;        ///< Ron
   bool ur_stance = false;       ///< URon
   bool link_ok = true;          ///< foot-switch radio data fresh
@@ -108,6 +110,8 @@ std::string sanitize(std::string_view s);
 
 // Words for the daemon's stable numbers.
 const char* state_words(int state);           ///< "Idle", "Not resisting", "Resisting", ...
+/// state_words, but "Calibrating" for Resisting during a calibration run.
+const char* state_words(int state, bool calibrating);
 std::string feet_words(bool r_stance, bool ur_stance);  ///< "R stance / UR swing", ...
 std::string fault_words(std::uint32_t mask);  ///< "foot-switch radio stale, ..." ("" when 0)
 const char* command_words(int kind);          ///< "Start", "Stop", "Reel", "Manual reel start", ...

@@ -66,7 +66,7 @@ struct TrialSummary {
   SummaryStat onset_delay_s, termination_delay_s;
   std::uint32_t faults_seen = 0;
   std::uint64_t commands_rejected = 0;
-  std::string end_reason;          ///< stop, end-of-run, shutdown, recorder-end
+  std::string end_reason;          ///< trial_end_reason(): stop, calibration-done, force-limit, fault, end-of-run, shutdown, recorder-end
   std::string csv, yaml;           ///< files written ("" without --record)
   bool complete = false;           ///< the TrialEnd row was seen
 };

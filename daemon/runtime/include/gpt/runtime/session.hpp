@@ -85,6 +85,7 @@ class Session {
   std::uint32_t extra_flags_ = 0;
   std::uint32_t trial_ = 0;
   bool in_trial_ = false;
+  TrialEnd trial_end_ = TrialEnd::kNone;  // the running trial's first end cause
   std::uint64_t device_errors_ = 0;
   std::uint32_t script_mismatches_ = 0;
   ScriptMismatch first_script_mismatch_{};

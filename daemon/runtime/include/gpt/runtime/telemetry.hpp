@@ -36,6 +36,19 @@ enum SampleFlag : std::uint32_t {
   kSampleBackendError = 1u << 6,///< backend read or write did not return kOk
   kSampleShutdown = 1u << 7,    ///< the run ends because of a signal (SIGTERM/SIGINT)
   kSampleHaptic = 1u << 8,      ///< force-display profile: `haptic` names the element in force
+  kSampleCalibrating = 1u << 9, ///< a brake calibration run (§2.3.1) is going on (Controller::calibrating)
+};
+
+/// How a trial came back to Idle (TelemetrySample::trial_end on its last
+/// sample), from the state events' reason bits (core::TransitionReason): the
+/// first cause seen in the trial wins, so a release that a Stop began stays
+/// "stop" however the release ends.
+enum class TrialEnd : std::uint8_t {
+  kNone = 0,             ///< the trial has not ended (or the run ended first)
+  kStop = 1,             ///< the operator's Stop (kReasonStopRelease, or Stop straight to Idle)
+  kCalibrationDone = 2,  ///< the calibration run's schedule ended (kReasonCalibrationDone, §2.3.1)
+  kForceLimit = 3,       ///< the calibration run hit supervisor.max_force_N (kReasonCalibrationForce)
+  kFault = 4,            ///< a device fault, a stalled loop or another fault took the trial to Idle
 };
 
 struct TelemetrySample {
@@ -61,6 +74,7 @@ struct TelemetrySample {
   std::uint32_t events_dropped = 0;
   std::uint32_t flags = 0;       ///< SampleFlag bits
   std::uint32_t trial = 0;       ///< trials started since the daemon started (0: none yet)
+  TrialEnd trial_end = TrialEnd::kNone;  ///< on the kSampleTrialEnd sample: how the trial ended
   OperatorParams op;
   core::HapticKind haptic = core::HapticKind::kFreeSpace;  ///< element of the force display (kSampleHaptic)
   SensorFrame frame;             ///< the sensors as the devices delivered them this tick
@@ -73,6 +87,13 @@ struct TelemetrySample {
   bool degraded() const noexcept { return (flags & kSampleDegraded) != 0; }
   bool in_trial() const noexcept { return (flags & kSampleInTrial) != 0; }
 };
+
+/// Why the trial that `s` closes ended, as the trial YAML (stop.reason) and
+/// the run summary say it: "shutdown" (SIGTERM/SIGINT), "end-of-run" (the
+/// run's end), else the TrialEnd of a trial back in Idle: "stop",
+/// "calibration-done", "force-limit", "fault"; "recorder-end" when `s` does
+/// not close a trial (the producer ended without closing it).
+const char* trial_end_reason(const TelemetrySample& s) noexcept;
 
 using TelemetryRing = rt::SpscRing<TelemetrySample>;
 
