@@ -7,18 +7,21 @@
 #
 # Trial timing (trial k = 0..4 starts at T0 = 1 + 60 k s). Nominal walk:
 # reaction 0.5 s + 10 m / 1.2 m/s = 8.8 s; the plant's walker (gait start,
-# stopping steps, speed sag under resistance) was measured to need more:
-# walk end at T0 + 10.3 s (0 % BL) to T0 + 13.6 s (60 % BL), reel 24.5–26.9 s
-# (plant + control core, 2026-12-12, after the walker's regulator change;
-# tests/integration/plant ShippedScripts.FitTheWalker re-checks it). The script allows twice the nominal walk:
+# stopping steps, speed sag under resistance) needs more. Measured on this
+# file (gptd --sim --fast --no-dds --scenario F --record DIR, 2026-12-16:
+# detach = the harness coming off, true_tension_N 0 from then on in the
+# trial CSV; walk end = detach − walk.detach_delay_s; the reel from Reeling
+# to Idle in the log), over the five trials:
 #   start  T0         operator presses Start (§3.3.4)
-#   stop   T0+20      ≥ reaction + 2 × 10 m / 1.2 m/s = 17.2 s, ≥ 6.4 s after the measured walk end
-#   detach walk end + walk.detach_delay_s (2 s): ≤ T0+15.6 measured
-#   reel   T0+25      ≥ 9.4 s after the measured detach (§3.3.4: "After the user is detached ... 'Reel'")
-#   reeled ≤ T0+55    10 m at v_des·r = 25.13 s⁻¹ × 0.0159 m ≈ 0.40 m/s (eq. 3.3.1) = 25 s, +20 %
-#   back   ≤ T0+32    walker walks 10 m back at 1.0 m/s after detaching
-#   next   T0+60      after the cable is in and the walker is back
-# end_time_s: last reel at 266 s + 30 s = 296 s, end at 300 s.
+#   walk   ends T0+11.9–12.0 (the walker stands at the end of the walkway)
+#   stop   T0+20      ≥ reaction + 2 × 10 m / 1.2 m/s = 17.2 s; 8.0–8.1 s after the walk end; the trial is saved at T0+20.0
+#   detach walk end + walk.detach_delay_s (2 s): T0+13.9–14.0
+#   reel   T0+25      11.0–11.1 s after the detach (§3.3.4: "After the user is detached ... 'Reel'")
+#   reeled T0+50.4–50.9: the reel takes 25.4–25.9 s (10 m at v_des·r = 25.13 s⁻¹ × 0.0159 m ≈ 0.40 m/s, eq. 3.3.1, = 25 s)
+#   back   about 10 s after the detach: the walker walks 10 m back at 1.0 m/s
+#   next   T0+60      after the cable is in and the walker is back (tests/integration/plant
+#                     ShippedScripts.FitTheWalker checks that Stop, Reel and the next Start fit the walker)
+# end_time_s 300: the last reel (266 s) is done at 291.6 s.
 
 name: verification-60bl
 description: "Verification test (section 3.4.1): 60 % of a 140 N baseline (84 N), five trials over the 10 m walkway"
