@@ -7,7 +7,7 @@
 # Stop, on a fault, or when the load cell reads above supervisor.max_force_N.
 # Fit the recording with: gpt-calibrate --from-recording DIR (docs/analysis.md).
 # Validate with: gptd --check-config --config config/gpt-calibration.yaml
-profile: gpt
+base: gpt.yaml                  # every value not below is config/gpt.yaml's (docs/daemon.md "Configuration files")
 
 calibration:
   enabled: true

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include "gpt/core/params_fields.hpp"
@@ -53,22 +54,96 @@ struct YamlIn {
   }
 };
 
-Config read(const YAML::Node& root, const std::string& file, ErrorList& errs) {
+/// Files of a base chain at most (the file itself, its base, the base's base, ...).
+constexpr std::size_t kMaxChain = 8;
+
+Config load_chain(const std::string& path, std::vector<std::string>& chain, ErrorList& errs);
+
+/// The chain as the loop error names it: "a.yaml -> b.yaml -> a.yaml".
+std::string chain_text(const std::vector<std::string>& chain, const std::string& next) {
+  std::string s;
+  for (const std::string& f : chain) s += f + " -> ";
+  return s + next;
+}
+
+/// The base a file names (`base:`, relative to the file) loaded into `c`;
+/// false, with the error at the `base:` key, when there is none to load.
+/// `chain`: the files that named this one as their base, outermost first;
+/// null for a string, which cannot name a base.
+bool load_base(Reader& top, const std::string& file, std::vector<std::string>* chain, ErrorList& errs,
+               std::string& base, Config& c) {
+  if (chain == nullptr) {
+    top.opt("base", base);
+    top.error("only a configuration file can name a base (a path relative to that file)", "base");
+    return false;
+  }
+  if (!top.opt("base", base)) return false;
+  if (base.empty()) {
+    top.error("must name a configuration file", "base");
+    return false;
+  }
+  namespace fs = std::filesystem;
+  const fs::path bp = fs::path(file).parent_path() / base;
+  const std::string shown = bp.lexically_normal().string();
+  std::error_code ec;
+  const std::string key = fs::weakly_canonical(bp, ec).string();
+  for (const std::string& f : *chain) {
+    if (fs::weakly_canonical(f, ec).string() == key) {
+      top.error("a loop of bases: " + chain_text(*chain, shown), "base");
+      return false;
+    }
+  }
+  if (chain->size() >= kMaxChain) {
+    top.error("more than " + std::to_string(kMaxChain) + " files in the chain of bases: " + chain_text(*chain, shown),
+              "base");
+    return false;
+  }
+  const std::size_t before = errs.issues().size();
+  c = load_chain(shown, *chain, errs);
+  if (errs.issues().size() == before) return true;
+  top.error("the base " + shown + " did not load (its errors above)", "base");
+  c = Config{};
+  return false;
+}
+
+/// One file's keys over the embedded defaults, or over the Config of its
+/// `base:`. Every key is optional, so a key the file leaves out keeps the
+/// value below it; `devices:` replaces the whole list. When the base fails,
+/// the file's own keys are still checked (every error at once) over the
+/// defaults, but not their combinations, as the values below are unknown.
+Config read(const YAML::Node& root, const std::string& file, ErrorList& errs, std::vector<std::string>* chain) {
   Reader top(root, file, "", errs);
-  int profile = 0;
-  const std::vector<std::string> profiles(core::kProfileNames.begin(), core::kProfileNames.end());
-  top.opt_enum("profile", profile, profiles);
   Config c;
+  bool have_base = false, base_failed = false;
+  std::string base;
+  if (top.has("base")) {
+    have_base = load_base(top, file, chain, errs, base, c);
+    base_failed = !have_base;
+  }
   c.source = file;
-  if (profile == 1) c.params = core::force_display_defaults();
-  c.params.profile = static_cast<core::DeviceProfile>(profile);
+  const std::vector<std::string> profiles(core::kProfileNames.begin(), core::kProfileNames.end());
+  int profile = static_cast<int>(c.params.profile);
+  if (top.opt_enum("profile", profile, profiles)) {
+    if (have_base && profile != static_cast<int>(c.params.profile)) {
+      top.error(std::string("must be the base's profile (") +
+                    core::kProfileNames[static_cast<std::size_t>(c.params.profile)] + " in " + base +
+                    "): a file over a base changes values, not the device",
+                "profile");
+      base_failed = true;  // the rest is read over the base's device, its combinations not judged
+    } else if (!have_base) {
+      if (profile == 1) c.params = core::force_display_defaults();
+      c.params.profile = static_cast<core::DeviceProfile>(profile);
+    }
+  }
   core::Params& p = c.params;
 
   YamlIn in{&top, {}};
   core::visit_params(p, in);
-  core::check_params_consistency(p, [&](const char* section, const char* key, const char* msg) {
-    top.child(section).error(msg, key);
-  });
+  if (!base_failed) {
+    core::check_params_consistency(p, [&](const char* section, const char* key, const char* msg) {
+      top.child(section).error(msg, key);
+    });
+  }
   {
     Reader r = top.child("daemon");
     auto& d = c.daemon;
@@ -81,13 +156,14 @@ Config read(const YAML::Node& root, const std::string& file, ErrorList& errs) {
     if (r.opt_enum("backend", backend, kBackends)) d.backend = kBackends[static_cast<std::size_t>(backend)];
     r.opt("record_dir", d.record_dir);
     r.opt("record_min_free_min", d.record_min_free_min, between(0, 10080));
-    if (d.telemetry_rate_Hz > p.control_rate_Hz) {
+    if (!base_failed && d.telemetry_rate_Hz > p.control_rate_Hz) {
       r.error("must not exceed control_rate_Hz", "telemetry_rate_Hz");
     }
     r.finish();
   }
+  if (top.has("devices")) c.devices.clear();  // over a base: the file's list replaces the base's
   for (Reader& dev : top.sequence("devices")) c.devices.push_back(dev.node());
-  if (c.daemon.backend == "rig" && c.devices.empty()) {
+  if (!base_failed && c.daemon.backend == "rig" && c.devices.empty()) {
     top.error("daemon.backend is rig but there is no devices: section naming the rig's devices", "devices");
   }
   top.finish();
@@ -98,11 +174,24 @@ Config read(const YAML::Node& root, const std::string& file, ErrorList& errs) {
 
 Config defaults() { return Config{}; }
 
+namespace {
+
+Config load_chain(const std::string& path, std::vector<std::string>& chain, ErrorList& errs) {
+  const std::size_t before = errs.issues().size();
+  YAML::Node root = yamlcheck::parse_file(path, errs);
+  if (errs.issues().size() != before) return Config{};
+  chain.push_back(path);
+  Config c = read(root, path, errs, &chain);
+  chain.pop_back();
+  return c;
+}
+
+}  // namespace
+
 Config load_file(const std::string& path) {
   ErrorList errs;
-  YAML::Node root = yamlcheck::parse_file(path, errs);
-  if (!errs.empty()) throw yamlcheck::LoadError(std::move(errs));
-  Config c = read(root, path, errs);
+  std::vector<std::string> chain;
+  Config c = load_chain(path, chain, errs);
   if (!errs.empty()) throw yamlcheck::LoadError(std::move(errs));
   return c;
 }
@@ -111,7 +200,7 @@ Config load_string(const std::string& text, const std::string& display_name) {
   ErrorList errs;
   YAML::Node root = yamlcheck::parse_string(text, display_name, errs);
   if (!errs.empty()) throw yamlcheck::LoadError(std::move(errs));
-  Config c = read(root, display_name, errs);
+  Config c = read(root, display_name, errs, nullptr);
   if (!errs.empty()) throw yamlcheck::LoadError(std::move(errs));
   return c;
 }

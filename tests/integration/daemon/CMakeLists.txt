@@ -7,7 +7,7 @@ gpt_add_gtest(NAME gpt_runtime_units_test SOURCES test_runtime_units.cpp
 gpt_add_gtest(NAME gpt_control_loop_test SOURCES test_control_loop.cpp test_session.cpp
   LIBS gpt_runtime gpt_core LABELS unit TIMEOUT 60)
 gpt_add_gtest(NAME gptd_integration_test SOURCES test_gptd.cpp
-  LIBS Threads::Threads LABELS integration TIMEOUT 300)
+  LIBS Threads::Threads yaml-cpp LABELS integration TIMEOUT 300)
 target_compile_definitions(gptd_integration_test PRIVATE
   GPTD_BIN="$<TARGET_FILE:gptd>"
   GPT_SOURCE_DIR="${gptd_SOURCE_DIR}")

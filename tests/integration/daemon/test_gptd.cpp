@@ -25,6 +25,8 @@
 
 #include <gtest/gtest.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include "subprocess.hpp"
 #include "test_files.hpp"
 
@@ -516,6 +518,23 @@ TEST_F(GptdFast, ACalibrationRunSaysItEndedByItsSchedule) {
   EXPECT_NE(y.find("reason: calibration-done"), std::string::npos) << y.substr(0, 2000);
   EXPECT_NE(r.out.find("ended by calibration-done"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("ended by stop"), std::string::npos) << r.out;
+}
+
+TEST_F(GptdFast, AConfigurationOverABaseRecordsTheMergedValues) {
+  // config/gpt-plus.yaml names base: gpt.yaml and sets four options; the
+  // trial's embedded configuration is the merged one, without `base:`.
+  const fs::path dir = fresh_dir("fast-plus");
+  const Result r = run({"--sim", "--fast", "--no-dds", "--config", (kSource / "config" / "gpt-plus.yaml").string(),
+                        "--record", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const YAML::Node y = YAML::LoadFile((dir / "trial-0001.yaml").string());
+  const YAML::Node c = y["config"];
+  ASSERT_TRUE(c.IsMap());
+  EXPECT_FALSE(c["base"].IsDefined());
+  EXPECT_TRUE(c["force_loop"]["enabled"].as<bool>());                     // gpt-plus.yaml's
+  EXPECT_DOUBLE_EQ(c["release_boost"]["torque_Nm"].as<double>(), 0.3);    // gpt-plus.yaml's
+  EXPECT_DOUBLE_EQ(c["brake"]["ramp_time_s"].as<double>(), 0.06);         // gpt.yaml's (§3.3.3)
+  EXPECT_DOUBLE_EQ(c["force_loop"]["adapt_rate"].as<double>(), 0.6);      // gpt.yaml's, same section
 }
 
 TEST_F(GptdFast, StateSequenceOfTheDefaultScenario) {

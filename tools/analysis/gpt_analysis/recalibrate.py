@@ -95,6 +95,10 @@ def recalibrated_config(base_path: str, coeffs: dict, snippet_name: str) -> str:
         raise RecalibrationError(f"{base_path}: not YAML: {e}") from None
     if not isinstance(base, dict):
         raise RecalibrationError(f"{base_path}: not a mapping")
+    if isinstance(base.get("base"), str) and base["base"]:
+        # A base named relative to the base file (docs/daemon.md "Configuration files")
+        # must still be found from the directory the recalibrated file goes to.
+        base["base"] = os.path.abspath(os.path.join(os.path.dirname(base_path), base["base"]))
     brake = base.setdefault("brake", {})
     if brake.get("model", "gpt_power") != "gpt_power":
         raise RecalibrationError(f"{base_path}: brake.model is {brake.get('model')}, the fit is gpt_power (eq. 3.3.2)")

@@ -44,7 +44,13 @@ struct Config {
 /// The embedded defaults (seed values).
 Config defaults();
 /// Load and validate. Throws yamlcheck::LoadError listing every problem.
+/// A file may name `base: FILE` (relative to itself): FILE is loaded first
+/// and the file's keys apply over it (a `devices:` list replaces the
+/// base's); chains up to 8 files; a loop is an error naming the chain; each
+/// error names the file that holds the bad key (docs/daemon.md
+/// "Configuration files").
 Config load_file(const std::string& path);
+/// As load_file, for text; text cannot name a base.
 Config load_string(const std::string& text, const std::string& display_name);
 /// Canonical YAML of every value (for recordings and the digest), written by
 /// yaml-cpp's emitter: record_dir double-quoted with escapes, devices as
