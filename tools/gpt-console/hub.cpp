@@ -12,6 +12,7 @@
 
 #include "gpt/core/types.hpp"
 #include "gpt/dds/bridge.hpp"  // gpt::dds::command_allowed (the bridge's Fig. 3.6 table)
+#include "gpt/runtime/telemetry.hpp"  // SampleFlag
 #include "gpt/dds/json.hpp"
 #include "gpt/dds/names.hpp"
 #include "operator_link.hpp"
@@ -126,6 +127,8 @@ json Hub::telemetry_json(const gpt_dds_Telemetry& t) const {
       {"t_s", t.t_s},
       {"state", gpt::dds::state_name(t.state)},
       {"state_id", t.state},
+      // A brake calibration run (§2.3.1) is Resisting on the current schedule.
+      {"calibrating", (t.flags & gpt::runtime::kSampleCalibrating) != 0},
       {"r_stance", t.r_stance},
       {"ur_stance", t.ur_stance},
       {"link_ok", t.link_ok},

@@ -47,6 +47,7 @@ def test_status_names_the_daemon_and_what_it_accepts(console):
     # Fig. 3.6 in Idle: Start, Reel, Manual Reel (and parameters)
     assert s["allowed"] == ["start", "reel", "manual_reel_start", "set"]
     assert s["telemetry"]["force_measured_source"] == "simulation truth"
+    assert s["telemetry"]["calibrating"] is False  # no calibration run in this configuration
 
 
 def test_every_command_accepted_and_rejected_with_the_daemons_reason(console, daemon):

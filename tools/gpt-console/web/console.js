@@ -126,7 +126,8 @@
       if (statesSeen.length > 200) statesSeen.shift();
     }
     ui.state.className = 'state ' + (name ? 'state-' + name : 'state-none');
-    ui.state.textContent = name ? STATE_WORDS[name] || name : st.wsOpen ? 'NO DAEMON' : 'CONSOLE OFFLINE';
+    const words = t && t.calibrating && name === 'Resisting' ? 'CALIBRATING' : STATE_WORDS[name] || name;
+    ui.state.textContent = name ? words : st.wsOpen ? 'NO DAEMON' : 'CONSOLE OFFLINE';
     ui.state.dataset.state = name || '';
     document.body.dataset.state = name || '';
     if (st.daemon) {
