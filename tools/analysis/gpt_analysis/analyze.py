@@ -10,7 +10,7 @@ from typing import Optional
 
 import numpy as np
 
-from . import forcedisplay, pilot, schema as S, verification as V
+from . import controller as C, forcedisplay, pilot, schema as S, verification as V
 from .recording import RecordingError, Trial, find_trials, read_trial
 
 GROUP_KEYS = ("force", "subject", "profile", "haptic", "scenario", "dir", "trial")
@@ -104,7 +104,8 @@ def group(trials: list, keys: list) -> list:
 
 
 def analyse(trials: list, keys: list, residual_N: float, force_source: str, body_mass_kg: Optional[float],
-            n_resamples: int, seed: int, reference: Optional[str], held_after_s: float = V.HELD_AFTER_S) -> dict:
+            n_resamples: int, seed: int, reference: Optional[str], held_after_s: float = V.HELD_AFTER_S,
+            slack_N: float = C.SLACK_N) -> dict:
     conditions = []
     per_trial = {}
     for name, trs in group(trials, keys):
@@ -123,6 +124,9 @@ def analyse(trials: list, keys: list, residual_N: float, force_source: str, body
             cond["force_source"] = "+".join(sorted({r.force_source for r in results}))
             cond["event_source"] = "+".join(sorted({r.event_source for r in results}))
             cond.update(V.condition_summary(results, intended))
+            figs = [C.trial_figures(t, r, V.force_signal(t, force_source)[1], residual_N, slack_N)
+                    for t, r in zip(gait, results)]
+            cond["controller"] = C.condition_figures(figs, slack_N)
             masses = {t.body_mass_kg for t in gait}
             mass = body_mass_kg if body_mass_kg is not None else (masses.pop() if len(masses) == 1 else None)
             cond["pilot"] = pilot.condition_pilot(gait, mass, n_resamples, seed)
@@ -131,12 +135,14 @@ def analyse(trials: list, keys: list, residual_N: float, force_source: str, body
                 cond[k] = None
             cond["residual_N"] = None
             cond["pilot"] = None
+            cond["controller"] = None
         cond["force_display"] = forcedisplay.condition_force_display(fd, force_source) if fd else None
         conditions.append(cond)
     _between_conditions(conditions, reference, n_resamples, seed)
     # Keys starting with "_" (raw per-step values, per-trial results) are for
     # the plots and are not part of the JSON output.
     return {"format": "gpt-analyze/1", "residual_level_N": residual_N, "held_after_s": held_after_s,
+            "slack_level_N": slack_N,
             "conditions": conditions,
             "_per_trial": per_trial}
 
@@ -211,6 +217,10 @@ def text_report(rep: dict) -> str:
                              _fmt(h, 2), f"{sm['sd']:.2f} ({sm['n']})" if sm["sd"] is not None else f"— ({sm['n']})",
                              err])
             out += _table(["condition", "intended N", "held N", "σ step", "error N"], rows)
+        ctl = [c for c in gait if c.get("controller")]
+        if ctl:
+            out.append("")
+            out += _controller_table(ctl, rep)
         pil = [c for c in gait if c.get("pilot")]
         if pil:
             out.append("")
@@ -250,6 +260,36 @@ def text_report(rep: dict) -> str:
             out.append("")
         out += forcedisplay.text_report(fds)
     return "\n".join(out) + "\n"
+
+
+def _num(v, digits: int = 3) -> str:
+    return "—" if v is None else f"{v:.{digits}f}"
+
+
+def _controller_table(ctl: list, rep: dict) -> list:
+    out = ["  Controller figures: full-force steps (intended = largest force_des_N while the brake was on, "
+           ">= 99 % of the trial's largest)",
+           "  peak/int: largest sample / intended (max, mean); mean/int: Σ force / Σ intended; "
+           "σ step: sd of step means",
+           "  from truth: wrong phase = ∫ T dt in the walk outside true resisted single stance (per trial; "
+           "per resisted stride; above the residual level per stride); W+ = ∫ max(0, −T·v) dt "
+           f"(max over trials); slack = walk samples with T < {rep.get('slack_level_N', C.SLACK_N):g} N"]
+    rows = []
+    for c in ctl:
+        g = c["controller"]
+        pk = g["peak_over_intended"]
+        wp = g["wrong_phase_impulse_Ns"]
+        rows.append([c["name"], str(g["full_force_steps"]), _num(pk["max"]), _num(pk["mean"]),
+                     _num(g["mean_over_intended"], 4),
+                     "—" if g["step_means_N"]["sd"] is None else f"{g['step_means_N']['sd']:.2f}",
+                     _fmt(wp, 2, False) if wp else "—", _num(g["wrong_phase_per_stride_Ns"]),
+                     _num(g["wrong_phase_above_residual_per_stride_Ns"]), _num(g["positive_work_max_J"], 4),
+                     _num(None if g["slack_fraction"] is None else 100 * g["slack_fraction"], 2)])
+    out += _table(["condition", "steps", "peak/int max", "peak/int mean", "mean/int", "σ step N",
+                   "wrong phase N·s/trial", "N·s/stride", "above res. N·s/stride", "W+ J", "slack %"], rows)
+    if any(not c["controller"]["truth"] for c in ctl):
+        out.append("  (wrong phase, W+ and slack need the plant's truth columns: — on a rig recording)")
+    return out
 
 
 def _theta(p: dict) -> str:
@@ -303,6 +343,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="residual force level for onset/termination (default 4.5 N, Table 3.3 0 %% BL)")
     ap.add_argument("--held-after-s", type=float, default=V.HELD_AFTER_S,
                     help="held force: from this long after the brake comes on to its release (default 0.3 s)")
+    ap.add_argument("--slack-N", type=float, default=C.SLACK_N,
+                    help="slack fraction: true tension below this while walking (default 0.05 N)")
     ap.add_argument("--body-mass-kg", type=float, help="body mass for normalisation "
                                                        "(default: the scenario's subject.mass_kg, if any)")
     ap.add_argument("--reference", metavar="NAME", help="reference condition of the between-condition tests "
@@ -322,6 +364,8 @@ def main(argv=None) -> int:
         ap.error(f"--group-by: unknown key(s) {', '.join(bad) or '(none)'}; choose from {', '.join(GROUP_KEYS)}")
     if not a.held_after_s >= 0:
         ap.error("--held-after-s must be >= 0")
+    if not a.slack_N > 0:
+        ap.error("--slack-N must be > 0")
     if a.permutations < 1:
         ap.error("--permutations must be at least 1")
     try:
@@ -334,7 +378,7 @@ def main(argv=None) -> int:
                 raise S.SchemaError(f"{schema_path}: " + "; ".join(problems))
         trials = [read_trial(p, schema) for p in find_trials(a.paths)]
         rep = analyse(trials, keys, a.residual_N, a.force_source, a.body_mass_kg, a.permutations, a.seed,
-                      a.reference, a.held_after_s)
+                      a.reference, a.held_after_s, a.slack_N)
         rep["schema"] = schema_path
         if a.plots:
             from . import plots
