@@ -3,8 +3,8 @@
 # `integration`: gptd --sim --fast runs of shipped scenarios, analysed.
 # A file whose tests all skip is reported by ctest as skipped.
 execute_process(COMMAND ${GPT_PYTHON3} -c "import pytest" RESULT_VARIABLE _gpt_pytest_rc OUTPUT_QUIET ERROR_QUIET)
-set(_unit test_recording test_verification test_pilot test_calibrate test_calibration_run)
-set(_integration test_end_to_end test_identify test_force_display test_recalibrate)
+set(_unit test_recording test_verification test_pilot test_calibrate test_calibration_run test_controller)
+set(_integration test_end_to_end test_identify test_force_display test_recalibrate test_evidence)
 foreach(t IN LISTS _unit _integration)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.py)
     continue()

@@ -272,7 +272,8 @@ def _controller_table(ctl: list, rep: dict) -> list:
            "  peak/int: largest sample / intended (max, mean); mean/int: Σ force / Σ intended; "
            "σ step: sd of step means",
            "  from truth: wrong phase = ∫ T dt in the walk outside true resisted single stance (per trial; "
-           "per resisted stride; above the residual level per stride); W+ = ∫ max(0, −T·v) dt "
+           "per resisted stride; above the residual level per stride); outside R window: ∫ T dt in the walk "
+           "outside unresisted toe-off … resisted toe-off; W+ = ∫ max(0, −T·v) dt "
            f"(max over trials); slack = walk samples with T < {rep.get('slack_level_N', C.SLACK_N):g} N"]
     rows = []
     for c in ctl:
@@ -283,10 +284,12 @@ def _controller_table(ctl: list, rep: dict) -> list:
                      _num(g["mean_over_intended"], 4),
                      "—" if g["step_means_N"]["sd"] is None else f"{g['step_means_N']['sd']:.2f}",
                      _fmt(wp, 2, False) if wp else "—", _num(g["wrong_phase_per_stride_Ns"]),
-                     _num(g["wrong_phase_above_residual_per_stride_Ns"]), _num(g["positive_work_max_J"], 4),
+                     _num(g["wrong_phase_above_residual_per_stride_Ns"]), _num(g["outside_window_per_stride_Ns"]),
+                     _num(g["positive_work_max_J"], 4),
                      _num(None if g["slack_fraction"] is None else 100 * g["slack_fraction"], 2)])
     out += _table(["condition", "steps", "peak/int max", "peak/int mean", "mean/int", "σ step N",
-                   "wrong phase N·s/trial", "N·s/stride", "above res. N·s/stride", "W+ J", "slack %"], rows)
+                   "wrong phase N·s/trial", "N·s/stride", "above res. N·s/stride",
+                   "outside R window N·s/stride", "W+ J", "slack %"], rows)
     if any(not c["controller"]["truth"] for c in ctl):
         out.append("  (wrong phase, W+ and slack need the plant's truth columns: — on a rig recording)")
     return out

@@ -25,7 +25,13 @@ figures are then null):
   stance (``true_r_contact = 1`` and ``true_ur_contact = 0``), per trial and
   per resisted stride (true resisted heel strikes in the walk); also the part
   above the residual level, ∫ max(0, T − residual) dt, which leaves out the
-  drag every tethered walk has;
+  drag every tethered walk has. Single-limb stance ends at the unresisted heel
+  strike, while the seed's state machine resists until the resisted toe-off
+  (Fig. 3.6: Ron·URoff → Resisting … Roff), through the terminal double support
+  of the push-off; so also the impulse outside that window — the resisted
+  foot down after the unresisted toe-off that followed its heel strike — per
+  trial and per stride (``outside_window_*``): what comes after the resisted
+  toe-off and before the unresisted one;
 - positive work on the person: the cable pulls the pelvis toward the device
   with T ≥ 0 and the pelvis moves at v (+ away), so the power the cable puts
   into the person is P = −T·v; W+ = ∫ max(0, −T·v) dt over the whole trial
@@ -66,6 +72,13 @@ def _dt(t: np.ndarray) -> np.ndarray:
     return np.append(d, d[-1])
 
 
+def _last_edge(t: np.ndarray, ev: np.ndarray) -> np.ndarray:
+    """Per sample, the time of the latest edge at or before it (−inf before the first)."""
+    ev = np.sort(np.asarray(ev, dtype=float))
+    k = np.searchsorted(ev, t + 1e-9, side="right") - 1
+    return np.where(k >= 0, ev[np.maximum(k, 0)] if len(ev) else -np.inf, -np.inf)
+
+
 def trial_figures(trial: Trial, ver: TrialVerification, force: np.ndarray, residual_N: float,
                   slack_N: float = SLACK_N) -> dict:
     """The controller figures of one trial (``ver`` and ``force`` from verification.analyse_trial /
@@ -103,7 +116,8 @@ def trial_figures(trial: Trial, ver: TrialVerification, force: np.ndarray, resid
     have_truth = all(trial.has(c) for c in TRUTH_COLUMNS)
     out["truth"] = have_truth
     if not have_truth:
-        out.update({"wrong_phase_impulse_Ns": None, "wrong_phase_above_residual_Ns": None, "resisted_strides": None,
+        out.update({"wrong_phase_impulse_Ns": None, "wrong_phase_above_residual_Ns": None,
+                    "outside_window_impulse_Ns": None, "resisted_strides": None,
                     "positive_work_J": None, "negative_work_J": None, "walk_samples": None, "slack_samples": None})
         return out
     T = np.nan_to_num(trial.col(S.TRUE_TENSION_N), nan=0.0)
@@ -116,12 +130,20 @@ def trial_figures(trial: Trial, ver: TrialVerification, force: np.ndarray, resid
     else:
         walk = np.zeros(len(t), bool)
     wrong = walk & ~(rc & ~urc)
+    # The state machine's window (Fig. 3.6: Ron·URoff → Resisting … Roff): the
+    # resisted foot down and the unresisted foot's last toe-off after the
+    # resisted foot's last heel strike (single stance and the terminal double support).
+    last_urto = _last_edge(t, ver.actual_edges.get("ur_off", np.zeros(0)))
+    last_rhs = _last_edge(t, ver.actual_edges.get("r_on", np.zeros(0)))
+    window = rc & (last_urto > last_rhs)
+    late = walk & ~window
     r_on = ver.actual_edges.get("r_on", np.zeros(0))
     strides = int(np.sum((r_on >= ver.walk_start_s) & (r_on <= ver.walk_end_s))) if walk.any() else 0
     p = -T * v
     out.update({
         "wrong_phase_impulse_Ns": float(np.sum(T[wrong] * dt[wrong])),
         "wrong_phase_above_residual_Ns": float(np.sum(np.maximum(0.0, T[wrong] - residual_N) * dt[wrong])),
+        "outside_window_impulse_Ns": float(np.sum(T[late] * dt[late])),
         "resisted_strides": strides,
         "positive_work_J": float(np.sum(np.maximum(0.0, p) * dt)),
         "negative_work_J": float(np.sum(np.minimum(0.0, p) * dt)),
@@ -154,9 +176,11 @@ def condition_figures(per_trial: list, slack_N: float = SLACK_N) -> dict:
     truth = [f for f in per_trial if f["truth"]]
     out["truth"] = bool(truth) and len(truth) == len(per_trial)
     if not out["truth"]:
-        for k in ("wrong_phase_impulse_Ns", "wrong_phase_above_residual_Ns", "positive_work_J", "negative_work_J"):
+        for k in ("wrong_phase_impulse_Ns", "wrong_phase_above_residual_Ns", "outside_window_impulse_Ns",
+                  "positive_work_J", "negative_work_J"):
             out[k] = None
         out.update({"wrong_phase_per_stride_Ns": None, "wrong_phase_above_residual_per_stride_Ns": None,
+                    "outside_window_per_stride_Ns": None,
                     "resisted_strides": None, "positive_work_max_J": None, "slack_fraction": None,
                     "walk_samples": None, "slack_samples": None})
     else:
@@ -169,6 +193,8 @@ def condition_figures(per_trial: list, slack_N: float = SLACK_N) -> dict:
             "wrong_phase_per_stride_Ns": _ratio(sum(f["wrong_phase_impulse_Ns"] for f in truth), strides),
             "wrong_phase_above_residual_per_stride_Ns": _ratio(
                 sum(f["wrong_phase_above_residual_Ns"] for f in truth), strides),
+            "outside_window_impulse_Ns": stat([f["outside_window_impulse_Ns"] for f in truth]),
+            "outside_window_per_stride_Ns": _ratio(sum(f["outside_window_impulse_Ns"] for f in truth), strides),
             "resisted_strides": strides,
             "positive_work_J": stat([f["positive_work_J"] for f in truth]),
             "positive_work_max_J": max(f["positive_work_J"] for f in truth),

@@ -202,8 +202,10 @@ METRICS = [
      f"≤ 2.5 N (thesis seed {THESIS_RESIDUAL_N:g})", lambda o, s: o <= 2.5, False),
     ("slack_pct", "slack fraction of the walk (T < 0.05 N)", "%",
      lambda c: None if _ctl(c, "slack_fraction") is None else 100.0 * _ctl(c, "slack_fraction"), "—", None, None),
-    ("wrong_phase_Ns", "wrong-phase impulse per resisted stride", "N·s",
+    ("wrong_phase_Ns", "wrong-phase impulse (outside resisted single stance) per resisted stride", "N·s",
      lambda c: _ctl(c, "wrong_phase_per_stride_Ns"), "< seed", lambda o, s: s is not None and o < s, None),
+    ("outside_window_Ns", "impulse outside UR toe-off … R toe-off, per resisted stride", "N·s",
+     lambda c: _ctl(c, "outside_window_per_stride_Ns"), "< seed", lambda o, s: s is not None and o < s, None),
     ("positive_work_J", "positive work on the person, max over trials", "J",
      lambda c: _ctl(c, "positive_work_max_J"), "0 J (< 1 mJ)", lambda o, s: o < 1e-3, None),
     # Where the delays go (no targets): gait detection, then the force's rise or fall.
