@@ -1,5 +1,5 @@
 """tools/bench --quick: the table it prints and the JSON it writes agree and
-have the documented shape (docs/performance.md): every figure 1-6 present,
+have the documented shape (docs/performance.md): every figure 1-7 present,
 each row with our value (a number or a reason such as "not built"), the
 reference, the ratio of the two, the target and a verdict."""
 
@@ -32,7 +32,7 @@ def test_document_shape(run):
     assert doc["quick"] is True
     assert {"date", "machine", "figures", "raw", "durations"} <= set(doc)
     assert doc["machine"]["cpus"] >= 1
-    assert {str(i) for i in range(1, 7)} <= {r["figure"] for r in doc["figures"]}
+    assert {str(i) for i in range(1, 8)} <= {r["figure"] for r in doc["figures"]}
 
 
 def test_rows(run):
@@ -66,6 +66,7 @@ def test_measured_here(run):
 
 def test_table_printed(run):
     doc, text = run
-    lines = [l for l in text.splitlines() if l.startswith("| ")]
+    # The main table is the block after the heading line; figure 7's per-walker tables follow it.
+    lines = [l for l in text.split("\n\n")[1].splitlines() if l.startswith("| ")]
     assert lines[0].startswith("| # | figure | ours | reference (same run) | ratio | target | met |")
     assert len(lines) == 1 + len(doc["figures"])

@@ -38,6 +38,14 @@ definitions:
                       (r_stance/ur_stance, after the radio); simulation only.
   counted apart       brake episodes held without a step, released before toe-off, or outside the
                       walk are counted, not averaged in.
+  controller figures  full-force steps (intended = largest force_des_N while the brake was on, >= 99 %
+                      of the trial's largest): peak / intended, Σ force / Σ intended, sd of step means;
+                      the delays split into command (brake on/off − intended) and force (residual
+                      crossing − brake on/off). Needs truth (T = true_tension_N, v = true_pelvis_v_m_s,
+                      + away): wrong-phase impulse ∫ T dt in the walk outside true resisted single
+                      stance, and outside unresisted toe-off … resisted toe-off (per trial, per
+                      resisted stride); positive work on the person ∫ max(0, −T·v) dt over the trial;
+                      slack fraction: walk samples with T < --slack-N.
   propulsion          per stance: peak anterior AP-GRF and the time integral of its anterior part;
                       θ = (p̄r − p̄nr)/(p̄r + p̄nr) (eq. 3.4.1); one-tailed Fisher-Pitman permutation
                       tests (scipy.stats.permutation_test): resisted > unresisted within a condition,
