@@ -2,10 +2,12 @@
 DDS domain (no operator script: every command comes through the console)
 and a `gpt-console` on a free loopback port. Paths and the domain come from
 ctest's environment (tests/integration/console/CMakeLists.txt)."""
+import base64
 import http.client
 import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import tempfile
@@ -111,3 +113,59 @@ def console(daemon):
     c.wait(lambda s: s["daemon"] is not None and s["telemetry"] is not None, 30, "the daemon's status and telemetry")
     yield c
     stop(c.proc)
+
+
+CHROMIUM = shutil.which("chromium")
+CHROMEDRIVER = shutil.which("chromedriver")
+
+
+def headless_chromium(extra_args=(), insecure_certs=False, downloads=None):
+    """A headless Chromium (Debian's chromium, chromium-driver, python3-selenium)
+    with a 1280x800 viewport and its own profile; skips the test with the
+    reason when any of them is missing. Returns (driver, profile dir): the
+    caller quits the driver and removes the profile."""
+    if CHROMIUM is None or CHROMEDRIVER is None:
+        pytest.skip("chromium and chromium-driver are not installed (tools/setup installs them)")
+    try:
+        from selenium import webdriver
+        from selenium.webdriver.chrome.service import Service
+    except ImportError:
+        pytest.skip("python3-selenium is not installed (tools/setup installs it)")
+    profile = tempfile.mkdtemp(prefix="gpt-console-chromium-")
+    o = webdriver.ChromeOptions()
+    o.binary_location = CHROMIUM
+    for a in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+              "--disable-component-update", "--disable-sync", "--no-first-run", f"--user-data-dir={profile}",
+              "--window-size=1280,800", *extra_args]:
+        o.add_argument(a)
+    o.accept_insecure_certs = insecure_certs
+    if downloads is not None:
+        o.add_experimental_option("prefs", {"download.default_directory": str(downloads),
+                                            "download.prompt_for_download": False})
+    d = webdriver.Chrome(service=Service(CHROMEDRIVER), options=o)
+    # The page's viewport itself is 1280x800 (the window size includes no frame in headless mode,
+    # but set the metrics explicitly so the screenshot shows exactly that screen).
+    d.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                      {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
+    if downloads is not None:
+        d.execute_cdp_cmd("Page.setDownloadBehavior", {"behavior": "allow", "downloadPath": str(downloads)})
+    return d, profile
+
+
+def ws_upgrade(sock, host, port, headers=()):
+    """Sends a WebSocket upgrade request for /ws on an open socket (plain or
+    TLS) with the extra header lines `headers`; returns the answer's status
+    line (bytes). The socket stays open."""
+    key = base64.b64encode(os.urandom(16)).decode()
+    req = (f"GET /ws HTTP/1.1\r\nHost: {host}:{port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+           f"Sec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n")
+    for h in headers:
+        req += h + "\r\n"
+    sock.sendall((req + "\r\n").encode())
+    resp = b""
+    while b"\r\n\r\n" not in resp:
+        b = sock.recv(1)
+        if not b:
+            break
+        resp += b
+    return resp.split(b"\r\n")[0]

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from conftest import start_console, stop
+from conftest import start_console, stop, ws_upgrade
 
 
 def accepted(console, body):
@@ -301,19 +301,8 @@ def test_slow_client_is_dropped_and_others_are_served(console):
 
 def ws_open(console, origin=True):
     s = socket.create_connection((console.host, console.port), timeout=10)
-    key = base64.b64encode(os.urandom(16)).decode()
-    hdr = (f"GET /ws HTTP/1.1\r\nHost: {console.host}:{console.port}\r\nUpgrade: websocket\r\n"
-           f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n")
-    if origin:
-        hdr += f"Origin: http://{console.host}:{console.port}\r\n"
-    s.sendall((hdr + "\r\n").encode())
-    resp = b""
-    while b"\r\n\r\n" not in resp:
-        b = s.recv(1)
-        if not b:
-            break
-        resp += b
-    return s, resp.split(b"\r\n")[0]
+    origin_hdr = [f"Origin: http://{console.host}:{console.port}"] if origin else []
+    return s, ws_upgrade(s, console.host, console.port, origin_hdr)
 
 
 def ws_message(s):

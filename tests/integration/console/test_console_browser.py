@@ -6,42 +6,19 @@ $GPT_TEST_OUTPUT."""
 import os
 import pathlib
 import shutil
-import tempfile
 import time
 
 import pytest
 
-CHROMIUM = shutil.which("chromium")
-CHROMEDRIVER = shutil.which("chromedriver")
+from conftest import headless_chromium
 
 
 @pytest.fixture(scope="module")
 def browser():
-    if CHROMIUM is None or CHROMEDRIVER is None:
-        pytest.skip("chromium and chromium-driver are not installed (tools/setup installs them)")
-    try:
-        from selenium import webdriver
-        from selenium.webdriver.chrome.service import Service
-    except ImportError:
-        pytest.skip("python3-selenium is not installed (tools/setup installs it)")
     out = pathlib.Path(os.environ["GPT_TEST_OUTPUT"])
     shutil.rmtree(out, ignore_errors=True)
     (out / "downloads").mkdir(parents=True)
-    profile = tempfile.mkdtemp(prefix="gpt-console-chromium-")
-    o = webdriver.ChromeOptions()
-    o.binary_location = CHROMIUM
-    for a in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-              "--disable-component-update", "--disable-sync", "--no-first-run", f"--user-data-dir={profile}",
-              "--window-size=1280,800"]:
-        o.add_argument(a)
-    o.add_experimental_option("prefs", {"download.default_directory": str(out / "downloads"),
-                                        "download.prompt_for_download": False})
-    d = webdriver.Chrome(service=Service(CHROMEDRIVER), options=o)
-    # The page's viewport itself is 1280x800 (the window size includes no frame in headless mode,
-    # but set the metrics explicitly so the screenshot shows exactly that screen).
-    d.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
-                      {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
-    d.execute_cdp_cmd("Page.setDownloadBehavior", {"behavior": "allow", "downloadPath": str(out / "downloads")})
+    d, profile = headless_chromium(downloads=out / "downloads")
     yield d, out
     d.quit()
     shutil.rmtree(profile, ignore_errors=True)

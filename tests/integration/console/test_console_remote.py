@@ -20,7 +20,7 @@ import http.client
 
 import pytest
 
-from conftest import env_path, stop
+from conftest import env_path, stop, ws_upgrade
 
 DOMAIN = int(os.environ.get("GPT_TEST_DOMAIN", "230"))
 PASSWORDS = {"alice": "correct horse alice", "bob": "battery staple bob"}
@@ -188,18 +188,7 @@ class Remote:
         open socket with keep=True)."""
         raw = socket.create_connection((self.addr, self.port), timeout=10)
         s = self.ctx.wrap_socket(raw, server_hostname=self.addr)
-        req = (f"GET /ws HTTP/1.1\r\nHost: {self.addr}:{self.port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-               "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n")
-        if cookie:
-            req += f"Cookie: {cookie}\r\n"
-        s.sendall((req + "\r\n").encode())
-        data = b""
-        while b"\r\n\r\n" not in data:
-            chunk = s.recv(1)
-            if not chunk:
-                break
-            data += chunk
-        line = data.split(b"\r\n")[0].decode()
+        line = ws_upgrade(s, self.addr, self.port, [f"Cookie: {cookie}"] if cookie else []).decode()
         if keep:
             return line, s
         s.close()

@@ -8,7 +8,6 @@ form back. Screenshots go to $GPT_TEST_OUTPUT."""
 import os
 import pathlib
 import shutil
-import tempfile
 import time
 
 import pytest
@@ -16,33 +15,16 @@ import pytest
 # The secured daemon and the remote console of test_console_remote.py.
 from test_console_remote import PASSWORDS, material, remote, tmp  # noqa: F401 (fixtures)
 
-CHROMIUM = shutil.which("chromium")
-CHROMEDRIVER = shutil.which("chromedriver")
+from conftest import headless_chromium  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def browser():
-    if CHROMIUM is None or CHROMEDRIVER is None:
-        pytest.skip("chromium and chromium-driver are not installed (tools/setup installs them)")
-    try:
-        from selenium import webdriver
-        from selenium.webdriver.chrome.service import Service
-    except ImportError:
-        pytest.skip("python3-selenium is not installed (tools/setup installs it)")
     out = pathlib.Path(os.environ["GPT_TEST_OUTPUT"])
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir(parents=True)
-    profile = tempfile.mkdtemp(prefix="gpt-console-chromium-")
-    o = webdriver.ChromeOptions()
-    o.binary_location = CHROMIUM
-    for a in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-              "--disable-component-update", "--disable-sync", "--no-first-run", "--no-proxy-server",
-              f"--user-data-dir={profile}", "--window-size=1280,800"]:
-        o.add_argument(a)
-    o.accept_insecure_certs = True  # the test's self-signed certificate
-    d = webdriver.Chrome(service=Service(CHROMEDRIVER), options=o)
-    d.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
-                      {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
+    # the test's self-signed certificate; no proxy for the non-loopback address
+    d, profile = headless_chromium(extra_args=["--no-proxy-server"], insecure_certs=True)
     yield d, out
     d.quit()
     shutil.rmtree(profile, ignore_errors=True)

@@ -80,6 +80,22 @@ struct Rig {
   }
 };
 
+/// One tick with a fresh load-cell sample of `tension_N`.
+inline const ControlOutput& tick_lc(Rig& r, double tension_N, const OperatorCommand& cmd = OperatorCommand{}) {
+  r.f.load_cell_N = tension_N;
+  r.f.load_cell_stamp_s = r.t + r.dt;
+  return r.tick(cmd);
+}
+
+/// The reason of the state change to Idle in this output (-1: none).
+inline long reason_to_idle(const ControlOutput& o) {
+  for (int i = 0; i < o.n_events; ++i) {
+    const Event& e = o.events[i];
+    if (e.kind == EventKind::kStateChanged && e.b == static_cast<std::uint8_t>(State::kIdle)) return e.bits;
+  }
+  return -1;
+}
+
 /// Counts the accepted/rejected events for `seq` in one output.
 inline int command_events(const ControlOutput& o, std::uint32_t seq, bool* accepted = nullptr,
                           RejectReason* why = nullptr) {

@@ -11,21 +11,8 @@ namespace gpt::core {
 namespace {
 
 using test::Rig;
-
-const ControlOutput& tick_lc(Rig& r, double tension_N, const OperatorCommand& cmd = OperatorCommand{}) {
-  r.f.load_cell_N = tension_N;
-  r.f.load_cell_stamp_s = r.t + r.dt;
-  return r.tick(cmd);
-}
-
-/// Reason of this output's state change to Idle (-1: none).
-long reason_to_idle(const ControlOutput& o) {
-  for (int i = 0; i < o.n_events; ++i) {
-    const Event& e = o.events[i];
-    if (e.kind == EventKind::kStateChanged && e.b == static_cast<std::uint8_t>(State::kIdle)) return e.bits;
-  }
-  return -1;
-}
+using test::reason_to_idle;
+using test::tick_lc;
 
 /// Walking away (shaft paying out) in double support, so NonResisting stays
 /// NonResisting; Start at the returned time.

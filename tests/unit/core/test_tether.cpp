@@ -10,28 +10,14 @@ namespace gpt::core {
 namespace {
 
 using test::Rig;
-
-/// One tick with a fresh load-cell sample of `tension_N`.
-const ControlOutput& tick_lc(Rig& r, double tension_N, const OperatorCommand& cmd = OperatorCommand{}) {
-  r.f.load_cell_N = tension_N;
-  r.f.load_cell_stamp_s = r.t + r.dt;
-  return r.tick(cmd);
-}
+using test::reason_to_idle;
+using test::tick_lc;
 
 RejectReason reply(Rig&, const ControlOutput& o, std::uint32_t seq, bool& accepted) {
   RejectReason why = RejectReason::kNone;
   accepted = false;
   EXPECT_EQ(test::command_events(o, seq, &accepted, &why), 1);
   return why;
-}
-
-/// The reason of the state change to Idle in this output (-1: none).
-long reason_to_idle(const ControlOutput& o) {
-  for (int i = 0; i < o.n_events; ++i) {
-    const Event& e = o.events[i];
-    if (e.kind == EventKind::kStateChanged && e.b == static_cast<std::uint8_t>(State::kIdle)) return e.bits;
-  }
-  return -1;
 }
 
 /// Reeling with 20 rad of cable out and the shaft at rest.
