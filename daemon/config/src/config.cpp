@@ -162,7 +162,11 @@ Config read(const YAML::Node& root, const std::string& file, ErrorList& errs, st
     r.finish();
   }
   if (top.has("devices")) c.devices.clear();  // over a base: the file's list replaces the base's
-  for (Reader& dev : top.sequence("devices")) c.devices.push_back(dev.node());
+  for (Reader& dev : top.sequence("devices")) {
+    // Kept as a node for its driver; its text must survive the canonical YAML.
+    dev.check_texts();
+    c.devices.push_back(dev.node());
+  }
   if (!base_failed && c.daemon.backend == "rig" && c.devices.empty()) {
     top.error("daemon.backend is rig but there is no devices: section naming the rig's devices", "devices");
   }

@@ -172,6 +172,48 @@ void Reader::error(const std::string& message, const char* key) {
   }
 }
 
+namespace {
+/// Depth-first over `n`: each scalar (keys too) that text_problem rejects.
+template <class Report>
+void walk_texts(const YAML::Node& n, const std::string& path, Report& report, int depth) {
+  if (depth > 64) return;  // the reader's own nesting limit has refused deeper documents
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar:
+      if (const std::string why = text_problem(n.Scalar()); !why.empty()) report(n, path, why);
+      break;
+    case YAML::NodeType::Sequence: {
+      std::size_t i = 0;
+      for (const auto& v : n) walk_texts(v, path + "[" + std::to_string(i++) + "]", report, depth + 1);
+      break;
+    }
+    case YAML::NodeType::Map:
+      for (const auto& kv : n) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+        if (kv.first.IsScalar()) {
+          if (const std::string why = text_problem(key); !why.empty()) {
+            report(kv.first, path, "key " + why);
+            continue;  // the key itself cannot be named in the path
+          }
+        }
+        walk_texts(kv.second, path + "." + key, report, depth + 1);
+      }
+      break;
+    default:
+      break;
+  }
+}
+}  // namespace
+
+bool Reader::check_texts() {
+  bool ok = true;
+  auto report = [&](const YAML::Node& at_node, const std::string& p, const std::string& why) {
+    issue_at(at_node, p, why.rfind("key ", 0) == 0 ? why : "text " + why);
+    ok = false;
+  };
+  walk_texts(node_, path_, report, 0);
+  return ok;
+}
+
 bool Reader::has(const char* key) const { return node_.IsMap() && at(key).IsDefined(); }
 
 // yaml-cpp's non-const operator[] inserts a (key, undefined value) pair for a

@@ -75,6 +75,20 @@ TEST(Config, UnknownKeyNamesFileLineColumnAndPath) {
   EXPECT_NE(e.find("test.yaml:3:3: brake.ramp_tim_s: unknown key"), std::string::npos) << e;
 }
 
+// A device entry is kept as a YAML node for its driver; its text must be
+// text the canonical YAML writes back unchanged (a fuzzer found a type with
+// invalid UTF-8 whose canonical YAML changed on a second round trip).
+TEST(Config, DeviceEntriesRefuseTextTheCanonicalYamlCannotKeep) {
+  const std::string base = "daemon:\n  backend: rig\ndevices:\n  - type: mock\n    name: wearable\n";
+  EXPECT_EQ(errors_of(base), "");
+  std::string e = errors_of(base + "    note: \"ok \\x7f \\u2028\"\n    provides: [m\xfe\xff" "ck]\n");
+  EXPECT_NE(e.find("test.yaml:7:16: devices[0].provides[0]: text is not valid UTF-8 (byte 0xFE at offset 1)"),
+            std::string::npos) << e;
+  EXPECT_EQ(e.find("note"), std::string::npos) << "DEL and U+2028 written as escapes are fine: " << e;
+  e = errors_of(base + "    k\xc0\xaf" "ey: 1\n");
+  EXPECT_NE(e.find("test.yaml:6:5: devices[0]: key is not valid UTF-8"), std::string::npos) << e;
+}
+
 TEST(Config, UnknownTopLevelKey) {
   const std::string e = errors_of("motorr:\n  kt_Nm_A: 0.08\n");
   EXPECT_NE(e.find("test.yaml:1:1: motorr: unknown key"), std::string::npos) << e;

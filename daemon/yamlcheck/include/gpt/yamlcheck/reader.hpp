@@ -113,6 +113,11 @@ class Reader {
 
   /// Report an Issue located at this mapping (or at `key` if present).
   void error(const std::string& message, const char* key = nullptr);
+  /// Every key and scalar below this node is text the emitter writes back
+  /// unchanged (text_problem, gpt/yamlcheck/emit.hpp); each one that is not
+  /// is an error at its own line. For a subtree kept as a node (a device
+  /// entry that its driver reads later). True when all are.
+  bool check_texts();
 
   /// Report every key of this mapping that no call consumed.
   void finish();
