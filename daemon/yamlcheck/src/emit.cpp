@@ -52,11 +52,19 @@ std::string text_problem(std::string_view s) {
   return {};
 }
 
+namespace {
+/// yaml-cpp writes DEL, U+2028 and U+2029 raw inside double quotes unless it
+/// escapes everything beyond ASCII; read back, such a scalar would then be
+/// written with escapes. These texts always go out escaped.
+bool needs_escapes(const std::string& s) {
+  return s.find('\x7f') != std::string::npos || s.find("\xe2\x80\xa8") != std::string::npos ||
+         s.find("\xe2\x80\xa9") != std::string::npos;
+}
+}  // namespace
+
 void emit_text(YAML::Emitter& e, const std::string& s) {
-  const bool ascii_only = s.find('\x7f') != std::string::npos || s.find("\xe2\x80\xa8") != std::string::npos ||
-                          s.find("\xe2\x80\xa9") != std::string::npos;
   e << YAML::DoubleQuoted;
-  if (ascii_only) e << YAML::EscapeNonAscii;
+  if (needs_escapes(s)) e << YAML::EscapeNonAscii;
   e << s;
 }
 
@@ -83,7 +91,10 @@ void emit_node(YAML::Emitter& e, const YAML::Node& n) {
       e << YAML::EndSeq;
       break;
     case YAML::NodeType::Scalar:
-      if (tag == "!") emit_text(e, n.Scalar());
+      // A quoted scalar of the source (tag "!"), and a plain one that must be
+      // quoted with escapes, take the same path: the canonical YAML of the
+      // canonical YAML is the same text.
+      if (tag == "!" || needs_escapes(n.Scalar())) emit_text(e, n.Scalar());
       else e << n.Scalar();
       break;
     case YAML::NodeType::Null:

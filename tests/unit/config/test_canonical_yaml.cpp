@@ -206,6 +206,35 @@ TEST(ConfigCanonicalYaml, DeviceTextKeepsItsQuotes) {
 }
 
 
+// A device entry is kept as YAML nodes (its driver reads it): any Unicode
+// text in it survives the canonical YAML, and the canonical YAML of the
+// canonical YAML is the same text (fuzz_config found DEL beside non-ASCII
+// text written raw the first time and escaped the second).
+RC_GTEST_PROP(ConfigCanonicalYaml, AnyDeviceTextRoundTripsOrIsRefused, ()) {
+  const std::string text = *gpt::test::hostile_text(kHostile);
+  Config c = gpt::config::defaults();
+  c.daemon.backend = "rig";
+  YAML::Node dev;
+  dev["type"] = "mock";
+  dev["name"] = text;
+  c.devices.push_back(dev);
+  const std::string y = gpt::config::to_yaml(c);
+  if (!gpt::yamlcheck::text_problem(text).empty()) {
+    // Not Unicode text (the emitter would change it): the loader refuses it
+    // in a device entry, so such a node never reaches a Config.
+    RC_CLASSIFY(true, "not Unicode");
+    gpt::yamlcheck::ErrorList errs;
+    gpt::yamlcheck::Reader r(dev, "f.yaml", "devices[0]", errs);
+    RC_ASSERT(!r.check_texts());
+    RC_ASSERT(errs.str().find("devices[0].name: text ") != std::string::npos);
+    return;
+  }
+  const Config back = gpt::config::load_string(y, "canonical.yaml");
+  RC_ASSERT(back.devices.size() == 1u);
+  RC_ASSERT(back.devices[0]["name"].Scalar() == text);
+  RC_ASSERT(gpt::config::to_yaml(back) == y);
+}
+
 RC_GTEST_PROP(ConfigCanonicalYaml, AnyRecordDirRoundTripsOrIsRefused, ()) {
   const std::string dir = *gpt::test::hostile_text(kHostile);
   Config c = gpt::config::defaults();
