@@ -219,9 +219,17 @@ TEST(FaultMatrix, MotorRunawayWhileWalkingEndsTheTrial) {
   const core::Params p = shipped_params();
   const double stride_s = 1.09;
   const double bound_s = stride_s + p.supervisor.free_pull_settle_s + p.supervisor.free_pull_window_s;
-  for (double amps : {-3.0, -2.0}) {
+  struct Walk {
+    double amps, cadence_steps_min, speed_m_s;
+  };
+  // The default walk, a weaker runaway, and a fast cadence (the shortest free phase).
+  for (const Walk& w : {Walk{-3.0, 110.0, 1.2}, Walk{-2.0, 110.0, 1.2}, Walk{-3.0, 140.0, 1.5}}) {
+    const double amps = w.amps;
     const double t_fault = 6.0;
-    const RunResult rr = run_closed_loop(trial({fault(t_fault, 0.0, FaultKind::kMotorRunaway, amps)}, 14.0, 20.0), p);
+    Scenario sc = trial({fault(t_fault, 0.0, FaultKind::kMotorRunaway, amps)}, 14.0, 20.0);
+    sc.subject.cadence_steps_min = w.cadence_steps_min;
+    sc.subject.speed_m_s = w.speed_m_s;
+    const RunResult rr = run_closed_loop(sc, p);
     const double raised = first_time(rr.samples, 0.0, [](const Sample& a) { return has(a, core::kFaultFreePull); });
     const double error_at = first_time(rr.samples, 0.0, [](const Sample& a) { return a.state == core::State::kMotorError; });
     // The tension the person feels in the free phase (brake off for the
@@ -236,9 +244,10 @@ TEST(FaultMatrix, MotorRunawayWhileWalkingEndsTheTrial) {
       sum[k] += a.tension_N;
       ++n[k];
     }
-    std::printf("[runaway %+.1f A while walking] free_pull at %.3f s (%.3f s after it began); free-phase tension "
-                "%.1f N before it, %.1f N with it; Motor Error at %.3f s\n",
-                amps, raised, raised - t_fault, n[0] ? sum[0] / n[0] : 0.0, n[1] ? sum[1] / n[1] : 0.0, error_at);
+    std::printf("[runaway %+.1f A while walking, %.0f steps/min] free_pull at %.3f s (%.3f s after it began); "
+                "free-phase tension %.1f N before it, %.1f N with it; Motor Error at %.3f s\n",
+                amps, w.cadence_steps_min, raised, raised - t_fault, n[0] ? sum[0] / n[0] : 0.0,
+                n[1] ? sum[1] / n[1] : 0.0, error_at);
     EXPECT_FALSE(any(rr.samples, 0.0, t_fault, [](const Sample& a) { return has(a, core::kFaultFreePull); }))
         << "no pull before the fault";
     ASSERT_GT(raised, t_fault);
