@@ -213,8 +213,13 @@ TEST(CanopenDevice, DrivesTheMotorOverSlcanAndReadsTheEncoder) {
   EXPECT_EQ(dev.counters().bad_frames, 0u);
   ASSERT_EQ(dev.deactivate(), BackendStatus::kOk);
   EXPECT_TRUE(eventually([&] { return peer.with([](SlcanPtyDrive& d) { return d.drive().current_A(); }) == 0.0; }, 1.0));
-  EXPECT_EQ(peer.with([](SlcanPtyDrive& d) { return d.drive().nmt_state(); }), NmtState::kPreOperational);
-  EXPECT_EQ(peer.with([](SlcanPtyDrive& d) { return d.drive().state(); }), cia402::State::kReadyToSwitchOn);
+  // The torque goes to 0 before the NMT and CiA 402 steps down reach the drive
+  // (separate frames over the adapter): wait for each.
+  EXPECT_TRUE(eventually(
+      [&] { return peer.with([](SlcanPtyDrive& d) { return d.drive().nmt_state(); }) == NmtState::kPreOperational; }, 1.0));
+  EXPECT_TRUE(eventually(
+      [&] { return peer.with([](SlcanPtyDrive& d) { return d.drive().state(); }) == cia402::State::kReadyToSwitchOn; },
+      1.0));
 }
 
 TEST(CanopenDevice, UnplugIsAFaultOutputsGoSafeAndReplugRecovers) {
