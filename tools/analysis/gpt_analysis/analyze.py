@@ -380,13 +380,7 @@ def main(argv=None) -> int:
     if a.permutations < 1:
         ap.error("--permutations must be at least 1")
     try:
-        schema_path = S.default_schema_path()
-        schema = None
-        if schema_path:
-            schema = S.load_schema_file(schema_path)
-            problems = S.check_against_schema_file(schema)
-            if problems:
-                raise S.SchemaError(f"{schema_path}: " + "; ".join(problems))
+        schema_path, schema = S.installed_schema()
         trials = [read_trial(p, schema) for p in find_trials(a.paths)]
         rep = analyse(trials, keys, a.residual_N, a.force_source, a.body_mass_kg, a.permutations, a.seed,
                       a.reference, a.held_after_s, a.slack_N)

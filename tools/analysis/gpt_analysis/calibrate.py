@@ -365,13 +365,7 @@ def main(argv=None) -> int:
         ap.error("--settle-s and --min-speed-rad-s must be >= 0, --min-window-s > 0")
     try:
         if a.from_recording:
-            schema_path = S.default_schema_path()
-            schema = None
-            if schema_path:
-                schema = S.load_schema_file(schema_path)
-                problems = S.check_against_schema_file(schema)
-                if problems:
-                    raise CalibrationError(f"{schema_path}: " + "; ".join(problems))
+            _, schema = S.installed_schema()
             paths = find_trials(a.pairs)
             trials = [read_trial(p, schema) for p in paths]
             df = pairs_from_trials(trials, a.settle_s, a.min_window_s, a.min_speed_rad_s, a.force_source,

@@ -25,6 +25,8 @@ import sys
 import numpy as np
 import pandas as pd
 
+from .install import find_executable
+
 SHAFTS = ("motor", "motor_coupler")
 TITLES = {"motor": "(a) motor only", "motor_coupler": "(b) motor with shaft coupler"}
 LAST_POINTS = 5000   # §2.3.2: "the mean of the last 5000 data points as the final estimation"
@@ -39,12 +41,9 @@ class IdentifyError(Exception):
 def runner_path() -> str:
     """gpt-identify-run in <prefix>/bin: beside the entry script, or four levels
     above this package (<prefix>/share/gptd/python/gpt_analysis)."""
-    pkg_bin = os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", "..", "bin")
-    cands = [os.path.join(os.path.dirname(os.path.realpath(sys.argv[0])), "gpt-identify-run"),
-             os.path.normpath(os.path.join(pkg_bin, "gpt-identify-run"))]
-    for cand in cands:
-        if os.access(cand, os.X_OK):
-            return cand
+    found, cands = find_executable("gpt-identify-run")
+    if found:
+        return found
     raise IdentifyError(f"gpt-identify-run not found (looked at {', '.join(cands)}; build the project: "
                         "it lands in build/bin/)")
 

@@ -43,6 +43,7 @@ import yaml
 from . import analyze as A
 from . import calibrate as C
 from . import schema as S
+from .install import find_executable
 from .recording import RecordingError, find_trials, read_trial
 
 LEVELS_BL = (20, 30, 40, 50, 60)     # §3.4.1: the resisted conditions of Table 3.3
@@ -62,12 +63,9 @@ def gptd_path(explicit=None) -> str:
         if not os.access(explicit, os.X_OK):
             raise RecalibrationError(f"--gptd {explicit}: not an executable")
         return explicit
-    pkg_bin = os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", "..", "bin")
-    cands = [os.path.join(os.path.dirname(os.path.realpath(sys.argv[0])), "gptd"),
-             os.path.normpath(os.path.join(pkg_bin, "gptd"))]
-    for c in cands:
-        if os.access(c, os.X_OK):
-            return c
+    found, cands = find_executable("gptd")
+    if found:
+        return found
     raise RecalibrationError(f"gptd not found (looked at {', '.join(cands)}); give --gptd")
 
 

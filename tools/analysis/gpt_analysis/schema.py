@@ -135,6 +135,20 @@ def default_schema_path(script_path: Optional[str] = None) -> Optional[str]:
     return None
 
 
+def installed_schema(script_path: Optional[str] = None) -> tuple[Optional[str], Optional[dict[str, Column]]]:
+    """The schema file of default_schema_path and its columns, checked against
+    every column these tools use; (None, None) when there is none. SchemaError
+    names the file."""
+    path = default_schema_path(script_path)
+    if not path:
+        return None, None
+    schema = load_schema_file(path)
+    problems = check_against_schema_file(schema)
+    if problems:
+        raise SchemaError(f"{path}: " + "; ".join(problems))
+    return path, schema
+
+
 def load_schema_file(path: str) -> dict[str, Column]:
     """Read recording_schema.json: a JSON list of {name, unit, description, sim_only}."""
     try:
