@@ -42,16 +42,17 @@ set_tests_properties(gpt_console_firefox PROPERTIES LABELS integration TIMEOUT 3
 # Beyond loopback: TLS, operator logins, one DDS Security identity per login,
 # against a secured daemon (DDS domain 230; its own lock, as every test that
 # runs a daemon on a domain shares it with nobody).
+set(_remote_env "${_env};GPT_TEST_DOMAIN=230;GPT_DDS_SECURITY_TOOL=${PROJECT_SOURCE_DIR}/tools/dds-security")
 add_test(NAME gpt_console_remote
   COMMAND ${_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_console_remote.py)
 set_tests_properties(gpt_console_remote PROPERTIES LABELS integration TIMEOUT 300
   RESOURCE_LOCK gpt_dds_domain_230
-  ENVIRONMENT "${_env};GPT_TEST_DOMAIN=230;GPT_DDS_SECURITY_TOOL=${PROJECT_SOURCE_DIR}/tools/dds-security"
+  ENVIRONMENT "${_remote_env}"
   SKIP_REGULAR_EXPRESSION "SKIPPED \\[")
 
 add_test(NAME gpt_console_remote_browser
   COMMAND ${_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_console_remote_browser.py)
 set_tests_properties(gpt_console_remote_browser PROPERTIES LABELS integration TIMEOUT 300
   RESOURCE_LOCK gpt_dds_domain_230
-  ENVIRONMENT "${_env};GPT_TEST_DOMAIN=230;GPT_DDS_SECURITY_TOOL=${PROJECT_SOURCE_DIR}/tools/dds-security;GPT_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/remote-browser-output"
+  ENVIRONMENT "${_remote_env};GPT_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/remote-browser-output"
   SKIP_REGULAR_EXPRESSION "SKIPPED \\[")

@@ -169,3 +169,23 @@ def ws_upgrade(sock, host, port, headers=()):
             break
         resp += b
     return resp.split(b"\r\n")[0]
+
+
+def ws_frame(sock):
+    """(opcode, payload) of the next server WebSocket frame (unmasked, as a
+    server sends them); EOFError when the connection closes."""
+    def exact(n):
+        b = b""
+        while len(b) < n:
+            c = sock.recv(n - len(b))
+            if not c:
+                raise EOFError
+            b += c
+        return b
+    h = exact(2)
+    n = h[1] & 0x7F
+    if n == 126:
+        n = int.from_bytes(exact(2), "big")
+    elif n == 127:
+        n = int.from_bytes(exact(8), "big")
+    return h[0] & 0x0F, exact(n)

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from conftest import start_console, stop, ws_upgrade
+from conftest import start_console, stop, ws_frame, ws_upgrade
 
 
 def accepted(console, body):
@@ -305,34 +305,16 @@ def ws_open(console, origin=True):
     return s, ws_upgrade(s, console.host, console.port, origin_hdr)
 
 
-def ws_message(s):
-    def exact(n):
-        b = b""
-        while len(b) < n:
-            c = s.recv(n - len(b))
-            if not c:
-                raise EOFError
-            b += c
-        return b
-    h = exact(2)
-    n = h[1] & 0x7F
-    if n == 126:
-        n = int.from_bytes(exact(2), "big")
-    elif n == 127:
-        n = int.from_bytes(exact(8), "big")
-    return h[0] & 0x0F, exact(n)
-
-
 def test_websocket_streams_hello_telemetry_and_events(console):
     s, line = ws_open(console)
     assert b" 101 " in line, line
-    op, m = ws_message(s)
+    op, m = ws_frame(s)
     hello = json.loads(m)
     assert hello["type"] == "hello" and hello["status"]["daemon"] is not None
     kinds, t_end = set(), time.monotonic() + 5
     n_tel = 0
     while time.monotonic() < t_end and n_tel < 10:
-        op, m = ws_message(s)
+        op, m = ws_frame(s)
         if op == 1:
             j = json.loads(m)
             kinds.add(j["type"])

@@ -10,7 +10,6 @@ import json
 import os
 import pathlib
 import re
-import signal
 import socket
 import ssl
 import subprocess
@@ -20,7 +19,7 @@ import http.client
 
 import pytest
 
-from conftest import env_path, stop, ws_upgrade
+from conftest import env_path, stop, ws_frame, ws_upgrade
 
 DOMAIN = int(os.environ.get("GPT_TEST_DOMAIN", "230"))
 PASSWORDS = {"alice": "correct horse alice", "bob": "battery staple bob"}
@@ -198,24 +197,9 @@ class Remote:
 def ws_frames(sock, timeout_s):
     """(opcode, payload) of each server frame until a close frame or timeout."""
     sock.settimeout(timeout_s)
-
-    def read(n):
-        b = b""
-        while len(b) < n:
-            c = sock.recv(n - len(b))
-            if not c:
-                raise EOFError
-            b += c
-        return b
     t_end = time.monotonic() + timeout_s
     while time.monotonic() < t_end:
-        h = read(2)
-        op, n = h[0] & 0x0F, h[1] & 0x7F
-        if n == 126:
-            n = int.from_bytes(read(2), "big")
-        elif n == 127:
-            n = int.from_bytes(read(8), "big")
-        payload = read(n)
+        op, payload = ws_frame(sock)
         yield op, payload
         if op == 8:
             return
