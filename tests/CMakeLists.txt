@@ -1,10 +1,12 @@
 include(GoogleTest)
 
-# gpt_add_gtest(NAME name SOURCES ... LIBS ... LABELS ... [RESOURCE_LOCK lock])
+# gpt_add_gtest(NAME name SOURCES ... LIBS ... LABELS ... [RESOURCE_LOCK lock] [RUN_SERIAL])
 # RESOURCE_LOCK: the executable's tests never run at the same time as any
 # other test holding the same lock (tests sharing one DDS domain).
+# RUN_SERIAL: they run with no other test beside them (a bound measured in
+# real time on a 2-core machine, which a test next to it would share).
 function(gpt_add_gtest)
-  cmake_parse_arguments(A "" "NAME;TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "RUN_SERIAL" "NAME;TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${A_NAME} ${A_SOURCES})
   target_link_libraries(${A_NAME} PRIVATE ${A_LIBS} GTest::gtest GTest::gtest_main gpt_warnings)
   target_include_directories(${A_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
@@ -15,6 +17,9 @@ function(gpt_add_gtest)
   set(lock)
   if(A_RESOURCE_LOCK)
     set(lock RESOURCE_LOCK ${A_RESOURCE_LOCK})
+  endif()
+  if(A_RUN_SERIAL)
+    list(APPEND lock RUN_SERIAL TRUE)
   endif()
   gtest_discover_tests(${A_NAME} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT} ${lock}
     ENVIRONMENT "CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/config/dds/loopback.xml"

@@ -4,7 +4,8 @@
 #  * gpt_command_lanes_test: floods, bursts, forged and replayed sequence numbers (domain 206)
 #  * gpt_unit_exposure_test: systemd-analyze security of the shipped unit
 gpt_add_gtest(NAME gpt_secured_daemon_test SOURCES test_secured_daemon.cpp
-  LIBS gpt_dds Threads::Threads LABELS integration TIMEOUT 300 RESOURCE_LOCK dds_domains_205_207)
+  LIBS gpt_dds Threads::Threads LABELS integration TIMEOUT 300 RESOURCE_LOCK dds_domains_205_207
+  RUN_SERIAL)  # the 100 ms Stop bound under a flood is measured in real time
 target_compile_definitions(gpt_secured_daemon_test PRIVATE
   GPTD_BIN="$<TARGET_FILE:gptd>" GPTCTL_BIN="$<TARGET_FILE:gptctl>" GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GPT_DDS_SECURITY_TOOL="${PROJECT_SOURCE_DIR}/tools/dds-security"
@@ -12,7 +13,7 @@ target_compile_definitions(gpt_secured_daemon_test PRIVATE
 add_dependencies(gpt_secured_daemon_test gptd gptctl)
 
 gpt_add_gtest(NAME gpt_command_lanes_test SOURCES test_command_lanes.cpp
-  LIBS gpt_dds Threads::Threads LABELS integration TIMEOUT 300 RESOURCE_LOCK dds_domain_206)
+  LIBS gpt_dds Threads::Threads LABELS integration TIMEOUT 300 RESOURCE_LOCK dds_domain_206 RUN_SERIAL)
 target_compile_definitions(gpt_command_lanes_test PRIVATE GPTD_BIN="$<TARGET_FILE:gptd>")
 add_dependencies(gpt_command_lanes_test gptd)
 
