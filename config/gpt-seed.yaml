@@ -25,3 +25,4 @@ supervisor:
   double_support_cap_s: 3600.0  # ... (Fig. 3.6 has no exit from Resisting in double support)
   tether_check: false           # seed: the operator judges when to reel (§3.3.4)
   free_pull_N: 0.0              # seed: no free-phase pull check (§3.3.4)
+  recoil_drop_N: 0.0            # seed: the brake holds until Roff (Fig. 3.6), whatever the cable does

@@ -69,6 +69,8 @@ supervisor:
   free_pull_N: 14.0              # a pull with the brake off (free phase) ends the trial; 0 = off
   free_pull_window_s: 0.1       # ... held this long ...
   free_pull_settle_s: 0.3       # ... once the brake command has been 0 A this long (field decay, §3.3.3)
+  recoil_drop_N: 3.0            # Resisting: the load cell this far below its peak with the shaft standing
+  recoil_speed_rad_s: 0.5       # ... (slower than this) = the held cable pulls the person back: release; 0 N = off
 
 force_display:
   actuators: both               # Fig. 2.3c: both actuators on the shaft (brake_only / motor_only: one off it)

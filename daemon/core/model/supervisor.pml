@@ -71,7 +71,7 @@ bool releasing, stop_pending, motor_off, bound_latch, backend_fault;
 byte ep, tm, ph, phase, rel;
 /* inputs of the tick (reset after it, so they do not grow the state space) */
 byte gait, cmd, fault, rev;
-bool link, fresh, pattern, dev, tether, tension_high, early, enc_stale, pull;
+bool link, fresh, pattern, dev, tether, tension_high, early, enc_stale, pull, recoil;
 /* locals of one tick */
 bool changed, brake_was_on, cmd_ok;
 byte before, now_phase;
@@ -100,6 +100,8 @@ inline pick_inputs() {
      if :: st == RES -> if :: early = false :: early = true fi :: else -> skip fi;
      /* the cable pulled with the brake off for the window (kFaultFreePull) */
      if :: st == NONRES -> if :: pull = false :: pull = true fi :: else -> skip fi;
+     /* the held cable pulls the person back: load cell below its peak, shaft standing */
+     if :: st == RES -> if :: recoil = false :: recoil = true fi :: else -> skip fi;
      if :: cmd = C_NONE :: cmd = C_STOP fi
   :: st == IDLE ->
      if :: cmd = C_NONE :: cmd = C_START :: cmd = C_REEL; if :: tether = false :: tether = true fi
@@ -123,7 +125,7 @@ inline pick_inputs() {
 inline clear_inputs() {
   gait = 0; cmd = 0; fault = 0; rev = 0;
   link = false; fresh = false; pattern = false; dev = false; tether = false; tension_high = false;
-  early = false; enc_stale = false; pull = false;
+  early = false; enc_stale = false; pull = false; recoil = false;
   changed = false; brake_was_on = false; cmd_ok = false; before = 0; now_phase = 0
 }
 
@@ -273,6 +275,10 @@ inline automatic() {
            GO(RES, NONRES, T_SingleStanceBound); RELEASE_BEGUN; bound_latch = true
         :: link && gait != G_UR && gait != G_NONE && !pattern && phase == P_DOUBLE && (ph >= DS_CAP || (early && ph >= 1)) ->
            GO(RES, NONRES, T_DoubleSupportBound); RELEASE_BEGUN
+        :: link && gait != G_UR && gait != G_NONE && !pattern &&
+           !(phase == P_SINGLE && (ph >= SS_CAP || (early && ph >= 1))) &&
+           !(phase == P_DOUBLE && (ph >= DS_CAP || (early && ph >= 1))) && recoil ->
+           GO(RES, NONRES, T_Recoil); RELEASE_BEGUN; bound_latch = true
         :: else -> skip
         fi
      fi

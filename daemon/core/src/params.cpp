@@ -13,6 +13,7 @@ Params seed_behaviour_params() {
   p.gait.check_plausibility = false;
   p.supervisor.tether_check = false;
   p.supervisor.free_pull_N = 0.0;
+  p.supervisor.recoil_drop_N = 0.0;
   return p;
 }
 

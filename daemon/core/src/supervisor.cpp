@@ -79,6 +79,7 @@ void Supervisor::reset() noexcept {
   calibration_start_s_ = 0.0;
   brake_free_since_s_ = 0.0;
   free_pull_since_s_ = -1.0;
+  recoil_peak_N_ = -1.0;
 }
 
 bool Supervisor::is_walking() const noexcept {
@@ -170,10 +171,11 @@ void Supervisor::warn_min_force(double force_N, std::uint32_t seq, double t_s, E
 void Supervisor::begin_release(double t_s, std::uint32_t reason, EventSink& ev) noexcept {
   const bool was_on = brake_on(t_s);
   const bool running = state_ == State::kNonResisting && releasing_;
+  const double release_s = p_.brake.release_time_s;
   set_state(State::kNonResisting, t_s, ev, reason);
-  if (!running && was_on && p_.brake.release_time_s > 0.0) {
+  if (!running && was_on && release_s > 0.0) {
     releasing_ = true;  // DESIGN §9.8: never a step; the motor keeps cancelling friction
-    release_time_s_ = p_.brake.release_time_s;
+    release_time_s_ = release_s;
     release_end_s_ = t_s + release_time_s_;
   } else if (!running) {
     releasing_ = false;  // brake.release_time_s = 0: off at once
@@ -446,6 +448,14 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
           bound_latch_ = true;
         } else if (phase_ == kPhaseDouble && t - phase_since_s_ + kTimeEps_s >= double_support_bound_s()) {
           begin_release(t, kReasonDoubleSupportBound, ev);  // the person stopped (DESIGN §9.7)
+        } else if (recoil(in)) {
+          // The held cable pulls the person back (docs/safety.md): let go
+          // over brake.release_time_s like the stance bounds (a faster
+          // release lets the stretched cable throw the spool out into slack,
+          // which a later reel then meets late), and no new episode until
+          // the gait moves on.
+          begin_release(t, kReasonRecoil, ev);
+          bound_latch_ = true;
         }
         break;
       case State::kResistingTimer: {
@@ -516,6 +526,7 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
     brake_free_since_s_ = t;
     free_pull_since_s_ = -1.0;
   }
+  if (state_ != State::kResisting) recoil_peak_N_ = -1.0;
   return decide(in);
 }
 
@@ -531,6 +542,22 @@ bool Supervisor::free_pull(const SupervisorInput& in) noexcept {
   }
   if (free_pull_since_s_ < 0.0) free_pull_since_s_ = t - in.dt_s;
   return t - free_pull_since_s_ + kTimeEps_s >= s.free_pull_window_s;
+}
+
+// [control thread] With the shaft standing the cable's length is fixed, so a
+// load cell falling from its peak is the pelvis moving back towards the
+// device: the energy the person put into the stretched cable comes back to
+// them. Any turn of the shaft (the brake slipping, the person walking on)
+// starts the peak afresh; so does a stale load cell or encoder.
+bool Supervisor::recoil(const SupervisorInput& in) noexcept {
+  const SupervisorParams& s = p_.supervisor;
+  const bool standing = !in.encoder_stale && finite(in.omega_rad_s) && std::fabs(in.omega_rad_s) < s.recoil_speed_rad_s;
+  if (s.recoil_drop_N <= 0.0 || calibrating_ || !in.tension_fresh || !finite(in.tension_N) || !standing) {
+    recoil_peak_N_ = -1.0;
+    return false;
+  }
+  if (in.tension_N > recoil_peak_N_) recoil_peak_N_ = in.tension_N;
+  return recoil_peak_N_ - in.tension_N + 1e-9 >= s.recoil_drop_N;
 }
 
 Decision Supervisor::decide(const SupervisorInput& in) noexcept {

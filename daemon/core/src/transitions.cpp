@@ -34,6 +34,7 @@ const char* trigger_name(Trigger t) noexcept {
     case Trigger::kReelPulled: return "ReelPulled";
     case Trigger::kReelStall: return "ReelStall";
     case Trigger::kFreePull: return "FreePull";
+    case Trigger::kRecoil: return "Recoil";
   }
   return "Unknown";
 }

@@ -135,6 +135,7 @@ const char* transition_reason_name(std::uint32_t r) noexcept {
     case kReasonCalibrationDone: return "calibration_done";
     case kReasonCalibrationForce: return "calibration_force";
     case kReasonFreePull: return "free_pull";
+    case kReasonRecoil: return "recoil";
     default: return "unknown";
   }
 }

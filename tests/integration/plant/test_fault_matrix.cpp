@@ -317,6 +317,67 @@ TEST(FaultMatrix, FastCadenceKeepsWrongPhaseResistanceWithinTheBound) {
     }
 }
 
+// The person stops at the walkway's end while the brake holds: the cable
+// they stretched pulls them back (positive work on the person, the plant's
+// truth: tension × pelvis speed towards the device). The recoil release
+// (supervisor.recoil_*) lets go once the load cell falls with the shaft
+// standing. Each walk runs with the rule and without it; the loop is
+// deterministic, so the two runs are the same tick for tick until the rule
+// first acts — which must not be before the walk's last step.
+TEST(FaultMatrix, RecoilReleaseEndsThePullBackAtTheWalksEnd) {
+  struct Walker {
+    const char* name;
+    double speed_m_s, cadence_steps_min, mass_kg;
+  };
+  const Walker walkers[] = {{"healthy", 1.2, 110.0, 70.0}, {"fast", 1.5, 132.0, 70.0}, {"slow", 0.6, 80.0, 90.0}};
+  core::Params off = shipped_params();
+  off.supervisor.recoil_drop_N = 0.0;
+  double w_on_total = 0.0, w_off_total = 0.0;
+  for (const Walker& wk : walkers)
+    for (double force : {56.0, 84.0, 140.0}) {
+      Scenario s = trial({}, 16.0, 17.0);
+      s.subject.speed_m_s = wk.speed_m_s;
+      s.subject.cadence_steps_min = wk.cadence_steps_min;
+      s.subject.mass_kg = wk.mass_kg;
+      s.script[0].force_N = force;
+      const RunResult on = run_closed_loop(s, shipped_params());
+      const RunResult no = run_closed_loop(s, off);
+      ASSERT_EQ(on.samples.size(), no.samples.size());
+      const auto positive_work_J = [](const std::vector<Sample>& v) {
+        double w = 0.0;
+        for (std::size_t i = 1; i < v.size(); ++i)
+          if (v[i].v_m_s < 0.0) w += -v[i].v_m_s * v[i].tension_N * (v[i].t_s - v[i - 1].t_s);
+        return w;
+      };
+      double last_step_s = 0.0;  // the walk's last step: the last non-zero AP-GRF
+      for (const Sample& a : on.samples)
+        if (a.grf_r_N != 0.0 || a.grf_ur_N != 0.0) last_step_s = a.t_s;
+      double diverge_s = -1.0;
+      for (std::size_t i = 0; i < on.samples.size(); ++i)
+        if (on.samples[i].brake_cmd_A != no.samples[i].brake_cmd_A || on.samples[i].state != no.samples[i].state) {
+          diverge_s = on.samples[i].t_s;
+          break;
+        }
+      const double w_on = positive_work_J(on.samples), w_off = positive_work_J(no.samples);
+      w_on_total += w_on;
+      w_off_total += w_off;
+      std::printf("[recoil %s %.0f N] positive work %.3f J without the rule, %.3f J with it; first acted %.3f s, "
+                  "last step %.3f s\n",
+                  wk.name, force, w_off, w_on, diverge_s, last_step_s);
+      if (diverge_s >= 0.0)
+        EXPECT_GE(diverge_s, last_step_s - 0.3) << wk.name << " " << force << " N: released while still walking";
+      EXPECT_LE(w_on, w_off + 1e-3) << wk.name << " " << force << " N";
+      EXPECT_TRUE(any(on.samples, 2.0, last_step_s, [](const Sample& a) { return a.state == core::State::kResisting; }))
+          << "the walk resisted";
+    }
+  std::printf("[recoil] positive work over the 9 walks: %.3f J without the rule, %.3f J with it\n", w_off_total,
+              w_on_total);
+  // What is left: the 3 N fall the rule waits for (10 × the load cell's
+  // noise, at 16 ms per sample, §2.2.2) and the release over
+  // brake.release_time_s with the brake's field decay after it (§3.3.3).
+  EXPECT_LT(w_on_total, 0.9 * w_off_total);
+}
+
 // Encoder glitches (one jump of 400 counts, a tenth of a turn) in both
 // directions during resisted walking.
 TEST(FaultMatrix, EncoderGlitch) {

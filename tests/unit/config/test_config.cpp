@@ -188,7 +188,7 @@ TEST(Config, SeedFileIsTheDefaultsWithTheSeedsBehaviour) {
       "brake: {release_time_s: 0.0}\n"
       "gait: {check_plausibility: false}\n"
       "supervisor: {gentle_start_steps: 1, single_stance_cap_s: 3600.0, double_support_min_s: 3600.0, "
-      "double_support_cap_s: 3600.0, tether_check: false, free_pull_N: 0.0}\n",
+      "double_support_cap_s: 3600.0, tether_check: false, free_pull_N: 0.0, recoil_drop_N: 0.0}\n",
       "minimal.yaml");
   EXPECT_EQ(gpt::config::to_yaml(file), gpt::config::to_yaml(minimal));
   EXPECT_NE(gpt::config::digest(file), gpt::config::digest(gpt::config::defaults()));

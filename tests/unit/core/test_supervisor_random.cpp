@@ -71,7 +71,7 @@ struct Tick {
   bool non_finite = false;
 };
 
-Tick decode(std::uint32_t w, double t, double& stamp, std::uint32_t& seq) {  // bits 30..31: see run_sequence
+Tick decode(std::uint32_t w, int rep, double t, double& stamp, std::uint32_t& seq) {  // bits 30..31: see run_sequence
   Tick k;
   SupervisorInput& in = k.in;
   in.t_s = t;
@@ -105,9 +105,12 @@ Tick decode(std::uint32_t w, double t, double& stamp, std::uint32_t& seq) {  // 
   in.omega_rad_s = kOmega[(w >> 22) & 7u];
   in.theta_raw_rad = ((w >> 25) & 3u) == 3u ? 0.0 : 20.0;  // 0: the cable is in
   in.tension_fresh = ((w >> 27) & 1u) != 0;
-  // 12 N: above the reel bounds; 30 N: a pull with the brake off (free_pull_N)
+  // 12 N: above the reel bounds; 30 N: a pull with the brake off
+  // (free_pull_N), falling 2 N a tick while the word holds (a held cable
+  // giving way: supervisor.recoil_drop_N)
   static constexpr double kTension_N[] = {0.5, 0.5, 30.0, 12.0};
-  in.tension_N = kTension_N[(w >> 28) & 3u];
+  const unsigned lc = (w >> 28) & 3u;
+  in.tension_N = kTension_N[lc] - (lc == 2u ? 2.0 * rep : 0.0);
   return k;
 }
 
@@ -129,7 +132,7 @@ void run_sequence(Supervisor& sup, const Params& p, const std::vector<std::uint3
   for (std::size_t i = 0; i < words.size(); ++i)
   for (int rep = 0; rep < kRepeat[words[i] >> 30]; ++rep) {
     const double t = static_cast<double>(++tick) * kDt_s;
-    Tick k = decode(words[i], t, stamp, seq);
+    Tick k = decode(words[i], rep, t, stamp, seq);
     if (rep > 0) k.cmd = OperatorCommand{};
     out.n_events = 0;
     Sink ev(out);

@@ -215,6 +215,20 @@ struct SupervisorParams {
   double free_pull_N = 14.0;
   double free_pull_window_s = 0.1;
   double free_pull_settle_s = 0.3;
+  /// Recoil release (kReasonRecoil, docs/safety.md). While Resisting the
+  /// brake holds the spool; a person who stops and sways back (at the end of
+  /// the walkway, or to regain balance) is then pulled back by the cable
+  /// they stretched: with the shaft standing the cable's length is fixed, so
+  /// a falling load cell means the pelvis is moving towards the device and
+  /// the cable does positive work on the person. A walking person keeps the
+  /// pelvis moving away through the resisted stance (§3.4.2), so with the
+  /// shaft standing the tension only rises. When the load cell has fallen
+  /// recoil_drop_N below its highest reading since the shaft last turned
+  /// faster than recoil_speed_rad_s, the brake is released over
+  /// brake.release_time_s, as by the stance bounds. 0 = off (the seed, Fig. 3.6 holds the brake until
+  /// Roff); without a load cell the rule cannot run.
+  double recoil_drop_N = 3.0;
+  double recoil_speed_rad_s = 0.5;
 };
 
 /// Where the force loop reads the cable tension (gpt/core/force_loop.hpp).

@@ -137,6 +137,10 @@ void visit_params(P& p, V& v) {
            "docs/safety.md (0 = off, the seed; drag at 0 % BL, Table 3.3)");
     v.real("free_pull_window_s", s.free_pull_window_s, closed(0.005, 5), "s", "docs/safety.md");
     v.real("free_pull_settle_s", s.free_pull_settle_s, closed(0, 5), "s", "docs/safety.md (field decay, §3.3.3)");
+    v.real("recoil_drop_N", s.recoil_drop_N, closed(0, 500), "N",
+           "docs/safety.md (0 = off, the seed; load-cell noise 0.3 N, §2.2.2)");
+    v.real("recoil_speed_rad_s", s.recoil_speed_rad_s, above_upto(0, 20), "rad/s",
+           "docs/safety.md (walking pays out ≈ v/r = 16 rad/s at 0.2 m/s, r = 1.27 cm)");
   });
   v.section("force_display", [&] {
     auto& f = p.force_display;

@@ -66,6 +66,10 @@
 //   NonResisting --the load cell above free_pull_N for free_pull_window_s,
 //     the brake off for free_pull_settle_s--> Idle + kFaultFreePull
 //     (kReasonFreePull): a pull nobody commanded (docs/safety.md)
+//   Resisting --the load cell recoil_drop_N below its peak with the shaft
+//     standing (below recoil_speed_rad_s)--> NonResisting, released over
+//     brake.release_time_s (kReasonRecoil): the held cable pulls the person
+//     back; latched like the stance bounds until the gait moves on
 //   minimum force: a Start (or SetParam force_N) in (0, min_force_N()) is
 //     accepted with a kWarning event (kForceBelowMinimum, bits = the
 //     minimum in mN; min_controllable_force_N, brake_controller.hpp)
@@ -186,6 +190,8 @@ class Supervisor {
   void warn_min_force(double force_N, std::uint32_t seq, double t_s, EventSink& ev) const noexcept;
   /// NonResisting: has the cable pulled with the brake off for the window?
   bool free_pull(const SupervisorInput& in) noexcept;
+  /// Resisting: has the held cable started to pull the person back?
+  bool recoil(const SupervisorInput& in) noexcept;
 
   Params p_;
   OperatorSettings rt_{};
@@ -242,6 +248,8 @@ class Supervisor {
   // free-phase pull check (kFaultFreePull)
   double brake_free_since_s_ = 0.0;  ///< last tick the brake was on, or the state not NonResisting
   double free_pull_since_s_ = -1.0;  ///< tension above free_pull_N since (< 0: not)
+  // recoil release (kReasonRecoil)
+  double recoil_peak_N_ = -1.0;  ///< highest load cell since the shaft last turned (< 0: none yet)
   // calibration run (§2.3.1)
   bool calibrating_ = false;
   double calibration_start_s_ = 0.0;

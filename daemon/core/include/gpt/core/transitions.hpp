@@ -54,8 +54,9 @@ enum class Trigger : std::uint8_t {
   kReelPulled,        ///< DESIGN §9.10: the shaft unwinds against the reel
   kReelStall,         ///< DESIGN §9.10: the cable does not come in
   kFreePull,          ///< the cable pulls with the brake off (kFaultFreePull, docs/safety.md)
+  kRecoil,            ///< the held cable pulls the person back (supervisor.recoil_*, docs/safety.md)
 };
-inline constexpr int kTriggerCount = 27;
+inline constexpr int kTriggerCount = 28;
 /// "Runaway", "NonFinite", ... (the model's spelling).
 const char* trigger_name(Trigger t) noexcept;
 
@@ -124,6 +125,7 @@ inline constexpr TransitionRow kTransitions[] = {
     {detail::R, detail::N, detail::Tr::kPatternFault, kReasonSwitchPattern},
     {detail::R, detail::N, detail::Tr::kSingleStanceBound, kReasonSingleStanceBound},
     {detail::R, detail::N, detail::Tr::kDoubleSupportBound, kReasonDoubleSupportBound},
+    {detail::R, detail::N, detail::Tr::kRecoil, kReasonRecoil},
     {detail::T, detail::N, detail::Tr::kEpisodeBound, kReasonEpisodeBound},
     {detail::T, detail::N, detail::Tr::kPatternFault, kReasonSwitchPattern},
     {detail::T, detail::R, detail::Tr::kTimerResist, kReasonNone},

@@ -150,6 +150,7 @@ enum TransitionReason : std::uint32_t {
   kReasonCalibrationDone = 11,   ///< the calibration run's schedule ended: release, then Idle (§2.3.1)
   kReasonCalibrationForce = 12,  ///< the calibration run stopped: load cell above supervisor.max_force_N (DESIGN §9.3)
   kReasonFreePull = 13,          ///< NonResisting ended: the cable pulled with the brake off (kFaultFreePull)
+  kReasonRecoil = 14,            ///< Resisting ended: the held cable pulled the person back (supervisor.recoil_*)
 };
 /// "stop_release", "single_stance_bound", ...; "none" for 0.
 const char* transition_reason_name(std::uint32_t r) noexcept;
