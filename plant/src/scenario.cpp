@@ -31,7 +31,8 @@
 //     - { t_s (REQUIRED), duration_s (>= 0, 0 = until the end),
 //         kind (REQUIRED): radio_loss|radio_burst|switch_stuck_on|switch_dead|
 //                          motor_runaway|encoder_glitch|cable_snap|serial_unplug|
-//                          radio_unplug|wire_corrupt|sensor_nan (wire_corrupt acts only on gpt-plant's wires),
+//                          radio_unplug|wire_corrupt|sensor_nan|can_unplug (wire_corrupt and
+//                          can_unplug act only on gpt-plant's wires),
 //         value (radio_loss: loss probability [0,1]; wire_corrupt: probability a
 //                byte is corrupted [0,1]; motor_runaway: A, < 0 = reel
 //                direction; encoder_glitch: counts, integer, != 0),
@@ -87,7 +88,7 @@ const std::vector<std::string> kSubjectKinds = {"walker", "hand"};
 const std::vector<std::string> kFaultKinds = {"radio_loss",    "radio_burst",    "switch_stuck_on",
                                               "switch_dead",   "motor_runaway",  "encoder_glitch",
                                               "cable_snap",    "serial_unplug",  "radio_unplug",
-                                              "wire_corrupt",  "sensor_nan"};
+                                              "wire_corrupt",  "sensor_nan",     "can_unplug"};
 const std::vector<std::string> kScriptKinds = {"start",  "stop", "reel", "manual_reel_start",
                                                "manual_reel_stop", "set"};
 // Same numbering as core::HapticKind (the plant does not include core headers).
@@ -757,6 +758,7 @@ const char* to_string(FaultKind k) noexcept {
     case FaultKind::kRadioUnplug: return "radio_unplug";
     case FaultKind::kWireCorrupt: return "wire_corrupt";
     case FaultKind::kSensorNaN: return "sensor_nan";
+    case FaultKind::kCanUnplug: return "can_unplug";
   }
   return "?";
 }

@@ -22,14 +22,17 @@
 // person (the side channel: the person hears the operator; the daemon
 // runs the same script) → plant.read → radio frames as the plant's radio
 // model delivers them, mcu reports at its rate → the truth row.
-// Wire faults from the scenario: serial_unplug closes the mcu line and
-// radio_unplug the xbee line for their window (replugged after);
+// Wire faults from the scenario: serial_unplug closes the mcu line,
+// radio_unplug the xbee line and can_unplug (--actuators can only) the
+// slcan line for their window (replugged after; the drive behind the
+// adapter keeps running and takes its torque away at its RPDO deadline);
 // wire_corrupt corrupts each byte sent with probability `value`.
 // Truth: one CSV row per loop (docs/hil.md), stamped with CLOCK_MONOTONIC
 // so tools/hil can join it to the daemon's recording by time.
 // Exit: at --duration (default: the scenario's end_time_s + 1 s) or on
 // SIGINT/SIGTERM; the links are removed. Exit codes: 0 done, 2 usage,
-// 3 bad scenario, 4 a link could not be made, 5 the host never connected.
+// 3 bad scenario (also: can_unplug without --actuators can), 4 a link could
+// not be made, 5 the host never connected.
 #include <signal.h>
 #include <unistd.h>
 
@@ -74,7 +77,7 @@ bool cue_of(gpt::plant::ScriptKind k, gpt::OperatorCue& c) {
 const char* kTruthHeader =
     "mono_s,plant_t_s,true_r_contact,true_ur_contact,true_tension_N,true_pelvis_x_m,true_pelvis_v_m_s,"
     "true_grf_r_N,true_grf_ur_N,true_brake_torque_Nm,true_motor_torque_Nm,brake_applied_A,motor_applied_A,"
-    "wearable_switches,mcu_plugged,xbee_plugged";
+    "wearable_switches,mcu_plugged,xbee_plugged,can_plugged";
 
 }  // namespace
 
@@ -88,7 +91,9 @@ int main(int argc, char** argv) {
   std::string t0_file;
   app.add_option("--scenario", scenario_file, "scenario (YAML): rig, subject, walk, sensors, faults, operator script")
       ->required();
-  app.add_option("--link-dir", link_dir, "directory for the link symlinks xbee, mcu (created if missing)")->required();
+  app.add_option("--link-dir", link_dir,
+                 "directory for the link symlinks xbee and mcu, and can with --actuators can (created if missing)")
+      ->required();
   app.add_option("--truth", truth_file, "truth CSV (default: LINK-DIR/truth.csv)");
   app.add_option("--duration", duration_s, "seconds of plant time to run (default: scenario end_time_s + 1)")
       ->check(CLI::Range(0.001, 1e6));
@@ -122,6 +127,14 @@ int main(int argc, char** argv) {
     return 3;
   }
   if (duration_s < 0.0) duration_s = sc.end_time_s + 1.0;
+  if (actuators != "can") {
+    for (const gpt::plant::FaultEvent& e : sc.faults)
+      if (e.kind == gpt::plant::FaultKind::kCanUnplug) {
+        std::fprintf(stderr, "gpt-plant: %s: fault can_unplug at t_s %g: there is no CAN link without --actuators can\n",
+                     scenario_file.c_str(), e.t_s);
+        return 3;
+      }
+  }
 
   std::error_code ec;
   std::filesystem::create_directories(link_dir, ec);
@@ -174,6 +187,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gpt-plant: --truth %s: %s\n", truth_file.c_str(), std::strerror(errno));
     xbee.remove();
     mcu.remove();
+    if (can) can->remove();
     return 4;
   }
   static char truth_buf[1 << 16];
@@ -186,8 +200,9 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
-  std::printf("gpt-plant: scenario '%s' (%s); links %s/xbee %s/mcu; truth %s; waiting for the host\n", sc.name.c_str(),
-              sc.source.c_str(), link_dir.c_str(), link_dir.c_str(), truth_file.c_str());
+  std::printf("gpt-plant: scenario '%s' (%s); links %s/xbee %s/mcu%s%s%s; truth %s; waiting for the host\n",
+              sc.name.c_str(), sc.source.c_str(), link_dir.c_str(), link_dir.c_str(), can ? " " : "",
+              can ? link_dir.c_str() : "", can ? "/can" : "", truth_file.c_str());
   std::fflush(stdout);
 
   // Until the plant's clock starts the person stands still: the drive's
@@ -211,6 +226,7 @@ int main(int argc, char** argv) {
     std::fclose(truth);
     xbee.remove();
     mcu.remove();
+    if (can) can->remove();
     return g_stop ? 0 : 5;
   }
   std::int64_t t0_ns = gpt::rt::monotonic_ns();
@@ -236,6 +252,7 @@ int main(int argc, char** argv) {
       std::fclose(truth);
       xbee.remove();
       mcu.remove();
+      if (can) can->remove();
       return g_stop ? 0 : 5;
     }
   }
@@ -270,6 +287,12 @@ int main(int argc, char** argv) {
     if (radio_out && xbee.plugged()) xbee.unplug();
     if (!radio_out && !xbee.plugged() && !xbee.replug())
       std::fprintf(stderr, "gpt-plant: replug %s: %s\n", xbee.path().c_str(), xbee.error().c_str());
+    if (can) {
+      const bool can_out = faults.active(gpt::plant::FaultKind::kCanUnplug, t) != nullptr;
+      if (can_out && can->plugged()) can->unplug();
+      if (!can_out && !can->plugged() && !can->replug())
+        std::fprintf(stderr, "gpt-plant: replug %s: %s\n", can->path().c_str(), can->error().c_str());
+    }
     const gpt::plant::FaultEvent* wc = faults.active(gpt::plant::FaultKind::kWireCorrupt, t);
     const double corrupt = wc != nullptr ? wc->value : 0.0;
     xbee.set_corruption(corrupt);
@@ -313,11 +336,11 @@ int main(int argc, char** argv) {
     if (can) can->report(t, f);
 
     plant->truth(gt);
-    std::fprintf(truth, "%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%d,%d\n",
+    std::fprintf(truth, "%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%d,%d,%d\n",
                  1e-9 * static_cast<double>(gpt::rt::monotonic_ns()), t, gt.r_contact ? 1 : 0, gt.ur_contact ? 1 : 0,
                  gt.tension_N, gt.pelvis_x_m, gt.pelvis_v_m_s, gt.grf_r_N, gt.grf_ur_N, gt.brake_torque_Nm,
                  gt.motor_torque_Nm, gt.brake_applied_A, gt.motor_applied_A, gt.wearable_switches,
-                 mcu.plugged() ? 1 : 0, xbee.plugged() ? 1 : 0);
+                 mcu.plugged() ? 1 : 0, xbee.plugged() ? 1 : 0, can ? (can->plugged() ? 1 : 0) : 0);
     if (!quiet && t >= next_progress) {
       std::printf("gpt-plant: t %.1f s  radio frames %u  mcu reports %u, set-points %u  brake %.3f A motor %+.3f A\n", t,
                   xbee.frames_sent(), mcu.reports_sent(), mcu.setpoints(), gt.brake_applied_A, gt.motor_applied_A);

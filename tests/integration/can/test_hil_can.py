@@ -16,13 +16,20 @@ What it shows and the tolerances:
     set-point period of the mcu link);
   * the links stayed clean: no bad frames, no reconnects; the drive's RPDO
     deadline never expired (gpt-plant's log).
-DDS domains 225-226 only.
+DDS domains 225-226.
+
+test_can_unplug_replug_and_corrupted_storm (hil-can-unplug.yaml, about 10 s
+of real time): the slcan adapter's line unplugged mid-trial for 0.3 s, a
+second trial after it, then a storm of corrupted bytes on every wire; what
+it checks is in its docstring. DDS domain 223.
 """
 import csv
+import math
 import os
 import re
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -37,6 +44,8 @@ from gpt_analysis import recording as R  # noqa: E402
 from gpt_analysis import verification as V  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+FAULT_BACKEND = 1 << 6     # gpt::core::kFaultBackend: a device is down
+FAULT_LOOP_STALL = 1 << 8  # gpt::core::kFaultLoopStall: a control period beyond supervisor.max_tick_gap_s
 
 
 def env():
@@ -58,12 +67,16 @@ def steps_and_force(tr):
     return len(steps), (sum(force) / len(force) if force else float("nan"))
 
 
-def test_trial_with_the_motor_on_a_can_drive(tmp_path):
-    for exe in ("gptd", "gpt-plant"):
+def need_tools(*exes):
+    for exe in exes:
         if not os.access(os.path.join(BUILD_DIR, "bin", exe), os.X_OK):
             pytest.skip(f"{BUILD_DIR}/bin/{exe} not built")
     if not os.access("/dev/ptmx", os.R_OK | os.W_OK):
         pytest.skip("no pseudo-terminals here (/dev/ptmx not usable)")
+
+
+def test_trial_with_the_motor_on_a_can_drive(tmp_path):
+    need_tools("gptd", "gpt-plant")
     scen = os.path.join(HERE, "hil-can-short.yaml")
     inproc, hil, links = str(tmp_path / "inproc"), str(tmp_path / "hil"), str(tmp_path / "links")
     p = subprocess.run([os.path.join(BUILD_DIR, "bin", "gptd"), "--sim", "--fast", "--scenario", scen,
@@ -100,3 +113,128 @@ def test_trial_with_the_motor_on_a_can_drive(tmp_path):
     m = re.search(r"can: frames from the host (\d+), adapter errors (\d+), RPDO deadline expiries (\d+)", plant_log)
     assert m, plant_log
     assert int(m.group(1)) > 1000 and int(m.group(3)) == 0, m.group(0)
+
+
+def trials(rec):
+    return [R.read_trial(os.path.join(rec, f)) for f in sorted(os.listdir(rec))
+            if f.startswith("trial-") and f.endswith(".csv")]
+
+
+def test_can_unplug_replug_and_corrupted_storm(tmp_path):
+    """hil-can-unplug.yaml through gpt-plant --actuators can and gptd (config/hil-can.yaml), about 10 s
+    of real time:
+      * the unplug (3.0 s, 0.3 s) raises the backend fault and ends trial 1: the motor command is 0
+        from the fault row on (so within the drive's 50 ms RPDO deadline), the brake command falls
+        and is 0 after brake.release_time_s (the release ramp, DESIGN §9.8); the plant's motor
+        current is 0 once the drive's own RPDO deadline ran out with the line gone;
+      * gptd's log names the device that failed and recovered (drive), the reconnect counter
+        increases, and trial 2 (4.5 s) resists again: brake command and cable tension rise in a
+        resisted stance;
+      * `gptctl status` during the run prints the device links' counters;
+      * the storm (7.5 s, 0.8 s, p = 0.02 on every wire) puts no NaN/inf on an output and never hangs
+        the loop (no tick gap of a recorded row reaches supervisor.max_tick_gap_s, no loop_stall
+        fault); the drive's link counts bad frames (gptd's per-device counters at exit). slcan has no
+        checksum, so a damaged frame may also parse and say the drive left Operation enabled: then the
+        trial ends on the backend fault and the drive is brought up again after the storm (its
+        recovery is in gptd's log); a trial that survives ends with the run."""
+    need_tools("gptd", "gpt-plant", "gptctl")
+    scen = os.path.join(HERE, "hil-can-unplug.yaml")
+    rec, links = str(tmp_path / "hil"), str(tmp_path / "links")
+    hil = subprocess.Popen([os.path.join(SOURCE_DIR, "tools", "hil"), "--no-build", "--actuators", "can",
+                            "--scenario", scen, "--record", rec, "--link-dir", links, "--dds-domain", "223"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env())
+    try:
+        # Mid-trial 2 (the daemon starts about a second after gpt-plant): the status with the links' counters.
+        time.sleep(7.0)
+        st = subprocess.run([os.path.join(BUILD_DIR, "bin", "gptctl"), "--domain", "223", "--timeout", "3", "status"],
+                            capture_output=True, text=True, env=env(), timeout=30)
+        out, _ = hil.communicate(timeout=180)
+    finally:
+        if hil.poll() is None:
+            hil.kill()
+            hil.wait()
+    assert hil.returncode == 0, out
+    assert st.returncode == 0, st.stdout + st.stderr
+    m = re.search(r"^device links\s+(\d+) frames, (\d+) bad, (\d+) missing \(sequence gaps\), (\d+) reconnects$",
+                  st.stdout, re.M)
+    assert m, st.stdout
+    assert int(m.group(1)) > 1000, m.group(0)
+
+    ts = trials(rec)
+    assert len(ts) >= 2, [t.name for t in ts]
+    t1, t2 = ts[0], ts[1]
+    # Trial 1 ends on the backend fault, soon after the unplug at 3.0 s.
+    f1 = t1.data["faults"].to_numpy().astype(int)
+    hit = [k for k in range(len(f1)) if f1[k] & FAULT_BACKEND]
+    assert hit, "no row of trial 1 carries the backend fault"
+    k0 = hit[0]
+    t_fault = t1.t[k0]
+    assert 3.0 <= t_fault < 3.3, t_fault
+    assert list(t1.data["state"])[-1] == "Idle"
+    assert t1.t[-1] < 3.8, t1.t[-1]
+    motor = t1.data["motor_cmd_A"].to_numpy()
+    brake = t1.data["brake_cmd_A"].to_numpy()
+    assert (motor[k0:] == 0.0).all(), "the motor command is not 0 from the fault row on"
+    assert all(b1 <= b0 + 1e-9 for b0, b1 in zip(brake[k0:], brake[k0 + 1:])), "the brake command rose after the fault"
+    release_s = t1._get(R.S.META_CONFIG, "brake", "release_time_s")
+    assert release_s is not None and release_s > 0, t1.meta
+    late = [b for t, b in zip(t1.t[k0:], brake[k0:]) if t > t_fault + release_s + 0.002]
+    assert all(b == 0.0 for b in late), "the brake is not released within brake.release_time_s"
+    # The plant side: the drive removes its torque by itself 50 ms after the last RPDO.
+    with open(os.path.join(rec, "plant-truth.csv"), newline="") as f:
+        truth = list(csv.DictReader(f))
+    out_rows = [r for r in truth if r["can_plugged"] == "0"]
+    assert out_rows, "the CAN link was never unplugged"
+    t_unplug = float(out_rows[0]["plant_t_s"])
+    assert abs(t_unplug - 3.0) < 0.01, t_unplug
+    after = [r for r in out_rows if float(r["plant_t_s"]) > t_unplug + 0.05 + 0.005]
+    assert after and all(float(r["motor_applied_A"]) == 0.0 for r in after)
+
+    # The device that failed and came back is named; the reconnect counted.
+    logs = re.search(r"hil: logs in (\S+)", out).group(1)
+    with open(os.path.join(logs, "gptd.log")) as f:
+        gptd_log = f.read()
+    assert re.search(r"device drive failed at t=3\.\d+ s: \S+", gptd_log), gptd_log
+    # (The drive's first TPDOs can miss the host's deadline while gpt-plant waits for the daemon's clock,
+    # a known start-up race of the emulator: one more reconnect near t = 0.)
+    assert re.search(r"device drive recovered at t=[34]\.\d+ s: active again \(reconnect [12]\)", gptd_log), gptd_log
+    assert not re.search(r"device (wearable|micro) failed at t=[0-6]\.", gptd_log), gptd_log
+    assert t2.data["dev_reconnects"].iloc[0] > t1.data["dev_reconnects"].iloc[0], "no reconnect counted"
+
+    # Trial 2 resists again before the storm: brake command and tension rise in a resisted stance.
+    assert 4.4 < t2.t[0] < 4.7, t2.t[0]
+    st2 = list(t2.data["state"])
+    tens = t2.col(R.S.TRUE_TENSION_N)
+    b2 = t2.data["brake_cmd_A"].to_numpy()
+    res = [k for k in range(len(st2)) if st2[k] == "Resisting" and t2.t[k] < 7.5]
+    assert res, "trial 2 never resisted before the storm"
+    assert max(b2[k] for k in res) > 0.05, max(b2[k] for k in res)
+    assert max(tens[k] for k in res) > 20.0 + min(tens[k] for k in res), (min(tens[k] for k in res), max(tens[k] for k in res))
+
+    # The storm never hangs the loop and never reaches an output.
+    max_gap_s = t1._get(R.S.META_CONFIG, "supervisor", "max_tick_gap_s")
+    assert max_gap_s is not None and max_gap_s > 0, t1.meta
+    for tr in ts:
+        t = tr.t
+        storm = [k for k in range(1, len(t)) if 7.5 <= t[k] <= 8.4]
+        if storm:
+            gap = max(t[k] - t[k - 1] for k in storm)
+            assert gap < max_gap_s, f"{tr.name}: tick gap {gap:.4f} s in the storm"
+        fl = tr.data["faults"].to_numpy().astype(int)
+        assert not (fl & FAULT_LOOP_STALL).any(), f"{tr.name}: loop_stall fault"
+        for col in ("brake_cmd_A", "motor_cmd_A", "force_des_N"):
+            v = tr.data[col].to_numpy()
+            assert not any(math.isnan(x) or math.isinf(x) for x in v), (tr.name, col)
+    assert any(7.5 <= x <= 7.6 for tr in ts for x in tr.t), "no trial was recording when the storm began"
+    storm_fail = re.search(r"device drive failed at t=(7\.[5-9]|8\.[0-3])\d* s", gptd_log)
+    if storm_fail:
+        assert re.search(r"device drive recovered at t=(7\.[5-9]|8\.|9\.)\d* s: active again", gptd_log), gptd_log
+    else:
+        assert sum(1 for tr in ts for x in tr.t if 7.5 <= x <= 8.3) > 700, "the storm ended the trial unnamed"
+    # Per-device counters at exit: the drive's link counted the corrupted frames.
+    dev = {m.group(1): [int(x) for x in m.groups()[1:]] for m in re.finditer(
+        r"device (\w+): (\d+) frames, (\d+) bad, (\d+) missing \(sequence gaps\), (\d+) reconnects, (\d+) failures",
+        gptd_log)}
+    assert set(dev) == {"wearable", "micro", "drive"}, dev
+    assert dev["drive"][1] > 0, dev
+    assert dev["drive"][3] >= 1, dev

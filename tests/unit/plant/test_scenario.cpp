@@ -226,6 +226,20 @@ TEST(ScenarioLoader, FaultKindSpecificChecks) {
   EXPECT_EQ(s.faults[2].mask, 0x005);
 }
 
+TEST(ScenarioLoader, CanUnplugIsAWindowWithoutValue) {
+  // gpt-plant's CAN link fault: a window like serial_unplug, no value, and it
+  // round-trips through the canonical YAML by name.
+  const auto s = gp::load_scenario_string("end_time_s: 10\nfaults:\n  - {t_s: 2, duration_s: 0.5, kind: can_unplug}\n",
+                                          "can.yaml");
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_EQ(s.faults[0].kind, gp::FaultKind::kCanUnplug);
+  EXPECT_DOUBLE_EQ(s.faults[0].duration_s, 0.5);
+  EXPECT_STREQ(gp::to_string(gp::FaultKind::kCanUnplug), "can_unplug");
+  EXPECT_NE(gp::to_yaml(s).find("can_unplug"), std::string::npos);
+  EXPECT_TRUE(has_issue(issues_of("end_time_s: 10\nfaults:\n  - {t_s: 1, kind: can_unplug, value: 1}\n"),
+                        "faults[0].value", 3, 39, "does not apply"));
+}
+
 TEST(ScenarioLoader, SyntaxErrorNamesLine) {
   const auto is = issues_of("end_time_s: 10\nrig:\n  kind: [gpt\n");
   ASSERT_EQ(is.size(), 1u);

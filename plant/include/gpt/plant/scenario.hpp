@@ -151,6 +151,11 @@ enum class FaultKind : std::uint8_t {
   /// encoder stamps and the load cell read NaN (the values of a broken
   /// parser; the core must neither act on them nor pass them to an output).
   kSensorNaN = 10,
+  /// gpt-plant --actuators can only: the slcan adapter's line (DIR/can) is
+  /// gone during the window (its pty closed, reopened after); the drive
+  /// behind it keeps running and removes its torque at its RPDO deadline.
+  /// In-process nothing (the plant has no CAN link).
+  kCanUnplug = 11,
 };
 
 struct FaultEvent {
