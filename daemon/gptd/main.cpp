@@ -26,6 +26,7 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <vector>
 
 #include "gpt/config/config.hpp"
 #include "gpt/core/controller.hpp"
@@ -566,23 +567,57 @@ int main(int argc, char** argv) {
 
   bool stopping_sent = false;
   const timespec poll{0, 100'000'000};
-  std::size_t devices_down = 0;
+  // Which device failed and which came back, one line each, named: the
+  // control thread only moves a failed device to Error; this (main) thread
+  // owns recovery and does the logging.
+  struct DeviceSeen {
+    std::uint32_t failures = 0;
+    std::uint32_t reconnects = 0;
+    bool active = true;
+    std::string detail;
+  };
+  // Every device was started (Active, no failure) before the loop ran: a
+  // failure in the loop's first ticks is named too.
+  std::vector<DeviceSeen> seen(devices.size());
+  // The daemon's time of a real-time run, from its loop origin on the same
+  // clock (the control thread's own t_s is not shared with this thread).
+  const auto when = [&loop, fast]() -> std::string {
+    if (fast) return "";
+    return fmt::format(" at t={:.3f} s", 1e-9 * static_cast<double>(gpt::rt::monotonic_ns() - loop.t0_ns()));
+  };
+  const auto watch_devices = [&devices, &seen, &when] {
+    for (std::size_t i = 0; i < devices.size(); ++i) {
+      gpt::Device& d = devices.device(i);
+      DeviceSeen& s = seen[i];
+      const std::uint32_t failures = d.failures();
+      const std::uint32_t reconnects = d.counters().reconnects;
+      const bool active = d.state() == gpt::LifecycleState::kActive;
+      if (failures != s.failures)
+        spdlog::warn("device {} failed{}: {} ({} failure{} since start); outputs off, recovering", d.name(), when(),
+                     gpt::to_string(d.last_error()), failures, failures == 1 ? "" : "s");
+      if (!active) {
+        std::string why = d.detail();
+        if (!why.empty() && why != s.detail) spdlog::warn("device {}: still down: {}", d.name(), why);
+        s.detail = std::move(why);
+      }
+      if (active && (!s.active || reconnects != s.reconnects)) {
+        spdlog::info("device {} recovered{}: active again (reconnect {})", d.name(), when(), reconnects);
+        s.detail.clear();
+      }
+      s.failures = failures;
+      s.reconnects = reconnects;
+      s.active = active;
+    }
+  };
   while (!loop.finished()) {
     const int sig = sigtimedwait(&sigs, nullptr, &poll);
     // Device service: recover failed devices with back-off; they come back
-    // only with the core's consent (outputs off in System Idle).
-    const std::size_t down =
-        devices.service(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
-    if (down != devices_down) {
-      for (std::size_t i = 0; i < devices.size(); ++i) {
-        gpt::Device& d = devices.device(i);
-        if (d.state() != gpt::LifecycleState::kActive)
-          spdlog::warn("device {}: {} (last error: {}, {} failures){}{}", d.name(), gpt::to_string(d.state()),
-                       gpt::to_string(d.last_error()), d.failures(), d.detail().empty() ? "" : ": ", d.detail());
-      }
-      if (down == 0) spdlog::info("devices: all active again");
-      devices_down = down;
-    }
+    // only with the core's consent (outputs off in System Idle). A failure
+    // is named before service() retries (a failed retry overwrites the
+    // device's last error), a recovery after it.
+    watch_devices();
+    devices.service(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+    watch_devices();
     if (sig == SIGINT || sig == SIGTERM) {
       spdlog::info("{} received: outputs to safe off, stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
       gpt::runtime::notify_stopping();
@@ -602,6 +637,12 @@ int main(int argc, char** argv) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   print_stats(loop, session, fast, wall_s);
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    const gpt::Device& d = devices.device(i);
+    const gpt::DeviceCounters c = d.counters();
+    spdlog::info("device {}: {} frames, {} bad, {} missing (sequence gaps), {} reconnects, {} failures", d.name(),
+                 c.frames, c.bad_frames, c.gaps, c.reconnects, d.failures());
+  }
   if (bridge) {
     const auto c = bridge->counters();
     spdlog::log(c.write_errors == 0 ? spdlog::level::info : spdlog::level::warn,
