@@ -18,13 +18,18 @@ in-process (gptd --sim --fast). Tolerances and why:
   * mean force while resisting: within 10 % (the same plant and law; the
     set-point quantisation is 1 mA).
 test_unplug_replug_and_corrupted_storm (hil-unplug.yaml, 11 s): each link
-unplugged mid-trial (fault, outputs safe, reconnect, the next trial
-resists), then a storm of corrupted bytes (no crash, no hang, no NaN).
+unplugged mid-trial (the backend fault, the motor command 0 from the fault
+row on and the brake released over brake.release_time_s, gptd's log naming
+the device that failed and came back, reconnect, the next trial resists),
+then a storm of corrupted bytes (no crash; the loop never hangs: its largest
+tick gap in the storm stays below supervisor.max_tick_gap_s and no row
+carries the loop_stall fault; no NaN).
 DDS domains 220-224 only (the test suite's other tests use 180-199).
 """
 import csv
 import math
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -42,6 +47,8 @@ from gpt_analysis import recording as R  # noqa: E402
 from gpt_analysis import verification as V  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+FAULT_BACKEND = 1 << 6     # gpt::core::kFaultBackend: a device is down
+FAULT_LOOP_STALL = 1 << 8  # gpt::core::kFaultLoopStall: a control period beyond supervisor.max_tick_gap_s
 STATES = ["Idle", "NonResisting", "Resisting", "ResistingTimer", "Reeling", "ManualReel", "MotorError"]
 
 
@@ -145,7 +152,7 @@ def test_unplug_replug_and_corrupted_storm(tmp_path):
     need_tools()
     scen = os.path.join(HERE, "hil-unplug.yaml")
     rec = str(tmp_path / "hil")
-    run_hil(scen, rec, str(tmp_path / "links"), 222)
+    out = run_hil(scen, rec, str(tmp_path / "links"), 222)
     ts = trials(rec)
     # Trial 1 ends at the radio unplug (2.5 s), trial 2 at the mcu unplug
     # (5.0 s); trial 3 starts once both are back.
@@ -154,10 +161,32 @@ def test_unplug_replug_and_corrupted_storm(tmp_path):
     assert t1.t[-1] < 3.2, t1.t[-1]
     assert 3.4 < t2.t[0] and t2.t[-1] < 5.7, (t2.t[0], t2.t[-1])  # the start at 3.5 s was accepted
     assert t3.t[0] >= 5.9
-    for tr in (t1, t2):
+    release_s = t1._get(R.S.META_CONFIG, "brake", "release_time_s")
+    assert release_s is not None and release_s > 0, t1.meta
+    for tr, t_unplug in ((t1, 2.5), (t2, 5.0)):
         assert list(tr.data["state"])[-1] == "Idle"
         # Ended by the device fault (the backend fault bit), not by the script.
-        assert (tr.data["faults"].to_numpy().astype(int) != 0).any()
+        fl = tr.data["faults"].to_numpy().astype(int)
+        hit = [k for k in range(len(fl)) if fl[k] & FAULT_BACKEND]
+        assert hit, f"{tr.name}: no row carries the backend fault"
+        k0 = hit[0]
+        t_fault = tr.t[k0]
+        assert t_unplug <= t_fault < t_unplug + 0.3, (tr.name, t_fault)
+        # Outputs safe from the fault row on: the motor off at once, the brake
+        # only falling and released within brake.release_time_s (DESIGN §9.8).
+        motor = tr.data["motor_cmd_A"].to_numpy()
+        brake = tr.data["brake_cmd_A"].to_numpy()
+        assert (motor[k0:] == 0.0).all(), f"{tr.name}: motor command not 0 after the fault row"
+        assert all(b <= a + 1e-9 for a, b in zip(brake[k0:], brake[k0 + 1:])), f"{tr.name}: brake rose after the fault"
+        assert all(b == 0.0 for t, b in zip(tr.t[k0:], brake[k0:]) if t > t_fault + release_s + 0.002), tr.name
+    # gptd's log names the device that failed and the one that came back.
+    logs = re.search(r"hil: logs in (\S+)", out).group(1)
+    with open(os.path.join(logs, "gptd.log")) as f:
+        log = f.read()
+    assert re.search(r"device wearable failed at t=2\.\d+ s: \S+", log), log
+    assert re.search(r"device wearable recovered at t=[23]\.\d+ s: active again \(reconnect 1\)", log), log
+    assert re.search(r"device micro failed at t=5\.\d+ s: \S+", log), log
+    assert re.search(r"device micro recovered at t=[56]\.\d+ s: active again \(reconnect 1\)", log), log
     # The next trial works: it resists again after both reconnects, before the storm.
     st3 = list(t3.data["state"])
     t3t = t3.t
@@ -166,6 +195,21 @@ def test_unplug_replug_and_corrupted_storm(tmp_path):
     end = ts[-1].data
     assert end["dev_reconnects"].iloc[-1] >= 2, end["dev_reconnects"].iloc[-1]
     assert end["dev_bad_frames"].iloc[-1] > 0
+    # The storm (8.0 s, 0.8 s) never hangs the loop: no tick gap in it reaches
+    # supervisor.max_tick_gap_s, no row carries the loop_stall fault.
+    max_gap_s = t1._get(R.S.META_CONFIG, "supervisor", "max_tick_gap_s")
+    assert max_gap_s is not None and max_gap_s > 0, t1.meta
+    in_storm = 0
+    for tr in ts:
+        t = tr.t
+        storm = [k for k in range(1, len(t)) if 8.0 <= t[k] <= 8.8]
+        in_storm += len(storm)
+        if storm:
+            gap = max(t[k] - t[k - 1] for k in storm)
+            assert gap < max_gap_s, f"{tr.name}: tick gap {gap:.4f} s in the storm"
+        fl = tr.data["faults"].to_numpy().astype(int)
+        assert not (fl & FAULT_LOOP_STALL).any(), f"{tr.name}: loop_stall fault"
+    assert in_storm > 500, "no trial was recording through the storm"
     # No NaN ever reached an output; the brake command is never negative.
     for tr in ts:
         for col in ("brake_cmd_A", "motor_cmd_A", "force_des_N"):
@@ -188,6 +232,9 @@ def test_missing_link_names_the_path(tmp_path):
     cfg = tmp_path / "hil.yaml"
     with open(os.path.join(SOURCE_DIR, "config", "hil.yaml")) as f:
         text = f.read().replace("/tmp/gpt-hil/", str(tmp_path / "nowhere") + "/")
+    # The copy names its base (config/gpt.yaml) by absolute path.
+    assert "\nbase: gpt.yaml\n" in text
+    text = text.replace("\nbase: gpt.yaml\n", "\nbase: " + os.path.join(SOURCE_DIR, "config", "gpt.yaml") + "\n")
     cfg.write_text(text)
     p = subprocess.run([os.path.join(BUILD_DIR, "bin", "gptd"), "--config", str(cfg), "--duration", "1",
                         "--dds-domain", "224"], capture_output=True, text=True, env=env(), timeout=60)
