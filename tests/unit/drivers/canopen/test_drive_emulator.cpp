@@ -146,3 +146,58 @@ TEST(DriveMount, ShaftToIncrementsAndCurrentBack) {
   DriveEmulator d;
   EXPECT_EQ(rev.motor_current_A(d), 0.0);  // not enabled: no current
 }
+
+// CiA 402 cyclic synchronous torque with a synchronous RPDO (0x1400:02 = 1,
+// as gptd's master configures it): a received RPDO is held until the next
+// SYNC; the torque the power stage applies changes only at the SYNC.
+TEST(DriveEmulator, SynchronousRpdoTakesEffectAtTheNextSync) {
+  Drive t;
+  auto ok = [&](std::uint16_t index, std::uint8_t sub, std::uint32_t v, std::uint8_t size) {
+    const auto m = t.sdo(sdo_download(1, index, sub, v, size));
+    return m && m->kind != SdoKind::kAbort;
+  };
+  ASSERT_TRUE(ok(0x6060, 0, 10, 1));  // cyclic synchronous torque
+  ASSERT_TRUE(ok(0x1400, 2, 1, 1));   // RPDO1 synchronous, every SYNC
+  t.d.on_frame(nmt(NmtCommand::kStart, 1), 0.0, t.out);
+  ASSERT_EQ(t.d.nmt_state(), NmtState::kOperational);
+  for (std::uint32_t cw : {0x06u, 0x07u, 0x0Fu}) ASSERT_TRUE(ok(0x6040, 0, cw, 2));  // shutdown, switch on, enable
+  ASSERT_EQ(t.d.state(), cia402::State::kOperationEnabled);
+  ASSERT_EQ(t.d.torque_permille(), 0);
+
+  auto rpdo = [](std::int16_t torque) {
+    CanFrame r;
+    r.id = 0x201;
+    r.dlc = 4;
+    const auto tq = static_cast<std::uint16_t>(torque);
+    r.data = {0x0F, 0x00, static_cast<std::uint8_t>(tq & 0xFF), static_cast<std::uint8_t>(tq >> 8), 0, 0, 0, 0};
+    return r;
+  };
+  t.d.on_frame(rpdo(200), 0.001, t.out);
+  EXPECT_EQ(t.d.rpdos(), 1u);
+  EXPECT_EQ(t.d.torque_permille(), 0) << "an RPDO without a SYNC must not change the applied torque";
+  t.d.poll(0.0015, t.out);
+  EXPECT_EQ(t.d.torque_permille(), 0);
+  t.d.on_frame(sync_frame(), 0.002, t.out);
+  EXPECT_EQ(t.d.torque_permille(), 200) << "the SYNC applies the held RPDO";
+  // The next one likewise: held, then applied; only the newest before a SYNC counts.
+  t.d.on_frame(rpdo(-300), 0.003, t.out);
+  t.d.on_frame(rpdo(350), 0.0035, t.out);
+  EXPECT_EQ(t.d.torque_permille(), 200);
+  t.d.on_frame(sync_frame(), 0.004, t.out);
+  EXPECT_EQ(t.d.torque_permille(), 350);
+  // A SYNC with nothing new keeps the torque.
+  t.d.on_frame(sync_frame(), 0.006, t.out);
+  EXPECT_EQ(t.d.torque_permille(), 350);
+
+  // Asynchronous (type 255, the reset value): applied on receipt.
+  Drive a;
+  auto aok = [&](std::uint16_t index, std::uint8_t sub, std::uint32_t v, std::uint8_t size) {
+    const auto m = a.sdo(sdo_download(1, index, sub, v, size));
+    return m && m->kind != SdoKind::kAbort;
+  };
+  ASSERT_TRUE(aok(0x6060, 0, 10, 1));
+  a.d.on_frame(nmt(NmtCommand::kStart, 1), 0.0, a.out);
+  for (std::uint32_t cw : {0x06u, 0x07u, 0x0Fu}) ASSERT_TRUE(aok(0x6040, 0, cw, 2));
+  a.d.on_frame(rpdo(200), 0.001, a.out);
+  EXPECT_EQ(a.d.torque_permille(), 200);
+}
