@@ -1,6 +1,8 @@
 # Hardware-in-the-loop with the motor on a CANopen drive (label integration):
 # gptd's xbee, mcu and canopen drivers against gpt-plant --actuators can over
-# pseudo-terminals, one 9 s trial in real time. DDS domains 225-226.
+# pseudo-terminals in real time: one 9 s trial compared with the in-process
+# run, and a 10 s run that unplugs the CAN adapter mid-trial and corrupts
+# the wires. DDS domains 223, 225-226.
 if(NOT GPT_PYTHON3)
   find_program(GPT_PYTHON3 python3)
 endif()

@@ -1,7 +1,7 @@
 # Hardware-in-the-loop tests (label integration): gptd's real serial drivers
 # against gpt-plant over pseudo-terminals, in real time (about 25 s in all:
 # a 9 s trial compared with the same scenario in-process, and an 11 s
-# unplug/replug/corruption run). DDS domains 220-222.
+# unplug/replug/corruption run). DDS domains 220-222 and 224.
 if(NOT GPT_PYTHON3)
   find_program(GPT_PYTHON3 python3)
 endif()
