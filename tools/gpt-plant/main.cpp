@@ -208,16 +208,22 @@ int main(int argc, char** argv) {
   // Until the plant's clock starts the person stands still: the drive's
   // feedback is the plant at t = 0 (the host's drive bring-up and its first
   // SYNC/TPDO cycles happen in this time).
+  // The drive keeps its own clock, CLOCK_MONOTONIC since here: its
+  // heartbeat and RPDO deadline run in real time while gpt-plant waits for
+  // the host and for the daemon's t0 (the host's bring-up and its heartbeat
+  // watch run meanwhile), and never step back when plant time starts.
+  const double can0_s = mono_s();
+  const auto can_now = [can0_s] { return mono_s() - can0_s; };
   gpt::SensorFrame f0{};
   if (can) {
     (void)plant->read(0.0, f0);
-    can->report(0.0, f0);
+    can->report(can_now(), f0);
   }
   // Wait for the host's handshake; the plant's clock starts then.
   const double wait_end = mono_s() + wait_host_s;
   while (!g_stop && !mcu.greeted() && mono_s() < wait_end) {
     mcu.poll(0.0);
-    if (can) can->poll(0.0);  // the drive answers the host's bring-up (SDO, NMT) meanwhile
+    if (can) can->poll(can_now());  // the drive answers the host's bring-up (SDO, NMT) meanwhile
     usleep(1000);
   }
   if (!mcu.greeted()) {
@@ -236,7 +242,7 @@ int main(int argc, char** argv) {
     const double t0_end = mono_s() + wait_host_s;
     while (!g_stop && !have && mono_s() < t0_end) {
       mcu.poll(0.0);
-      if (can) can->poll(0.0);
+      if (can) can->poll(can_now());
       if (std::FILE* tf = std::fopen(t0_file.c_str(), "r")) {
         double d0 = 0.0;
         if (std::fscanf(tf, "%lf", &d0) == 1 && d0 > 0.0) {
@@ -302,8 +308,8 @@ int main(int argc, char** argv) {
     mcu.poll(t);
     gpt::ActuatorCommand u = act.outputs(t);
     if (can) {
-      can->poll(t);
-      u.motor_current_A = can->outputs(t).motor_current_A;
+      can->poll(can_now());
+      u.motor_current_A = can->outputs(can_now()).motor_current_A;
     }
     (void)plant->write(u);
     while (next_cue < sc.script.size() && sc.script[next_cue].t_s <= t) {
@@ -333,7 +339,7 @@ int main(int argc, char** argv) {
       xbee.send_switches(f.switches, seq, 90);
     }
     mcu.report(t, f);
-    if (can) can->report(t, f);
+    if (can) can->report(can_now(), f);
 
     plant->truth(gt);
     std::fprintf(truth, "%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%d,%d,%d\n",
