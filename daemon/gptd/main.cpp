@@ -637,7 +637,9 @@ int main(int argc, char** argv) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   print_stats(loop, session, fast, wall_s);
-  for (std::size_t i = 0; i < devices.size(); ++i) {
+  // Each device's link counters (the telemetry and the recording carry their
+  // sums); the virtual plant has no link to count.
+  for (std::size_t i = 0; i < devices.size() && !use_sim; ++i) {
     const gpt::Device& d = devices.device(i);
     const gpt::DeviceCounters c = d.counters();
     spdlog::info("device {}: {} frames, {} bad, {} missing (sequence gaps), {} reconnects, {} failures", d.name(),
