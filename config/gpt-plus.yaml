@@ -1,7 +1,7 @@
 # gptd parameters: config/gpt.yaml with every controller option beyond the
 # seed switched on (docs/control-core.md "Options beyond the seed"): force on
-# target (force_loop), faster release (release_boost), less drag (drag_comp)
-# and the walking-angle compensation (§3.7, operator setting
+# target (force_loop), faster release (release_boost), less drag (drag_comp),
+# predictive gait timing (predict) and the walking-angle compensation (§3.7, operator setting
 # walking_angle_comp starts at 1). Every other value is config/gpt.yaml's
 # (`base:`, docs/daemon.md "Configuration files").
 # Validate with: gptd --check-config --config config/gpt-plus.yaml
@@ -18,3 +18,6 @@ release_boost:
 
 drag_comp:
   torque_Nm: 0.105              # friction compensation while paying out beyond §3.3.3's (0 = the seed)
+
+predict:
+  enabled: true                 # predictive gait timing: early onset ramp and early release (docs/control-core.md)

@@ -136,6 +136,16 @@ drag_comp:
   damping_Nms: 0.012            # active damping of the spool-cable ringing: − this × (ω − ω̄)
   speed_filter_s: 0.01          # ω̄: the shaft speed low-passed over this
 
+predict:
+  enabled: false                # predictive gait timing: the brake acts ahead of Fig. 3.6's switching (false = the seed)
+  history_strides: 4            # toe-off intervals averaged per side
+  min_strides: 3                # intervals per side before a prediction is used (the first strides are reactive)
+  max_spread_s: 0.06            # irregular gait: recent intervals spread wider than this fall back to reactive
+  lead_on_s: 0.045              # the onset ramp starts this long before the predicted unresisted toe-off
+  lead_off_s: 0.05              # the brake is released this long before the predicted resisted toe-off
+  cancel_tol_s: 0.03            # a predicted toe-off this late is a miss: early ramp taken back, history restarts
+  max_interval_s: 1.5           # a longer interval is a pause: history restarts
+
 daemon:
   rt_priority: 80               # SCHED_FIFO priority of the control thread only
   lock_memory: true             # mlockall(MCL_CURRENT | MCL_FUTURE)

@@ -12,6 +12,7 @@
 #include "gpt/core/event_sink.hpp"
 #include "gpt/core/force_loop.hpp"
 #include "gpt/core/gait_detector.hpp"
+#include "gpt/core/gait_predictor.hpp"
 #include "gpt/core/haptics.hpp"
 #include "gpt/core/motor_controller.hpp"
 #include "gpt/core/params_fields.hpp"
@@ -77,6 +78,8 @@ struct Controller::Impl {
         brake(p.brake, p.spool.radius_m),
         safety(p),
         floop(p),
+        predictor(p.predict),
+        predict_on(p.profile == DeviceProfile::kGpt && p.predict.enabled),
         options(p.profile == DeviceProfile::kGpt &&
                 (p.force_loop.enabled || p.release_boost.torque_Nm > 0.0 || p.drag_comp.torque_Nm > 0.0)) {}
 
@@ -87,6 +90,11 @@ struct Controller::Impl {
     brake.reset();
     safety.reset();
     floop.reset();
+    predictor.reset();
+    early_on = false;
+    early_off = false;
+    early_off_checked = false;
+    release_due_s = -1.0;
     out = ControlOutput{};
     last_display_reel_s = -1e9;
     sonar_have = false;
@@ -115,6 +123,85 @@ struct Controller::Impl {
     return sonar_have && fin(f.t_s) && (f.t_s - sonar_last_stamp_s) <= params.force_display.sonar_timeout_s;
   }
 
+  // [control thread] Predictive gait timing (gpt/core/gait_predictor.hpp):
+  // the brake acts ahead of Fig. 3.6's reactive switching (§3.3.4) by the
+  // measured lags, never in a state where the reactive brake could not act.
+  //   Early onset: walking NonResisting with Resisting armed (resist_armed(),
+  //     the link up, no switch-pattern fault), in double support with the
+  //     resisted foot down (Ron·URon: the only phase Ron·URoff follows), the
+  //     prediction trusted, and the predicted unresisted toe-off within
+  //     lead_on_s: the §3.3.3 ramp starts now at the next step's force. The
+  //     supervisor's entry into Resisting then keeps the running ramp. If
+  //     the unresisted foot is still down cancel_tol_s after the predicted
+  //     toe-off, the early ramp is taken back (brake off) and the history
+  //     starts again.
+  //   Early release: Resisting, the prediction trusted, the predicted
+  //     resisted toe-off within lead_off_s: the brake goes off as at the
+  //     seed's Roff·URon, for the rest of the step (a release is always the
+  //     safe side: it is never taken back). A toe-off that has not come
+  //     cancel_tol_s after its prediction restarts the history.
+  // Everything else (untrusted, data loss, faults, the Resisting Timer, the
+  // releases of Stop, faults and the bounds) is the supervisor's decision.
+  // Returns the LimitBit flags of the mode (kLimitPredictReactive,
+  // kLimitPredictEarly).
+  std::uint32_t predict(const GaitStatus& g, const Decision& d, Decision& e, double t) noexcept {
+    const PredictParams& q = params.predict;
+    const State s = d.state;
+    const bool walking = s == State::kNonResisting || s == State::kResisting;
+    const bool usable = walking && g.link_ok && !g.pattern_fault &&
+                        (supervisor.faults() & (kFaultRadioStale | kFaultSwitchPattern | kFaultBackend)) == 0;
+    predictor.update(t, g.r_on, g.ur_on, usable);
+    const bool trusted = usable && predictor.trusted();
+    bool early = false;
+    // Early onset.
+    bool on_now = false;
+    if (s == State::kNonResisting && d.brake == BrakeMode::kOff && supervisor.resist_armed() && trusted &&
+        g.r_on && g.ur_on) {
+      const double tp = predictor.next_onset_s();
+      if (tp >= 0.0 && t + 1e-9 >= tp - q.lead_on_s) {
+        if (t <= tp + q.cancel_tol_s) {
+          on_now = true;
+        } else {
+          predictor.miss();  // the predicted toe-off did not come: an early ramp is taken back
+        }
+      }
+    }
+    if (on_now) {
+      e.brake = BrakeMode::kResist;
+      e.force_N = supervisor.next_resist_force_N();
+      e.restart_ramp = !early_on;  // §3.3.3 ramp from 0 A on the first tick
+      early = true;
+    } else if (s == State::kResisting && d.restart_ramp && early_on) {
+      e.restart_ramp = false;  // Resisting entered: the early ramp runs on
+    }
+    early_on = on_now;
+    // Early release.
+    if (s != State::kResisting && s != State::kResistingTimer) {
+      early_off = false;
+      early_off_checked = false;
+    } else if (d.brake == BrakeMode::kResist) {
+      if (!early_off && s == State::kResisting && trusted && !e.restart_ramp && g.r_on) {
+        const double tp = predictor.next_release_s();
+        if (tp >= 0.0 && t + 1e-9 >= tp - q.lead_off_s) {
+          early_off = true;
+          early_off_checked = false;
+          release_due_s = tp;
+        }
+      }
+      if (early_off) {
+        e.brake = BrakeMode::kOff;
+        early = true;
+        if (!early_off_checked && t > release_due_s + q.cancel_tol_s) {
+          early_off_checked = true;
+          if (g.r_on) predictor.miss();
+        }
+      }
+    }
+    std::uint32_t bits = trusted ? 0u : static_cast<std::uint32_t>(kLimitPredictReactive);
+    if (early) bits |= kLimitPredictEarly;
+    return bits;
+  }
+
   Params params;
   GaitDetector gait;
   VelocityEstimator velocity;
@@ -123,6 +210,13 @@ struct Controller::Impl {
   SafetyStage safety;
   /// Controller options beyond the seed (gpt/core/force_loop.hpp); GPT only.
   ForceLoop floop;
+  /// Predictive gait timing (gpt/core/gait_predictor.hpp); GPT only.
+  GaitPredictor predictor;
+  bool predict_on;
+  bool early_on = false;           ///< the early onset ramp ran on the last tick
+  bool early_off = false;          ///< this resisted step's brake was released early
+  bool early_off_checked = false;  ///< ... and whether its toe-off came has been judged
+  double release_due_s = -1.0;     ///< the predicted resisted toe-off of the early release
   bool options;
   ControlOutput out{};
   double last_display_reel_s = -1e9;
@@ -209,12 +303,18 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   in.tension_fresh = fin(frame.load_cell_N) && fin(frame.load_cell_stamp_s) && frame.load_cell_stamp_s >= 0.0 &&
                      t - frame.load_cell_stamp_s <= p.supervisor.load_cell_timeout_s;
   in.tension_N = in.tension_fresh ? frame.load_cell_N : 0.0;
+  in.brake_ahead = m.early_on;
   const State state_before = m.supervisor.state();
   const Decision d = m.supervisor.step(in, cmd, ev);
   if (display && cmd.kind == CommandKind::kStart && state_before == State::kIdle && d.state != State::kIdle) {
     m.sonar_x0_m = m.sonar_have ? m.sonar_last_m : 0.0;
   }
   const OperatorSettings& rt = m.supervisor.runtime();
+  // Predictive gait timing: `e` is the decision the brake and motor laws act
+  // on; without the option it is the supervisor's exactly.
+  Decision e = d;
+  std::uint32_t predict_bits = 0;
+  if (m.predict_on) predict_bits = m.predict(g, d, e, t);
   const double theta = theta_raw - m.supervisor.theta_zero_rad();
   const double omega = m.velocity.omega_rad_s();
   if (display) {
@@ -255,11 +355,11 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
     ForceLoopInput fi;
     fi.t_s = t;
     fi.dt_s = dt_s;
-    fi.resist = d.brake == BrakeMode::kResist;
-    fi.restart_ramp = d.restart_ramp;
-    fi.friction_comp = d.motor == MotorMode::kFrictionComp;
+    fi.resist = e.brake == BrakeMode::kResist;
+    fi.restart_ramp = e.restart_ramp;
+    fi.friction_comp = e.motor == MotorMode::kFrictionComp;
     std::uint32_t unused = 0;  // the brake law below reports the clamp
-    fi.force_N = m.safety.clamp_force(d.force_N, unused);
+    fi.force_N = m.safety.clamp_force(e.force_N, unused);
     fi.min_force_N = m.supervisor.min_force_N();
     fi.torque_des_Nm =
         brake_torque_for_force_Nm(fi.force_N, p.spool.radius_m, rt.walking_angle_comp, rt.walking_angle_rad);
@@ -281,23 +381,23 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   double motor_torque_Nm = 0.0;
   bool allow_reel = false;
   HapticOutput haptic{};
-  if (d.restart_ramp) m.brake.restart_ramp();
-  switch (d.brake) {
+  if (e.restart_ramp) m.brake.restart_ramp();
+  switch (e.brake) {
     case BrakeMode::kOff: brake_A = m.brake.off(); break;
     case BrakeMode::kLock: brake_A = m.brake.lock(); break;
-    case BrakeMode::kRelease: brake_A = m.brake.release(d.release_time_s, dt_s); break;
-    case BrakeMode::kSchedule: brake_A = m.brake.hold(d.brake_current_A); break;  // §2.3.1 run
+    case BrakeMode::kRelease: brake_A = m.brake.release(e.release_time_s, dt_s); break;
+    case BrakeMode::kSchedule: brake_A = m.brake.hold(e.brake_current_A); break;  // §2.3.1 run
     case BrakeMode::kResist: {
       if (display_reel_out.reeling) {
         brake_A = m.brake.off();  // re-arms the onset ramp for the next pull
         break;
       }
       BranchHint hint = BranchHint::kByDemand;
-      double demand_N = d.force_N;
+      double demand_N = e.force_N;
       if (display) {
         HapticInput hi;
         hi.kind = m.supervisor.haptic();
-        hi.force_N = d.force_N;
+        hi.force_N = e.force_N;
         hi.stiffness_N_m = m.supervisor.stiffness_N_m();
         hi.damping_Ns_m = m.supervisor.damping_Ns_m();
         hi.x_m = theta * p.spool.radius_m;  // x from θ·r (§2.2.3: cable rigid, r constant)
@@ -331,7 +431,7 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   }
 
   // Motor law.
-  switch (d.motor) {
+  switch (e.motor) {
     case MotorMode::kOff: break;
     case MotorMode::kFrictionComp:
       motor_torque_Nm = m.options ? fl.motor_torque_Nm : friction_comp_torque_Nm(rt.friction_comp_Nm);
@@ -373,13 +473,13 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   out.brake_current_A = r.brake_A;
   out.motor_current_A = r.motor_A;
   out.state = m.supervisor.state();
-  out.force_des_N = (d.brake == BrakeMode::kResist && out.state == d.state) ? force_N : 0.0;
+  out.force_des_N = (e.brake == BrakeMode::kResist && out.state == d.state) ? force_N : 0.0;
   out.brake_torque_des_Nm = m.brake.torque_des_Nm();
   out.motor_torque_des_Nm = motor_torque_Nm;
   out.theta_rad = theta;
   out.omega_rad_s = omega;
   out.gait = g;
-  out.limits = limits;
+  out.limits = limits | predict_bits;
   out.switches = frame.switches;
   m.supervisor.publish_faults(t, ev);
   out.faults = m.supervisor.faults();

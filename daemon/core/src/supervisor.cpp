@@ -512,7 +512,7 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   pattern_violations_ = in.gait.violations;
   suspect_switches_ = in.gait.suspect_switches;
   // The free phase begins on the first tick after the brake was last on.
-  if (state_ != State::kNonResisting || brake_on(t)) {
+  if (state_ != State::kNonResisting || brake_on(t) || in.brake_ahead) {
     brake_free_since_s_ = t;
     free_pull_since_s_ = -1.0;
   }

@@ -319,6 +319,35 @@ struct DragCompParams {
   double speed_filter_s = 0.01;
 };
 
+/// Predictive gait timing (gpt/core/gait_predictor.hpp): the brake acts
+/// ahead of the supervisor's reactive switching of Fig. 3.6 (§3.3.4) by the
+/// measured lags of radio, processing, the t_r ramp (§3.3.3) and the brake's
+/// field. Each side's timing is the mean of its last history_strides
+/// intervals between detected toe-offs (resisted toe-off → unresisted
+/// toe-off: the onset; unresisted toe-off → resisted toe-off: the release).
+struct PredictParams {
+  bool enabled = false;      ///< false: the seed's reactive switching alone
+  /// Intervals averaged per side (at most GaitPredictor::kMaxHistory).
+  int history_strides = 4;
+  /// Intervals needed on each side before a prediction is used: the first
+  /// strides of a walk, and every restart after a fallback, are reactive.
+  int min_strides = 3;
+  /// Irregular gait: the spread (largest − smallest) of the recent intervals
+  /// of a side above this falls back to reactive switching.
+  double max_spread_s = 0.06;
+  /// The onset ramp starts this long before the predicted unresisted toe-off
+  /// (detection 6–18 ms + t_r and field rise 33–40 ms above 4.5 N).
+  double lead_on_s = 0.045;
+  /// The brake is released this long before the predicted resisted toe-off
+  /// (detection + the field's decay below 4.5 N, 26–79 ms at 28–84 N).
+  double lead_off_s = 0.05;
+  /// A predicted toe-off that has not come this long after its time is a
+  /// miss: an early ramp is taken back, and the history starts again.
+  double cancel_tol_s = 0.03;
+  /// An interval longer than this is not walking (a pause): start again.
+  double max_interval_s = 1.5;
+};
+
 /// Force display (chapter 2) parameters.
 struct ForceDisplayParams {
   Actuators actuators = Actuators::kBoth; ///< Fig. 2.3c: what is coupled to the shaft
@@ -361,6 +390,7 @@ struct Params {
   ForceLoopParams force_loop;
   ReleaseBoostParams release_boost;
   DragCompParams drag_comp;
+  PredictParams predict;                  ///< predictive gait timing (off: the seed)
   double control_rate_Hz = 1000.0;        ///< DESIGN §3: default 1 kHz
 };
 

@@ -188,6 +188,17 @@ void visit_params(P& p, V& v) {
     v.real("damping_Nms", c.damping_Nms, closed(0, 1), "N·m·s", "ours");
     v.real("speed_filter_s", c.speed_filter_s, above_upto(0, 1), "s", "ours");
   });
+  v.section("predict", [&] {
+    auto& q = p.predict;
+    v.flag("enabled", q.enabled, "ours: predictive gait timing (false = Fig. 3.6's reactive switching, §3.3.4)");
+    v.integer("history_strides", q.history_strides, closed(1, 8), "strides", "ours: interval averaging");
+    v.integer("min_strides", q.min_strides, closed(1, 8), "strides", "ours");
+    v.real("max_spread_s", q.max_spread_s, above_upto(0, 1), "s", "ours");
+    v.real("lead_on_s", q.lead_on_s, closed(0, 0.1), "s", "ours: measured onset lags (Table 3.2 onset 51 ms)");
+    v.real("lead_off_s", q.lead_off_s, closed(0, 0.1), "s", "ours: measured release lags (Table 3.2 termination 113 ms)");
+    v.real("cancel_tol_s", q.cancel_tol_s, closed(0, 0.1), "s", "ours");
+    v.real("max_interval_s", q.max_interval_s, above_upto(0, 5), "s", "ours");
+  });
   v.section("ident", [&] {
     auto& i = p.ident;
     v.real("amplitude_rad", i.amplitude_rad, above_upto(0, 1000), "rad", "eq. 2.3.6");
@@ -253,6 +264,8 @@ void check_params_consistency(const Params& p, Report&& report) {
     report("drag_comp", "torque_Nm", "must be below drag_comp.friction_Nm, or the spool would unwind by itself (slack cable)");
   if (p.drag_comp.torque_Nm > 0.0 && p.drag_comp.torque_Nm < p.motor.friction_comp_Nm)
     report("drag_comp", "torque_Nm", "must be 0 (off) or at least motor.friction_comp_Nm");
+  if (p.predict.min_strides > p.predict.history_strides)
+    report("predict", "min_strides", "must not exceed predict.history_strides");
   if (p.supervisor.max_tick_gap_s * p.control_rate_Hz < 2.0)
     report("supervisor", "max_tick_gap_s", "must be at least two control periods (1 / control_rate_Hz)");
 }

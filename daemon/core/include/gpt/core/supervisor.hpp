@@ -115,6 +115,10 @@ struct SupervisorInput {
   bool tick_gap = false;         ///< this period exceeded supervisor.max_tick_gap_s
   double tension_N = 0.0;        ///< load cell (SensorFrame::load_cell_N), when tension_fresh
   bool tension_fresh = false;    ///< a finite load-cell sample within supervisor.load_cell_timeout_s
+  /// The brake acted ahead of this state machine on the last tick (the
+  /// predictive early ramp in NonResisting, gpt/core/gait_predictor.hpp):
+  /// the free phase of the free-pull check has not begun.
+  bool brake_ahead = false;
 };
 
 struct Decision {
@@ -156,6 +160,22 @@ class Supervisor {
   bool calibrating() const noexcept { return calibrating_; }
   /// The smallest controllable force (brake.dead_zone_current_A), N.
   double min_force_N() const noexcept { return min_force_N_; }
+  /// GPT, walking NonResisting with nothing but the gait between it and the
+  /// next Resisting (Fig. 3.6: Ron·URoff with the link up and no switch-pattern
+  /// fault, which the caller checks on the gait): no Stop or release running,
+  /// no calibration, no stance-bound latch. The predictive early ramp acts
+  /// only here, so it never fires where the reactive one could not.
+  bool resist_armed() const noexcept {
+    return p_.profile == DeviceProfile::kGpt && state_ == State::kNonResisting && !stop_pending_ && !releasing_ &&
+           !calibrating_ && !bound_latch_;
+  }
+  /// The force the next resisted step will be set to on its entry into
+  /// Resisting: the trial's force with the gentle start's k/N (DESIGN §9.8).
+  double next_resist_force_N() const noexcept {
+    const int n = p_.supervisor.gentle_start_steps;
+    const int k = resisted_steps_ + 1;
+    return k < n ? rt_.force_N * static_cast<double>(k) / static_cast<double>(n) : rt_.force_N;
+  }
 
  private:
   void set_state(State s, double t_s, EventSink& ev, std::uint32_t reason = kReasonNone) noexcept;

@@ -1,0 +1,296 @@
+// Predictive gait timing (gpt/core/gait_predictor.hpp) on synthetic switch
+// sequences, and the controller's early ramp and early release
+// (predict.enabled) on a scripted gait: regular strides give predictions,
+// irregular ones and data loss fall back to reactive switching, the first
+// strides are reactive, a predicted toe-off that does not come is cancelled.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "gpt/core/controller.hpp"
+#include "gpt/core/gait_predictor.hpp"
+#include "gpt/core/params.hpp"
+
+using namespace gpt::core;
+
+namespace {
+
+/// One stride of the resisted (R) and unresisted (UR) foot, detected flags:
+/// starting at the R heel strike: double support (Ron·URon) for ds_s, R single
+/// stance (Ron·URoff) for ss_s, double support for ds_s, UR single stance
+/// (Roff·URon) for ss_s.
+struct Gait {
+  double ds_s = 0.11;
+  double ss_s = 0.44;
+  double stride_s() const { return 2 * (ds_s + ss_s); }
+};
+
+/// Phase of a stride at time u in [0, stride): r_on, ur_on.
+void phase(const Gait& g, double u, bool& r, bool& ur) {
+  if (u < g.ds_s) {
+    r = ur = true;
+  } else if (u < g.ds_s + g.ss_s) {
+    r = true;
+    ur = false;
+  } else if (u < 2 * g.ds_s + g.ss_s) {
+    r = ur = true;
+  } else {
+    r = false;
+    ur = true;
+  }
+}
+
+/// Feeds strides (each with its own scale) to the predictor at 1 kHz.
+struct Feed {
+  GaitPredictor& p;
+  double t = 0.0;
+  void stride(const Gait& g, bool usable = true) {
+    const int n = static_cast<int>(std::lround(g.stride_s() / 1e-3));
+    for (int k = 0; k < n; ++k) {
+      bool r = false, ur = false;
+      phase(g, k * 1e-3, r, ur);
+      p.update(t, r, ur, usable);
+      t += 1e-3;
+    }
+  }
+};
+
+PredictParams on_params() {
+  PredictParams q;
+  q.enabled = true;
+  return q;
+}
+
+TEST(GaitPredictor, RegularStridesPredictTheNextToeOffs) {
+  GaitPredictor p(on_params());
+  Feed f{p};
+  const Gait g;
+  f.stride(g);
+  EXPECT_FALSE(p.trusted()) << "the first stride is reactive";
+  f.stride(g);
+  EXPECT_FALSE(p.trusted()) << "min_strides = 3 intervals per side";
+  for (int i = 0; i < 3; ++i) f.stride(g);
+  ASSERT_TRUE(p.trusted());
+  // Onset interval: R toe-off → UR toe-off = UR single stance + double support.
+  EXPECT_NEAR(p.onset_mean_s(), g.ss_s + g.ds_s, 2e-3);
+  EXPECT_NEAR(p.release_mean_s(), g.ss_s + g.ds_s, 2e-3);
+  EXPECT_LE(p.onset_spread_s(), 1e-3 + 1e-9);
+  // The stride ends in UR single stance: the last toe-off was the resisted
+  // one, so the next event is the unresisted toe-off of the coming stride.
+  EXPECT_LT(p.next_release_s(), 0.0);
+  const double next_uroff = f.t + g.ds_s;  // next stride: after its double support
+  EXPECT_NEAR(p.next_onset_s(), next_uroff, 3e-3);
+  // Run into the next R single stance: now the release is predicted.
+  const double t0 = f.t;
+  for (int k = 0; k < static_cast<int>((g.ds_s + 0.05) / 1e-3); ++k) {
+    bool r = false, ur = false;
+    phase(g, f.t - t0, r, ur);
+    p.update(f.t, r, ur, true);
+    f.t += 1e-3;
+  }
+  EXPECT_LT(p.next_onset_s(), 0.0);
+  EXPECT_NEAR(p.next_release_s(), t0 + g.ds_s + g.ss_s + g.ds_s, 3e-3);
+}
+
+TEST(GaitPredictor, IrregularStridesFallBack) {
+  GaitPredictor p(on_params());
+  Feed f{p};
+  const double scale[] = {1.0, 1.1, 0.92, 1.08, 0.95, 1.12, 0.9};
+  for (double s : scale) {
+    Gait g;
+    g.ds_s *= s;
+    g.ss_s *= s;
+    f.stride(g);
+  }
+  EXPECT_GE(p.onset_intervals(), 3);
+  EXPECT_GT(p.onset_spread_s(), on_params().max_spread_s);
+  EXPECT_FALSE(p.trusted()) << "spread above max_spread_s";
+  // Back to regular strides: the irregular ones leave the history, trust returns.
+  for (int i = 0; i < 5; ++i) f.stride(Gait{});
+  EXPECT_TRUE(p.trusted());
+}
+
+TEST(GaitPredictor, DataLossStartsAgain) {
+  GaitPredictor p(on_params());
+  Feed f{p};
+  for (int i = 0; i < 5; ++i) f.stride(Gait{});
+  ASSERT_TRUE(p.trusted());
+  p.update(f.t, true, true, false);  // the radio went stale / a switch-pattern fault
+  EXPECT_FALSE(p.trusted());
+  EXPECT_EQ(p.onset_intervals(), 0);
+  EXPECT_LT(p.next_onset_s(), 0.0);
+  f.stride(Gait{});
+  f.stride(Gait{});
+  EXPECT_FALSE(p.trusted()) << "first strides after the loss are reactive";
+  f.stride(Gait{});
+  f.stride(Gait{});
+  EXPECT_TRUE(p.trusted());
+}
+
+TEST(GaitPredictor, MissAndPauseStartAgain) {
+  GaitPredictor p(on_params());
+  Feed f{p};
+  for (int i = 0; i < 5; ++i) f.stride(Gait{});
+  ASSERT_TRUE(p.trusted());
+  p.miss();
+  EXPECT_FALSE(p.trusted());
+  for (int i = 0; i < 4; ++i) f.stride(Gait{});
+  ASSERT_TRUE(p.trusted());
+  // Standing in double support for longer than max_interval_s: a pause.
+  for (int k = 0; k < 1600; ++k) {
+    p.update(f.t, true, true, true);
+    f.t += 1e-3;
+  }
+  EXPECT_FALSE(p.trusted());
+}
+
+// ---- The controller with predict.enabled on a scripted gait.
+
+struct Tick {
+  double t;
+  bool r, ur;
+  double brake_A;
+  State state;
+  std::uint32_t limits;
+};
+
+/// Walks `strides` strides through the controller (predict on or off): Start
+/// at t = 0, radio frames every 10 ms (the radio's 100 Hz, §2.2.2), encoder
+/// fresh. `stall_uroff` ≥ 0: in that stride the unresisted foot stays down
+/// through its single stance (a predicted toe-off that does not come).
+std::vector<Tick> walk(bool predict, int strides, int stall_stride = -1, int loss_stride = -1) {
+  Params p;
+  p.predict.enabled = predict;
+  p.supervisor.gentle_start_steps = 1;
+  Controller c(p);
+  std::vector<Tick> out;
+  const Gait g;
+  const double dt = 1e-3;
+  double radio_stamp = -1.0;
+  std::uint16_t sw = 0;
+  const int per = static_cast<int>(std::lround(g.stride_s() / dt));
+  for (int k = 0; k < strides * per; ++k) {
+    const double t = k * dt;
+    const int stride = k / per;
+    bool r = false, ur = false;
+    phase(g, (k % per) * dt, r, ur);
+    if (stride == stall_stride) ur = true;
+    const bool lost = stride == loss_stride;
+    gpt::SensorFrame f;
+    f.t_s = t;
+    if (k % 10 == 0 && !lost) {
+      sw = static_cast<std::uint16_t>((r ? 0x003Fu : 0u) | (ur ? 0x0FC0u : 0u));
+      radio_stamp = t;
+    }
+    f.switches = sw;
+    f.switches_stamp_s = radio_stamp;
+    f.encoder_counts = 0;
+    f.encoder_stamp_s = t;
+    OperatorCommand cmd;
+    if (k == 0) {
+      cmd.kind = CommandKind::kStart;
+      cmd.force_N = 56.0;
+      cmd.seq = 1;
+    }
+    const ControlOutput& o = c.step(f, cmd, dt);
+    out.push_back(Tick{t, o.gait.r_on, o.gait.ur_on, o.brake_current_A, o.state, o.limits});
+  }
+  return out;
+}
+
+TEST(PredictiveBrake, EarlyRampBeforeTheUnresistedToeOffAndEarlyRelease) {
+  const std::vector<Tick> reactive = walk(false, 8);
+  const std::vector<Tick> ahead = walk(true, 8);
+  ASSERT_EQ(reactive.size(), ahead.size());
+  // Seed bit for bit with the option off: never an early or reactive flag.
+  for (const Tick& x : reactive) EXPECT_EQ(x.limits & (kLimitPredictReactive | kLimitPredictEarly), 0u);
+  // Per stride: when the brake first comes on and goes off, relative to the
+  // detected unresisted / resisted toe-offs.
+  auto episodes = [](const std::vector<Tick>& v, std::vector<double>& on_lead, std::vector<double>& off_lead) {
+    for (std::size_t k = 1; k < v.size(); ++k) {
+      if (v[k - 1].brake_A <= 0.0 && v[k].brake_A > 0.0) {
+        std::size_t j = k;
+        while (j < v.size() && !(v[j - 1].ur && !v[j].ur)) ++j;  // the detected UR toe-off
+        if (j < v.size() && j - k < 300) on_lead.push_back(v[j].t - v[k].t);
+      }
+      if (v[k - 1].brake_A > 0.0 && v[k].brake_A <= 0.0) {
+        std::size_t j = k;
+        while (j < v.size() && !(v[j - 1].r && !v[j].r)) ++j;  // the detected R toe-off
+        if (j < v.size() && j - k < 300) off_lead.push_back(v[j].t - v[k].t);
+      }
+    }
+  };
+  std::vector<double> ron, roff, aon, aoff;
+  episodes(reactive, ron, roff);
+  episodes(ahead, aon, aoff);
+  ASSERT_GE(ron.size(), 7u);
+  ASSERT_EQ(aon.size(), ron.size());
+  // Reactive: the brake comes on at the detected UR toe-off (lead 0) and off at the R toe-off.
+  for (double x : ron) EXPECT_NEAR(x, 0.0, 1.5e-3);
+  for (double x : roff) EXPECT_NEAR(x, 0.0, 1.5e-3);
+  // Predicting: the first strides are reactive, the later ones lead by lead_on_s / lead_off_s.
+  EXPECT_NEAR(aon.front(), 0.0, 1.5e-3);
+  EXPECT_NEAR(aoff.front(), 0.0, 1.5e-3);
+  const PredictParams q;
+  EXPECT_NEAR(aon.back(), q.lead_on_s, 0.012);
+  EXPECT_NEAR(aoff.back(), q.lead_off_s, 0.012);
+  int early = 0, fallback = 0;
+  for (const Tick& x : ahead) {
+    if (x.limits & kLimitPredictEarly) ++early;
+    if (x.limits & kLimitPredictReactive) ++fallback;
+    // Never an early brake outside walking.
+    if (x.state == State::kIdle) {
+      EXPECT_EQ(x.brake_A, 0.0);
+    }
+  }
+  EXPECT_GT(early, 100);
+  EXPECT_GT(fallback, 1000) << "the first strides are reactive";
+}
+
+TEST(PredictiveBrake, AMissingToeOffTakesTheEarlyRampBack) {
+  const std::vector<Tick> v = walk(true, 9, /*stall_stride=*/6);
+  const Gait g;
+  const int per = static_cast<int>(std::lround(g.stride_s() / 1e-3));
+  // Stride 6: the UR foot never lifts, so Resisting is never entered; the
+  // early ramp starts, then is taken back once cancel_tol_s has passed.
+  bool ramped = false, back_off = false, resisted = false;
+  for (int k = 6 * per; k < 7 * per; ++k) {
+    const Tick& x = v[static_cast<std::size_t>(k)];
+    if (x.brake_A > 0.0 && x.state == State::kNonResisting) ramped = true;
+    if (ramped && x.brake_A == 0.0 && x.r && x.ur) back_off = true;
+    if (x.state == State::kResisting) resisted = true;
+  }
+  EXPECT_TRUE(ramped);
+  EXPECT_TRUE(back_off);
+  EXPECT_FALSE(resisted);
+  // The early ramp lasted at most lead_on_s + cancel_tol_s (+ a tick).
+  int ramp_ticks = 0;
+  for (int k = 6 * per; k < 7 * per; ++k)
+    if (v[static_cast<std::size_t>(k)].brake_A > 0.0) ++ramp_ticks;
+  const PredictParams q;
+  EXPECT_LE(ramp_ticks, static_cast<int>((q.lead_on_s + q.cancel_tol_s) / 1e-3) + 2);
+  // Next stride: reactive again (the history restarted).
+  for (int k = 7 * per; k < 8 * per; ++k) EXPECT_NE(v[static_cast<std::size_t>(k)].limits & kLimitPredictReactive, 0u);
+}
+
+TEST(PredictiveBrake, LinkLossFallsBackToReactive) {
+  const std::vector<Tick> v = walk(true, 10, -1, /*loss_stride=*/6);
+  const Gait g;
+  const int per = static_cast<int>(std::lround(g.stride_s() / 1e-3));
+  int early_before = 0, early_after = 0;
+  for (int k = 4 * per; k < 6 * per; ++k) early_before += (v[static_cast<std::size_t>(k)].limits & kLimitPredictEarly) != 0;
+  // After the loss: the stride after it and the next are reactive (min_strides).
+  for (int k = 6 * per; k < 8 * per; ++k) early_after += (v[static_cast<std::size_t>(k)].limits & kLimitPredictEarly) != 0;
+  EXPECT_GT(early_before, 0);
+  EXPECT_EQ(early_after, 0);
+  // During the loss the brake never comes on in NonResisting.
+  for (int k = 6 * per; k < 7 * per; ++k) {
+    const Tick& x = v[static_cast<std::size_t>(k)];
+    if (x.state == State::kNonResisting) {
+      EXPECT_EQ(x.brake_A, 0.0) << "t " << x.t;
+    }
+  }
+}
+
+}  // namespace
