@@ -139,12 +139,13 @@ drag_comp:
 predict:
   enabled: false                # predictive gait timing: the brake acts ahead of Fig. 3.6's switching (false = the seed)
   history_strides: 4            # toe-off intervals averaged per side
-  min_strides: 3                # intervals per side before a prediction is used (the first strides are reactive)
-  max_spread_s: 0.06            # irregular gait: recent intervals spread wider than this fall back to reactive
-  lead_on_s: 0.045              # the onset ramp starts this long before the predicted unresisted toe-off
+  min_strides: 2                # intervals per side before a prediction is used (the first strides are reactive)
+  max_sd_s: 0.04                # irregular gait: recent intervals with a larger standard deviation fall back to reactive
+  lead_on_s: 0.05               # the onset ramp starts this long before the predicted Ron·URoff (Resisting)
   lead_off_s: 0.05              # the brake is released this long before the predicted resisted toe-off
-  cancel_tol_s: 0.03            # a predicted toe-off this late is a miss: early ramp taken back, history restarts
+  cancel_tol_s: 0.04            # a predicted event this late is a miss: early ramp taken back (two in a row: history restarts)
   max_interval_s: 1.5           # a longer interval is a pause: history restarts
+  max_frame_age_s: 0.03         # no early action while the newest radio frame is older than this
 
 daemon:
   rt_priority: 80               # SCHED_FIFO priority of the control thread only

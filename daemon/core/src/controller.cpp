@@ -127,36 +127,45 @@ struct Controller::Impl {
   // the brake acts ahead of Fig. 3.6's reactive switching (§3.3.4) by the
   // measured lags, never in a state where the reactive brake could not act.
   //   Early onset: walking NonResisting with Resisting armed (resist_armed(),
-  //     the link up, no switch-pattern fault), in double support with the
-  //     resisted foot down (Ron·URon: the only phase Ron·URoff follows), the
-  //     prediction trusted, and the predicted unresisted toe-off within
-  //     lead_on_s: the §3.3.3 ramp starts now at the next step's force. The
-  //     supervisor's entry into Resisting then keeps the running ramp. If
-  //     the unresisted foot is still down cancel_tol_s after the predicted
-  //     toe-off, the early ramp is taken back (brake off) and the history
-  //     starts again.
+  //     the link up, no switch-pattern fault), the unresisted foot down
+  //     (Roff·URon or Ron·URon: the phases Ron·URoff follows; once started
+  //     it runs on through Roff·URoff), the prediction
+  //     trusted, and the predicted start of Ron·URoff (the supervisor's next
+  //     Resisting) within lead_on_s: the §3.3.3 ramp starts now at the next
+  //     step's force. The supervisor's entry into Resisting then keeps the
+  //     running ramp. If Resisting has not begun cancel_tol_s after its
+  //     predicted time (the unresisted foot still down), the early ramp is
+  //     taken back (brake off) and the history starts again.
   //   Early release: Resisting, the prediction trusted, the predicted
   //     resisted toe-off within lead_off_s: the brake goes off as at the
   //     seed's Roff·URon, for the rest of the step (a release is always the
   //     safe side: it is never taken back). A toe-off that has not come
   //     cancel_tol_s after its prediction restarts the history.
-  // Everything else (untrusted, data loss, faults, the Resisting Timer, the
+  // Everything else (untrusted, a late frame, data loss, faults, the Resisting Timer, the
   // releases of Stop, faults and the bounds) is the supervisor's decision.
   // Returns the LimitBit flags of the mode (kLimitPredictReactive,
   // kLimitPredictEarly).
   std::uint32_t predict(const GaitStatus& g, const Decision& d, Decision& e, double t) noexcept {
     const PredictParams& q = params.predict;
     const State s = d.state;
-    const bool walking = s == State::kNonResisting || s == State::kResisting;
+    // The Resisting Timer counts as walking: Roff·URoff between a toe-off and
+    // a late heel-strike detection (Table 3.2: 82 ms) is part of a fast
+    // walker's every stride; the radio's health is link_ok's.
+    const bool walking = s == State::kNonResisting || s == State::kResisting || s == State::kResistingTimer;
     const bool usable = walking && g.link_ok && !g.pattern_fault &&
                         (supervisor.faults() & (kFaultRadioStale | kFaultSwitchPattern | kFaultBackend)) == 0;
     predictor.update(t, g.r_on, g.ur_on, usable);
-    const bool trusted = usable && predictor.trusted();
+    // A frame older than max_frame_age_s (the link not yet lost, but the
+    // switches not seen lately): no early action on this tick.
+    const bool trusted = usable && g.link_age_s <= q.max_frame_age_s && predictor.trusted();
     bool early = false;
     // Early onset.
     bool on_now = false;
+    // It starts with the unresisted foot down and runs on through Roff·URoff,
+    // the gap between the unresisted toe-off and the late detection of the
+    // resisted heel strike (Table 3.2: 82 ms) on a fast walker.
     if (s == State::kNonResisting && d.brake == BrakeMode::kOff && supervisor.resist_armed() && trusted &&
-        g.r_on && g.ur_on) {
+        (g.ur_on || (early_on && !g.r_on))) {
       const double tp = predictor.next_onset_s();
       if (tp >= 0.0 && t + 1e-9 >= tp - q.lead_on_s) {
         if (t <= tp + q.cancel_tol_s) {

@@ -19,14 +19,12 @@ double GaitPredictor::History::mean() const noexcept {
   return s / static_cast<double>(n);
 }
 
-double GaitPredictor::History::spread() const noexcept {
-  if (n == 0) return 0.0;
-  double lo = v[0], hi = v[0];
-  for (int k = 1; k < n; ++k) {
-    if (v[k] < lo) lo = v[k];
-    if (v[k] > hi) hi = v[k];
-  }
-  return hi - lo;
+double GaitPredictor::History::sd() const noexcept {
+  if (n < 2) return 0.0;
+  const double m = mean();
+  double s = 0.0;
+  for (int k = 0; k < n; ++k) s += (v[k] - m) * (v[k] - m);
+  return std::sqrt(s / static_cast<double>(n - 1));
 }
 
 GaitPredictor::GaitPredictor(const PredictParams& p) noexcept : p_(p) {
@@ -39,7 +37,9 @@ void GaitPredictor::clear() noexcept {
   off_.clear();
   last_roff_s_ = -1.0;
   last_uroff_s_ = -1.0;
-  last_ = Last::kNone;
+  awaiting_entry_ = false;
+  awaiting_release_ = false;
+  misses_ = 0;
 }
 
 void GaitPredictor::reset() noexcept {
@@ -49,9 +49,15 @@ void GaitPredictor::reset() noexcept {
 }
 
 void GaitPredictor::miss() noexcept {
-  // The anchors stay (the edges did happen); the intervals start again.
-  on_.clear();
-  off_.clear();
+  // One late event is one long interval (it enters the history, and the
+  // spread bound, when it comes); a second miss in a row means the timing
+  // has changed: the intervals start again (the anchors stay, the edges did happen).
+  missed_this_step_ = true;
+  if (++misses_ >= 2) {
+    on_.clear();
+    off_.clear();
+    misses_ = 0;
+  }
 }
 
 // [control thread]
@@ -69,36 +75,35 @@ void GaitPredictor::update(double t_s, bool r_on, bool ur_on, bool usable) noexc
   }
   const bool r_toe_off = prev_r_ && !r_on;
   const bool ur_toe_off = prev_ur_ && !ur_on;
+  const bool entry = !(prev_r_ && !prev_ur_) && (r_on && !ur_on);  // Ron·URoff begins (Fig. 3.6)
   prev_r_ = r_on;
   prev_ur_ = ur_on;
+  auto push = [&](History& h, double x) {
+    if (x > p_.max_interval_s) {  // a pause, not a step
+      on_.clear();
+      off_.clear();
+    } else {
+      h.push(x, capacity_);
+    }
+  };
   if (r_toe_off) {
-    if (last_ == Last::kUnresisted && last_uroff_s_ >= 0.0) {
-      const double b = t_s - last_uroff_s_;
-      if (b > p_.max_interval_s) {
-        on_.clear();
-        off_.clear();
-      } else {
-        off_.push(b, capacity_);
-      }
-    }
+    if (awaiting_release_) push(off_, t_s - last_uroff_s_);
     last_roff_s_ = t_s;
-    last_ = Last::kResisted;
+    awaiting_entry_ = true;
+    awaiting_release_ = false;
   }
-  if (ur_toe_off) {
-    if (last_ == Last::kResisted && last_roff_s_ >= 0.0) {
-      const double a = t_s - last_roff_s_;
-      if (a > p_.max_interval_s) {
-        on_.clear();
-        off_.clear();
-      } else {
-        on_.push(a, capacity_);
-      }
-    }
+  if (ur_toe_off && last_roff_s_ >= 0.0) {
     last_uroff_s_ = t_s;
-    last_ = Last::kUnresisted;
+    awaiting_release_ = true;
   }
-  // A pause: nothing since the anchor for longer than any interval of walking.
-  const double anchor = last_ == Last::kResisted ? last_roff_s_ : (last_ == Last::kUnresisted ? last_uroff_s_ : -1.0);
+  if (entry && awaiting_entry_) {
+    push(on_, t_s - last_roff_s_);
+    awaiting_entry_ = false;
+  }
+  if (r_toe_off && !missed_this_step_) misses_ = 0;  // a step without a miss
+  if (r_toe_off) missed_this_step_ = false;
+  // A pause: nothing since the last toe-off for longer than any interval of walking.
+  const double anchor = last_uroff_s_ > last_roff_s_ ? last_uroff_s_ : last_roff_s_;
   if (anchor >= 0.0 && t_s - anchor > p_.max_interval_s) {
     on_.clear();
     off_.clear();
@@ -107,16 +112,16 @@ void GaitPredictor::update(double t_s, bool r_on, bool ur_on, bool usable) noexc
 
 bool GaitPredictor::trusted() const noexcept {
   const int need = p_.min_strides < 1 ? 1 : p_.min_strides;
-  return on_.n >= need && off_.n >= need && on_.spread() <= p_.max_spread_s && off_.spread() <= p_.max_spread_s;
+  return on_.n >= need && off_.n >= need && on_.sd() <= p_.max_sd_s && off_.sd() <= p_.max_sd_s;
 }
 
 double GaitPredictor::next_onset_s() const noexcept {
-  if (last_ != Last::kResisted || on_.n == 0) return -1.0;
+  if (!awaiting_entry_ || on_.n == 0) return -1.0;
   return last_roff_s_ + on_.mean();
 }
 
 double GaitPredictor::next_release_s() const noexcept {
-  if (last_ != Last::kUnresisted || off_.n == 0) return -1.0;
+  if (!awaiting_release_ || off_.n == 0) return -1.0;
   return last_uroff_s_ + off_.mean();
 }
 

@@ -44,6 +44,14 @@ gpt_add_gtest(NAME gpt_control_options_test
 target_compile_definitions(gpt_control_options_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GPTD_BIN="$<TARGET_FILE:gptd>")
 add_dependencies(gpt_control_options_test gptd)
+# Predictive gait timing (predict.enabled): onset and termination with and
+# without it on the healthy and fast walkers, the fallback on an irregular one.
+gpt_add_gtest(NAME gpt_predict_integration_test
+  SOURCES test_predict.cpp
+  LIBS gpt_assembly gpt_plant gpt_core gpt_config
+  LABELS integration
+  TIMEOUT 600)
+target_compile_definitions(gpt_predict_integration_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The pilot study of §3.4.2 on the simulated participant and on other walkers:
 # gptd --sim --fast on config/scenarios/pilot-*.yaml, gpt-analyze --json on the

@@ -69,13 +69,14 @@ TEST(GaitPredictor, RegularStridesPredictTheNextToeOffs) {
   f.stride(g);
   EXPECT_FALSE(p.trusted()) << "the first stride is reactive";
   f.stride(g);
-  EXPECT_FALSE(p.trusted()) << "min_strides = 3 intervals per side";
+  EXPECT_FALSE(p.trusted()) << "min_strides = 2 intervals of each kind";
   for (int i = 0; i < 3; ++i) f.stride(g);
   ASSERT_TRUE(p.trusted());
-  // Onset interval: R toe-off → UR toe-off = UR single stance + double support.
+  // Onset interval: R toe-off → Ron·URoff (the UR toe-off here) = UR single
+  // stance + double support; release interval: UR toe-off → R toe-off.
   EXPECT_NEAR(p.onset_mean_s(), g.ss_s + g.ds_s, 2e-3);
   EXPECT_NEAR(p.release_mean_s(), g.ss_s + g.ds_s, 2e-3);
-  EXPECT_LE(p.onset_spread_s(), 1e-3 + 1e-9);
+  EXPECT_LE(p.onset_sd_s(), 1e-3);
   // The stride ends in UR single stance: the last toe-off was the resisted
   // one, so the next event is the unresisted toe-off of the coming stride.
   EXPECT_LT(p.next_release_s(), 0.0);
@@ -96,7 +97,7 @@ TEST(GaitPredictor, RegularStridesPredictTheNextToeOffs) {
 TEST(GaitPredictor, IrregularStridesFallBack) {
   GaitPredictor p(on_params());
   Feed f{p};
-  const double scale[] = {1.0, 1.1, 0.92, 1.08, 0.95, 1.12, 0.9};
+  const double scale[] = {1.0, 1.15, 0.88, 1.12, 0.9, 1.15, 0.86};
   for (double s : scale) {
     Gait g;
     g.ds_s *= s;
@@ -104,8 +105,8 @@ TEST(GaitPredictor, IrregularStridesFallBack) {
     f.stride(g);
   }
   EXPECT_GE(p.onset_intervals(), 3);
-  EXPECT_GT(p.onset_spread_s(), on_params().max_spread_s);
-  EXPECT_FALSE(p.trusted()) << "spread above max_spread_s";
+  EXPECT_GT(p.onset_sd_s(), on_params().max_sd_s);
+  EXPECT_FALSE(p.trusted()) << "standard deviation above max_sd_s";
   // Back to regular strides: the irregular ones leave the history, trust returns.
   for (int i = 0; i < 5; ++i) f.stride(Gait{});
   EXPECT_TRUE(p.trusted());
@@ -124,7 +125,6 @@ TEST(GaitPredictor, DataLossStartsAgain) {
   f.stride(Gait{});
   EXPECT_FALSE(p.trusted()) << "first strides after the loss are reactive";
   f.stride(Gait{});
-  f.stride(Gait{});
   EXPECT_TRUE(p.trusted());
 }
 
@@ -134,7 +134,9 @@ TEST(GaitPredictor, MissAndPauseStartAgain) {
   for (int i = 0; i < 5; ++i) f.stride(Gait{});
   ASSERT_TRUE(p.trusted());
   p.miss();
-  EXPECT_FALSE(p.trusted());
+  EXPECT_TRUE(p.trusted()) << "one late event: that step only";
+  p.miss();
+  EXPECT_FALSE(p.trusted()) << "a second miss in the same or the next step: start again";
   for (int i = 0; i < 4; ++i) f.stride(Gait{});
   ASSERT_TRUE(p.trusted());
   // Standing in double support for longer than max_interval_s: a pause.

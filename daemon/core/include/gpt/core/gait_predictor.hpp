@@ -8,28 +8,31 @@
 // radio and the processing, the t_r = 60 ms ramp (§3.3.3, Fig. 3.4) and the
 // brake's field lag (Table 3.2: onset 51 ms, termination 113 ms).
 //
-// Method: interval averaging. Every detected toe-off (a falling edge of Ron
-// or URon in GaitStatus) closes an interval that began at the other side's
-// last toe-off:
-//   onset interval   a = t(URoff) − t(Roff before it)   (resisted swing + double support)
-//   release interval b = t(Roff)  − t(URoff before it)  (resisted single stance + double support)
-// The next unresisted toe-off is predicted at t(Roff) + mean(a), the next
-// resisted toe-off at t(URoff) + mean(b), the means over the last
-// history_strides intervals of each. Each interval spans about half a stride
-// and is anchored at a toe-off, which the switches detect within a few
-// milliseconds (Table 3.2: toe-off −5 ± 13 ms), not at a heel strike
-// (82 ± 19 ms late): a heel-strike anchor would leave less time than the
-// leads need.
+// Method: interval averaging over the detected switch events (GaitStatus
+// Ron/URon), anchored at the resisted foot's toe-off (a falling edge of Ron):
+//   onset interval   a = t(Ron·URoff begins) − t(Roff before it)
+//   release interval b = t(Roff) − t(URoff before it)
+// Ron·URoff beginning is what starts Resisting in Fig. 3.6: it is the later
+// of the unresisted toe-off and the resisted heel strike as the switches see
+// them, and on a fast walker whose double support is shorter than the heel
+// switches' delay (Table 3.2: heel strike 82 ± 19 ms) it is the heel strike.
+// The next Resisting is predicted at t(Roff) + mean(a), the next resisted
+// toe-off at t(URoff) + mean(b), the means over the last history_strides
+// intervals of each. Each interval spans about half a stride and is anchored
+// at a toe-off, which the switches detect within a few milliseconds (Table
+// 3.2: toe-off −5 ± 13 ms).
 //
-// Trust (trusted()): at least min_strides intervals on each side since the
-// last start, and the spread (largest − smallest) of each side's recent
-// intervals at most max_spread_s. Anything else is reactive switching:
+// Trust (trusted()): at least min_strides intervals of each kind since the
+// last start, and the standard deviation of each kind's recent intervals at
+// most max_sd_s. Anything else is reactive switching:
 //   * the first strides of a walk (the history is empty at Start);
 //   * irregular steps (the spread bound);
 //   * data loss or a switch-pattern fault (update() with usable = false
 //     clears the history: the timing starts again once the data are back);
 //   * a pause (an interval above max_interval_s clears the history);
-//   * a predicted event that did not come (miss(): the history starts again).
+//   * a predicted event that did not come: that step's early action is
+//     taken back (the caller's), and a second miss in the next step starts
+//     the history again (miss()).
 //
 // Pure: no I/O, no clocks (the frame time comes in), no allocation.
 #pragma once
@@ -50,14 +53,15 @@ class GaitPredictor {
   /// clears the history.
   void update(double t_s, bool r_on, bool ur_on, bool usable) noexcept;
 
-  /// [control thread] A predicted toe-off did not come within cancel_tol_s:
-  /// the history starts again (reactive until min_strides intervals more).
+  /// [control thread] A predicted event did not come within cancel_tol_s.
+  /// Two misses in consecutive steps: the history starts again (reactive
+  /// until min_strides intervals more).
   void miss() noexcept;
 
-  /// Both sides have min_strides intervals whose spread is within max_spread_s.
+  /// Both kinds have min_strides intervals whose standard deviation is within max_sd_s.
   bool trusted() const noexcept;
-  /// The predicted unresisted toe-off of the coming step, s (frame time);
-  /// < 0 when there is none (no resisted toe-off since the last unresisted one).
+  /// The predicted start of Ron·URoff (the next Resisting), s (frame time);
+  /// < 0 when there is none (not waiting for one since the last resisted toe-off).
   double next_onset_s() const noexcept;
   /// The predicted resisted toe-off of the running step, s; < 0 when none.
   double next_release_s() const noexcept;
@@ -66,8 +70,8 @@ class GaitPredictor {
   int release_intervals() const noexcept { return off_.n; }
   double onset_mean_s() const noexcept { return on_.mean(); }
   double release_mean_s() const noexcept { return off_.mean(); }
-  double onset_spread_s() const noexcept { return on_.spread(); }
-  double release_spread_s() const noexcept { return off_.spread(); }
+  double onset_sd_s() const noexcept { return on_.sd(); }
+  double release_sd_s() const noexcept { return off_.sd(); }
 
  private:
   struct History {
@@ -77,7 +81,7 @@ class GaitPredictor {
     void clear() noexcept { n = next = 0; }
     void push(double x, int capacity) noexcept;
     double mean() const noexcept;
-    double spread() const noexcept;
+    double sd() const noexcept;  ///< sample standard deviation (0 below two)
   };
   void clear() noexcept;
 
@@ -87,10 +91,11 @@ class GaitPredictor {
   bool have_prev_ = false;
   bool prev_r_ = false, prev_ur_ = false;
   double last_roff_s_ = -1.0;   ///< last resisted toe-off (< 0: none since the last clear)
-  double last_uroff_s_ = -1.0;  ///< last unresisted toe-off
-  /// Which toe-off came last: the anchor of the next prediction.
-  enum class Last : unsigned char { kNone, kResisted, kUnresisted };
-  Last last_ = Last::kNone;
+  double last_uroff_s_ = -1.0;  ///< last unresisted toe-off after it
+  bool awaiting_entry_ = false;    ///< a resisted toe-off came, Ron·URoff not yet
+  bool awaiting_release_ = false;  ///< an unresisted toe-off came, the resisted toe-off not yet
+  int misses_ = 0;                 ///< misses in consecutive steps
+  bool missed_this_step_ = false;  ///< a miss since the last resisted toe-off
 };
 
 }  // namespace gpt::core

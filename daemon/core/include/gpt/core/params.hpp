@@ -331,21 +331,25 @@ struct PredictParams {
   int history_strides = 4;
   /// Intervals needed on each side before a prediction is used: the first
   /// strides of a walk, and every restart after a fallback, are reactive.
-  int min_strides = 3;
-  /// Irregular gait: the spread (largest − smallest) of the recent intervals
-  /// of a side above this falls back to reactive switching.
-  double max_spread_s = 0.06;
-  /// The onset ramp starts this long before the predicted unresisted toe-off
+  int min_strides = 2;
+  /// Irregular gait: a standard deviation of the recent intervals of either
+  /// kind above this falls back to reactive switching.
+  double max_sd_s = 0.04;
+  /// The onset ramp starts this long before the predicted start of Ron·URoff
   /// (detection 6–18 ms + t_r and field rise 33–40 ms above 4.5 N).
-  double lead_on_s = 0.045;
+  double lead_on_s = 0.05;
   /// The brake is released this long before the predicted resisted toe-off
   /// (detection + the field's decay below 4.5 N, 26–79 ms at 28–84 N).
   double lead_off_s = 0.05;
-  /// A predicted toe-off that has not come this long after its time is a
-  /// miss: an early ramp is taken back, and the history starts again.
-  double cancel_tol_s = 0.03;
+  /// A predicted event that has not come this long after its time is a
+  /// miss: an early ramp is taken back; two in a row restart the history.
+  double cancel_tol_s = 0.04;
   /// An interval longer than this is not walking (a pause): start again.
   double max_interval_s = 1.5;
+  /// No early action on a tick whose newest radio frame is older than this
+  /// (100 Hz frames, §2.2.2, arrive every 10 ms plus the radio's latency);
+  /// a lost link (gait.link_timeout_s) also clears the history.
+  double max_frame_age_s = 0.03;
 };
 
 /// Force display (chapter 2) parameters.

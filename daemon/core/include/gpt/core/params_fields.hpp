@@ -193,11 +193,12 @@ void visit_params(P& p, V& v) {
     v.flag("enabled", q.enabled, "ours: predictive gait timing (false = Fig. 3.6's reactive switching, §3.3.4)");
     v.integer("history_strides", q.history_strides, closed(1, 8), "strides", "ours: interval averaging");
     v.integer("min_strides", q.min_strides, closed(1, 8), "strides", "ours");
-    v.real("max_spread_s", q.max_spread_s, above_upto(0, 1), "s", "ours");
+    v.real("max_sd_s", q.max_sd_s, above_upto(0, 1), "s", "ours");
     v.real("lead_on_s", q.lead_on_s, closed(0, 0.1), "s", "ours: measured onset lags (Table 3.2 onset 51 ms)");
     v.real("lead_off_s", q.lead_off_s, closed(0, 0.1), "s", "ours: measured release lags (Table 3.2 termination 113 ms)");
     v.real("cancel_tol_s", q.cancel_tol_s, closed(0, 0.1), "s", "ours");
     v.real("max_interval_s", q.max_interval_s, above_upto(0, 5), "s", "ours");
+    v.real("max_frame_age_s", q.max_frame_age_s, above_upto(0, 1), "s", "ours (§2.2.2: 100 Hz radio frames)");
   });
   v.section("ident", [&] {
     auto& i = p.ident;
