@@ -132,6 +132,7 @@ TEST(NoAlloc, GptStepWithEveryControllerOptionNeverAllocates) {
   p.release_boost.torque_Nm = 0.3;
   p.drag_comp.torque_Nm = 0.105;
   p.brake.compensate_walking_angle = true;
+  p.predict.enabled = true;      // predictive gait timing (gpt/core/gait_predictor.hpp)
   EXPECT_EQ(run_steps(p, 150000, true), 0);
 }
 
