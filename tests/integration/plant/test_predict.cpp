@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -251,6 +252,43 @@ TEST(PredictiveTiming, IrregularWalkerFallsBackSafely) {
   // And the delays are no worse than reactive switching's on average.
   EXPECT_LE(b.onset_s.mean(), a.onset_s.mean() + 0.005);
   EXPECT_LE(b.term_s.mean(), a.term_s.mean() + 0.005);
+}
+
+/// The shipped fault scenarios (config/scenarios/fault-*.yaml: radio loss,
+/// stuck switches, standing while resisted, Stop at the peak, a reel while
+/// attached) with config/gpt-plus.yaml, prediction off and on: the option
+/// adds no fault, never acts while the radio is stale or the switch pattern
+/// is faulted, never outside the walking states, and the brake is off in
+/// Idle and Reeling.
+TEST(PredictiveTiming, FaultScenariosAreNoWorseWithPrediction) {
+  int ran = 0;
+  for (const auto& e : std::filesystem::directory_iterator(src("config/scenarios"))) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("fault-", 0) != 0 || e.path().extension() != ".yaml") continue;
+    const Scenario s = load_scenario(e.path().string());
+    const std::vector<Tick> va = run(s, plus(false)), vb = run(s, plus(true));
+    std::uint32_t fa = 0, fb = 0;
+    long early = 0;
+    for (const Tick& x : va) fa |= x.faults;
+    for (const Tick& x : vb) {
+      fb |= x.faults;
+      const bool acted = (x.limits & gpt::core::kLimitPredictEarly) != 0;
+      early += acted;
+      if (acted) {
+        EXPECT_EQ(x.faults & (gpt::core::kFaultRadioStale | gpt::core::kFaultSwitchPattern), 0u) << name << " t " << x.t;
+        EXPECT_TRUE(x.state == gpt::core::State::kNonResisting || x.state == gpt::core::State::kResisting ||
+                    x.state == gpt::core::State::kResistingTimer)
+            << name << " t " << x.t;
+      }
+      if (x.state == gpt::core::State::kIdle || x.state == gpt::core::State::kReeling) {
+        EXPECT_EQ(x.brake_A, 0.0) << name << " t " << x.t;
+      }
+    }
+    std::printf("[%s] faults off 0x%x on 0x%x, early ticks %ld\n", name.c_str(), fa, fb, early);
+    EXPECT_EQ(fb & ~fa, 0u) << name << ": faults with prediction beyond those without";
+    ++ran;
+  }
+  EXPECT_GE(ran, 5);
 }
 
 }  // namespace
