@@ -143,7 +143,7 @@ predict:
   max_sd_s: 0.04                # irregular gait: recent intervals with a larger standard deviation fall back to reactive
   lead_on_s: 0.05               # the onset ramp starts this long before the predicted Ron·URoff (Resisting)
   lead_off_s: 0.05              # the brake is released this long before the predicted resisted toe-off
-  cancel_tol_s: 0.04            # a predicted event this late is a miss: early ramp taken back (two in a row: history restarts)
+  cancel_tol_s: 0.06            # a predicted event this late is a miss: early ramp taken back (two in a row: history restarts)
   max_interval_s: 1.5           # a longer interval is a pause: history restarts
   max_frame_age_s: 0.03         # no early action while the newest radio frame is older than this
 

@@ -91,7 +91,12 @@ struct Controller::Impl {
     safety.reset();
     floop.reset();
     predictor.reset();
+    ramp_on = false;
     early_on = false;
+    onset_missed = false;
+    taking_back = false;
+    resuming = false;
+    scale = 1.0;
     early_off = false;
     early_off_checked = false;
     release_due_s = -1.0;
@@ -134,8 +139,11 @@ struct Controller::Impl {
   //     Resisting) within lead_on_s: the §3.3.3 ramp starts now at the next
   //     step's force. The supervisor's entry into Resisting then keeps the
   //     running ramp. If Resisting has not begun cancel_tol_s after its
-  //     predicted time (the unresisted foot still down), the early ramp is
-  //     taken back (brake off) and the history starts again.
+  //     predicted time (the unresisted foot still down), or the conditions
+  //     above fail, the early ramp is taken back: its force falls linearly
+  //     to 0 over t_r (DESIGN §9.8: no release is a step); a Resisting that
+  //     begins during the take-back brings the force back over t_r from
+  //     there, without a 0 A gap.
   //   Early release: Resisting, the prediction trusted, the predicted
   //     resisted toe-off within lead_off_s: the brake goes off as at the
   //     seed's Roff·URon, for the rest of the step (a release is always the
@@ -145,7 +153,8 @@ struct Controller::Impl {
   // releases of Stop, faults and the bounds) is the supervisor's decision.
   // Returns the LimitBit flags of the mode (kLimitPredictReactive,
   // kLimitPredictEarly).
-  std::uint32_t predict(const GaitStatus& g, const Decision& d, Decision& e, double t) noexcept {
+  std::uint32_t predict(const GaitStatus& g, const Decision& d, Decision& e, double t, double dt,
+                        double ramp_s) noexcept {
     const PredictParams& q = params.predict;
     const State s = d.state;
     // The Resisting Timer counts as walking: Roff·URoff between a toe-off and
@@ -165,25 +174,71 @@ struct Controller::Impl {
     // the gap between the unresisted toe-off and the late detection of the
     // resisted heel strike (Table 3.2: 82 ms) on a fast walker.
     if (s == State::kNonResisting && d.brake == BrakeMode::kOff && supervisor.resist_armed() && trusted &&
-        (g.ur_on || (early_on && !g.r_on))) {
+        (g.ur_on || (ramp_on && !g.r_on))) {
       const double tp = predictor.next_onset_s();
       if (tp >= 0.0 && t + 1e-9 >= tp - q.lead_on_s) {
         if (t <= tp + q.cancel_tol_s) {
           on_now = true;
-        } else {
-          predictor.miss();  // the predicted toe-off did not come: an early ramp is taken back
+        } else if (!onset_missed) {
+          predictor.miss();  // the predicted Resisting did not come: an early ramp is taken back
+          onset_missed = true;
         }
       }
     }
     if (on_now) {
       e.brake = BrakeMode::kResist;
       e.force_N = supervisor.next_resist_force_N();
-      e.restart_ramp = !early_on;  // §3.3.3 ramp from 0 A on the first tick
+      e.restart_ramp = !ramp_on;  // §3.3.3 ramp from 0 A on the first tick
       early = true;
-    } else if (s == State::kResisting && d.restart_ramp && early_on) {
+      taking_back = false;
+      resuming = false;
+      scale = 1.0;
+    } else if (s == State::kResisting && d.restart_ramp && ramp_on) {
       e.restart_ramp = false;  // Resisting entered: the early ramp runs on
+    } else if (ramp_on && s == State::kNonResisting && d.brake == BrakeMode::kOff) {
+      taking_back = true;  // taken back: the force falls linearly over t_r (DESIGN §9.8)
     }
-    early_on = on_now;
+    // The take-back scales the early ramp's force down to 0 over t_r; a
+    // Resisting that begins meanwhile scales it back up over t_r from where
+    // it is (no 0 A gap, no step), the brake's ramp running on throughout.
+    const double step = ramp_s > 0.0 ? dt / ramp_s : 1.0;
+    if (taking_back) {
+      if (s == State::kNonResisting && d.brake == BrakeMode::kOff) {
+        scale -= step;
+        if (scale > 0.0) {
+          e.brake = BrakeMode::kResist;
+          e.force_N = supervisor.next_resist_force_N() * scale;
+          e.restart_ramp = false;
+          early = true;
+        } else {
+          taking_back = false;  // done: the brake is off (e = d)
+          scale = 1.0;
+        }
+      } else if (s == State::kResisting && d.brake == BrakeMode::kResist) {
+        taking_back = false;
+        resuming = true;
+      } else {
+        taking_back = false;  // Stop, a fault, a release: the supervisor's decision alone
+        scale = 1.0;
+      }
+    }
+    if (resuming) {
+      if (s == State::kResisting && d.brake == BrakeMode::kResist) {
+        scale += step;
+        if (scale >= 1.0) {
+          scale = 1.0;
+          resuming = false;
+        }
+        e.force_N = d.force_N * scale;
+        e.restart_ramp = false;
+      } else {
+        resuming = false;
+        scale = 1.0;
+      }
+    }
+    if (s == State::kResisting) onset_missed = false;
+    ramp_on = on_now;
+    early_on = on_now || taking_back;
     // Early release.
     if (s != State::kResisting && s != State::kResistingTimer) {
       early_off = false;
@@ -222,7 +277,12 @@ struct Controller::Impl {
   /// Predictive gait timing (gpt/core/gait_predictor.hpp); GPT only.
   GaitPredictor predictor;
   bool predict_on;
-  bool early_on = false;           ///< the early onset ramp ran on the last tick
+  bool ramp_on = false;            ///< the early onset ramp ran on the last tick
+  bool early_on = false;           ///< ... or its take-back: the brake was on ahead of the state
+  bool onset_missed = false;       ///< this step's predicted Resisting has been judged late
+  bool taking_back = false;        ///< an early ramp is being taken back
+  bool resuming = false;           ///< Resisting began during a take-back: the force comes back
+  double scale = 1.0;              ///< share of the force during a take-back or its resumption
   bool early_off = false;          ///< this resisted step's brake was released early
   bool early_off_checked = false;  ///< ... and whether its toe-off came has been judged
   double release_due_s = -1.0;     ///< the predicted resisted toe-off of the early release
@@ -323,7 +383,7 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   // on; without the option it is the supervisor's exactly.
   Decision e = d;
   std::uint32_t predict_bits = 0;
-  if (m.predict_on) predict_bits = m.predict(g, d, e, t);
+  if (m.predict_on) predict_bits = m.predict(g, d, e, t, dt_s, rt.ramp_time_s);
   const double theta = theta_raw - m.supervisor.theta_zero_rad();
   const double omega = m.velocity.omega_rad_s();
   if (display) {

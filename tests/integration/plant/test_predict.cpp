@@ -20,6 +20,7 @@
 // lead_off_s (how the defaults were chosen, docs/control-core.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -125,6 +126,21 @@ Figures figures(const std::vector<Tick>& v) {
     k = koff;
     if (!v[ka].walking || !v[koff].walking) continue;
     const double io = nearest(ur_to, v[ka].t), it = nearest(r_to, v[kr].t);
+    if (std::getenv("GPT_PREDICT_DUMP")) {
+      bool resisted = false;
+      double peak = 0;
+      for (std::size_t j = ka; j < kr; ++j) {
+        resisted |= v[j].state == gpt::core::State::kResisting;
+        peak = std::max(peak, v[j].tension_N);
+      }
+      std::printf("  episode t %.3f len %.3f resisted %d peak %.1f N early-on %d early-off %d\n", v[ka].t,
+                  v[kr].t - v[ka].t, resisted, peak, (v[ka].limits & gpt::core::kLimitPredictEarly) != 0,
+                  (v[kr].limits & gpt::core::kLimitPredictEarly) != 0);
+      if (v[kr].t - v[ka].t < 0.2 && std::getenv("GPT_PREDICT_DUMP")[0] == '2')
+        for (std::size_t j = ka - 20; j < kr + 20; j += 5)
+          std::printf("    t %.3f state %d r %d ur %d brake %.4f T %.1f limits 0x%x\n", v[j].t,
+                      static_cast<int>(v[j].state), v[j].r_on, v[j].ur_on, v[j].brake_A, v[j].tension_N, v[j].limits);
+    }
     if (std::isnan(io) || std::isnan(it)) continue;
     if (kon < kr) f.onset_s.add(v[kon].t - io);
     f.term_s.add(v[koff].t - it);
@@ -169,6 +185,7 @@ gpt::core::Params plus(bool predict) {
   if (const char* e = std::getenv("GPT_PREDICT_MIN")) p.predict.min_strides = std::atoi(e);
   if (const char* e = std::getenv("GPT_PREDICT_ON")) p.predict.lead_on_s = std::atof(e);
   if (const char* e = std::getenv("GPT_PREDICT_OFF")) p.predict.lead_off_s = std::atof(e);
+  if (const char* e = std::getenv("GPT_PREDICT_TOL")) p.predict.cancel_tol_s = std::atof(e);
   return p;
 }
 
@@ -215,7 +232,8 @@ void compare(const Scenario& s, const char* name) {
 }
 
 TEST(PredictiveTiming, HealthyWalkerOnsetAndTerminationWithAndWithoutPrediction) {
-  compare(scenario("verification-40bl.yaml"), "healthy 40 % BL");
+  const char* file = std::getenv("GPT_PREDICT_SCENARIO");  // diagnostics: another verification level
+  compare(scenario(file ? file : "verification-40bl.yaml"), "healthy 40 % BL");
 }
 
 TEST(PredictiveTiming, FastWalkerOnsetAndTerminationWithAndWithoutPrediction) {

@@ -255,25 +255,38 @@ TEST(PredictiveBrake, AMissingToeOffTakesTheEarlyRampBack) {
   const Gait g;
   const int per = static_cast<int>(std::lround(g.stride_s() / 1e-3));
   // Stride 6: the UR foot never lifts, so Resisting is never entered; the
-  // early ramp starts, then is taken back once cancel_tol_s has passed.
-  bool ramped = false, back_off = false, resisted = false;
+  // early ramp starts, then is taken back once cancel_tol_s has passed:
+  // released linearly over t_r (DESIGN §9.8), down to 0 A.
+  int first = -1, peak_k = -1, last = -1;
+  double peak = 0.0;
+  bool resisted = false;
   for (int k = 6 * per; k < 7 * per; ++k) {
     const Tick& x = v[static_cast<std::size_t>(k)];
-    if (x.brake_A > 0.0 && x.state == State::kNonResisting) ramped = true;
-    if (ramped && x.brake_A == 0.0 && x.r && x.ur) back_off = true;
     if (x.state == State::kResisting) resisted = true;
+    if (x.brake_A > 0.0) {
+      if (first < 0) first = k;
+      last = k;
+      EXPECT_EQ(x.state, State::kNonResisting);
+      EXPECT_NE(x.limits & kLimitPredictEarly, 0u);
+      if (x.brake_A > peak) {
+        peak = x.brake_A;
+        peak_k = k;
+      }
+    }
   }
-  EXPECT_TRUE(ramped);
-  EXPECT_TRUE(back_off);
   EXPECT_FALSE(resisted);
-  // The early ramp lasted at most lead_on_s + cancel_tol_s (+ a tick).
-  int ramp_ticks = 0;
-  for (int k = 6 * per; k < 7 * per; ++k)
-    if (v[static_cast<std::size_t>(k)].brake_A > 0.0) ++ramp_ticks;
+  ASSERT_GE(first, 0) << "the early ramp started";
   const PredictParams q;
-  EXPECT_LE(ramp_ticks, static_cast<int>((q.lead_on_s + q.cancel_tol_s) / 1e-3) + 2);
-  // Next stride: reactive again (the history restarted).
-  for (int k = 7 * per; k < 8 * per; ++k) EXPECT_NE(v[static_cast<std::size_t>(k)].limits & kLimitPredictReactive, 0u);
+  const BrakeParams b;
+  // Rising (then held) for at most lead_on_s + cancel_tol_s (+ a radio
+  // frame), then falling for at most t_r; never rising again.
+  int fall = peak_k;
+  while (fall <= last && !(v[static_cast<std::size_t>(fall)].brake_A < v[static_cast<std::size_t>(fall - 1)].brake_A)) ++fall;
+  EXPECT_LE(fall - first, static_cast<int>((q.lead_on_s + q.cancel_tol_s + 0.01) / 1e-3));
+  EXPECT_LE(last - fall, static_cast<int>(b.ramp_time_s / 1e-3) + 2);
+  for (int k = fall; k <= last + 1; ++k)
+    EXPECT_LE(v[static_cast<std::size_t>(k)].brake_A, v[static_cast<std::size_t>(k - 1)].brake_A + 1e-12);
+  EXPECT_EQ(v[static_cast<std::size_t>(last + 1)].brake_A, 0.0);
 }
 
 TEST(PredictiveBrake, LinkLossFallsBackToReactive) {

@@ -343,7 +343,7 @@ struct PredictParams {
   double lead_off_s = 0.05;
   /// A predicted event that has not come this long after its time is a
   /// miss: an early ramp is taken back; two in a row restart the history.
-  double cancel_tol_s = 0.04;
+  double cancel_tol_s = 0.06;
   /// An interval longer than this is not walking (a pause): start again.
   double max_interval_s = 1.5;
   /// No early action on a tick whose newest radio frame is older than this
