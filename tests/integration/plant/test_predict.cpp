@@ -15,9 +15,12 @@
 // − intended termination.
 //
 // Diagnostics (unset in ctest): GPT_PREDICT_DUMP=1 prints the detected
-// onset and release intervals of each run; GPT_PREDICT_SD, _HIST, _MIN, _ON,
-// _OFF override predict.max_sd_s, history_strides, min_strides, lead_on_s,
-// lead_off_s (how the defaults were chosen, docs/control-core.md).
+// onset and release intervals and brake episodes of each run (=2: and the
+// ticks around short episodes); GPT_PREDICT_SD, _HIST, _MIN, _ON, _OFF, _TOL
+// override predict.max_sd_s, history_strides, min_strides, lead_on_s,
+// lead_off_s, cancel_tol_s; GPT_PREDICT_SCENARIO replaces the healthy
+// walker's verification-40bl.yaml (how the defaults were chosen,
+// docs/control-core.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
