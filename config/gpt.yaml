@@ -138,6 +138,17 @@ drag_comp:
   damping_Nms: 0.012            # active damping of the spool-cable ringing: − this × (ω − ω̄)
   speed_filter_s: 0.01          # ω̄: the shaft speed low-passed over this
 
+predict:
+  enabled: false                # predictive gait timing: the brake acts ahead of Fig. 3.6's switching (false = the seed)
+  history_strides: 4            # toe-off intervals averaged per side
+  min_strides: 2                # intervals per side before a prediction is used (the first strides are reactive)
+  max_sd_s: 0.04                # irregular gait: recent intervals with a larger standard deviation fall back to reactive
+  lead_on_s: 0.05               # the onset ramp starts this long before the predicted Ron·URoff (Resisting)
+  lead_off_s: 0.05              # the brake is released this long before the predicted resisted toe-off
+  cancel_tol_s: 0.06            # a predicted event this late is a miss: early ramp taken back (two in a row: history restarts)
+  max_interval_s: 1.5           # a longer interval is a pause: history restarts
+  max_frame_age_s: 0.03         # no early action while the newest radio frame is older than this
+
 daemon:
   rt_priority: 80               # SCHED_FIFO priority of the control thread only
   lock_memory: true             # mlockall(MCL_CURRENT | MCL_FUTURE)
