@@ -34,15 +34,16 @@
 #include "analysis.hpp"
 #include "gpt/config/config.hpp"
 #include "gpt/plant/scenario.hpp"
+#include "shipped_files.hpp"
 
 using namespace gpt::plant;
 using namespace gpt::plant::test;
 
 namespace {
 
-std::string src(const std::string& rel) { return std::string(GPT_SOURCE_DIR) + "/" + rel; }
-gpt::core::Params config(const char* file) { return gpt::config::load_file(src(std::string("config/") + file)).params; }
-Scenario scenario(const char* file) { return load_scenario(src(std::string("config/scenarios/") + file)); }
+auto& src = source_path;
+auto& config = config_params;
+auto& scenario = shipped_scenario;
 
 struct Tick {
   double t;
