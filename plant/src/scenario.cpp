@@ -204,7 +204,7 @@ void read_sensors(yc::Reader r, SensorParams& p) {
   r.opt("encoder_rate_Hz", p.encoder_rate_Hz, yc::Range{0.0, 100000.0, true, false});
   r.opt("sonar_rate_Hz", p.sonar_rate_Hz, yc::Range{0.0, 1000.0, true, false});
   r.opt("sonar_resolution_m", p.sonar_resolution_m, yc::Range{0.0, 1.0, true, false});
-  r.opt("load_cell_rate_Hz", p.load_cell_rate_Hz, yc::Range{0.0, 100000.0, true, false});
+  r.opt("load_cell_rate_Hz", p.load_cell_rate_Hz, yc::between(0.0, 100000.0));  // 0: the rig has no load cell
   r.opt("load_cell_noise_N", p.load_cell_noise_N, yc::between(0.0, 100.0));
   r.finish();
 }

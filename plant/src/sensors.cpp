@@ -211,7 +211,10 @@ struct SensorModel::Impl {
         sonar_stamp_s = static_cast<double>(j_son) / sp.sonar_rate_Hz;
       }
     }
-    const auto j_load = static_cast<std::int64_t>(std::floor(T * sp.load_cell_rate_Hz + 1e-9));
+    // A rate of 0 is a rig without a load cell: no sample, the stamp stays < 0.
+    const auto j_load = sp.load_cell_rate_Hz > 0.0
+                            ? static_cast<std::int64_t>(std::floor(T * sp.load_cell_rate_Hz + 1e-9))
+                            : std::int64_t{-1};
     if (j_load >= load_next) {
       load_next = j_load + 1;
       const double v = tr.tension_N + sp.load_cell_noise_N * load_rng.normal();

@@ -175,6 +175,48 @@ TEST(ControlOptions, PlusLowersTheResidualDragWithoutSlackOrPositiveWork) {
   EXPECT_EQ(work_on_person_J, 0.0);
 }
 
+/// A rig without a load cell (sensors.load_cell_rate_Hz: 0, no sample ever):
+/// the force loop reads the shaft-model estimate (force_loop.source: auto)
+/// and cannot learn the eq. 3.3.2 correction (docs/control-core.md), so the
+/// brake's inverse model must be calibrated (§2.3.1). Uncalibrated — the
+/// plant's brake is 34–48 % stronger than eq. 3.3.2 at steady state — the
+/// plus options stay safe but aim too high; with the inverse model that
+/// gpt-recalibrate fitted on this plant (docs/analysis.md, the §2.3.1 run:
+/// i = −0.32941 + 1.1999 τ^1/2 − 4.1763 τ^1/3 + 3.4026 τ^1/4) they hold the
+/// set force without a load cell, steadier and released sooner than the
+/// seed's controller.
+TEST(ControlOptions, WithoutALoadCellThePlusOptionsNeedTheCalibratedBrake) {
+  Scenario s = scenario("verification-40bl.yaml");
+  s.sensors.load_cell_rate_Hz = 0.0;
+  const gpt::core::PowerModel recalibrated{-0.32941, 1.1999, -4.1763, 3.4026};
+  const gpt::core::Params seed_p = config("gpt.yaml");
+  gpt::core::Params plus_p = config("gpt-plus.yaml");
+  const RunResult seed = run_closed_loop(s, seed_p);
+  const RunResult plus = run_closed_loop(s, plus_p);
+  plus_p.brake.gpt = recalibrated;
+  const RunResult plus_cal = run_closed_loop(s, plus_p);
+  const StepFigures a = figures(seed), b = figures(plus), c = figures(plus_cal);
+  print("gpt.yaml, no load cell", "verification-40bl.yaml", a);
+  print("gpt-plus.yaml, no load cell", "verification-40bl.yaml", b);
+  print("gpt-plus.yaml, no load cell, recalibrated brake", "verification-40bl.yaml", c);
+  for (const RunResult* rr : {&plus, &plus_cal}) {
+    EXPECT_EQ(rr->trials_started, 5);
+    std::uint32_t faults = 0;
+    for (const Sample& x : rr->samples) {
+      faults |= x.faults;
+      if (x.mode == WalkerMode::kWalking && x.attached) EXPECT_GE(x.motor_cmd_A, -1e-9) << "t " << x.t_s;
+    }
+    EXPECT_EQ(faults & ~static_cast<std::uint32_t>(gpt::core::kFaultSwitchImplausible), 0u) << "faults " << faults;
+  }
+  EXPECT_LT(b.work_pos_J, 0.01 * -b.work_neg_J);
+  EXPECT_LT(c.work_pos_J, 0.01 * -c.work_neg_J);
+  ASSERT_GT(c.steps, 20);
+  EXPECT_LE(std::fabs(c.mean_ratio - 1.0), 0.05) << "calibrated: on the set force without a load cell";
+  EXPECT_LT(c.sd_N, a.sd_N);
+  EXPECT_LT(c.term_s, a.term_s) << "the release boost and the prediction need no load cell";
+  EXPECT_LT(c.peak_ratio, a.peak_ratio);
+}
+
 /// §3.7: the person walks at α = 0.5 rad to the device axis; the load cell
 /// reads T = τ/(r cos α). The operator tells the core α (SetParam
 /// walking_angle_rad) and, in the second run, switches the compensation on

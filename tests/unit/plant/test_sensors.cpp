@@ -367,6 +367,25 @@ TEST(SensorModel, LoadCellRateAndNoise) {
   EXPECT_EQ(f.load_cell_N, 222.41);
 }
 
+// A rig without a load cell (load_cell_rate_Hz 0): no sample, ever; the
+// stamp stays negative, which the core reads as "no load cell".
+TEST(SensorModel, NoLoadCellDeliversNoSample) {
+  gp::SensorParams sp;
+  sp.load_cell_rate_Hz = 0.0;
+  gp::SensorModel m(sp, gp::RigParams{}, gp::FaultTimeline{}, 77);
+  gpt::SensorFrame f;
+  for (long i = 1; i <= 5000; ++i) {
+    gp::TruthSample tr;
+    tr.t_s = tick(i);
+    tr.tension_N = 50.0;
+    m.update(tr);
+    m.frame(tr.t_s, f);
+    ASSERT_LT(f.load_cell_stamp_s, 0.0) << "t " << tr.t_s;
+    ASSERT_TRUE(std::isfinite(f.load_cell_N));
+  }
+  EXPECT_GT(f.encoder_stamp_s, 4.9) << "the other sensors run on";
+}
+
 // ---- determinism ----------------------------------------------------------------
 
 namespace {

@@ -132,7 +132,7 @@ struct SensorParams {
   double encoder_rate_Hz = 1000.0;         ///< microcontroller encoder updates to the host
   double sonar_rate_Hz = 25.0;             ///< §2.2.2
   double sonar_resolution_m = 0.01;        ///< §2.2.2
-  double load_cell_rate_Hz = 62.5;         ///< §2.2.2
+  double load_cell_rate_Hz = 62.5;         ///< §2.2.2; 0 = no load cell (a rig without one: no sample ever)
   double load_cell_noise_N = 0.3;
 };
 
