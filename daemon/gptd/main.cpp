@@ -384,6 +384,23 @@ int main(int argc, char** argv) {
       return kExitBackend;
     }
   }
+  {
+    // The force loop learns the eq. 3.3.2 correction from the load cell
+    // alone; without one it holds the inverse model as configured, and with
+    // the brake uncalibrated its plateau aim and onset lead amplify the
+    // model's error (docs/control-core.md, "Force on target").
+    std::uint32_t provided = 0;
+    for (std::size_t i = 0; i < devices.size(); ++i) provided |= devices.device(i).provides();
+    const gpt::core::PowerModel shipped = gpt::core::BrakeParams{}.gpt;
+    const gpt::core::PowerModel& m = cfg.params.brake.gpt;
+    const bool uncalibrated =
+        m.c0_A == shipped.c0_A && m.c1_A == shipped.c1_A && m.c2_A == shipped.c2_A && m.c3_A == shipped.c3_A;
+    if (cfg.params.profile == gpt::core::DeviceProfile::kGpt && cfg.params.force_loop.enabled &&
+        (provided & gpt::kProvidesLoadCell) == 0 && uncalibrated)
+      spdlog::warn("force_loop.enabled without a load cell and with eq. 3.3.2's shipped coefficients "
+                   "(brake.gpt): the loop cannot learn the brake's error; calibrate the brake first "
+                   "(gpt-recalibrate, docs/analysis.md) or turn force_loop off");
+  }
 
   const std::string config_digest = gpt::config::digest(cfg);
 

@@ -344,6 +344,33 @@ TEST(GptdCli, RigBackendRunsTheDevicesOfTheConfig) {
   EXPECT_NE(b.err.find("devices[0].baud: unknown key"), std::string::npos) << b.err;
 }
 
+// A rig without a load cell running the force loop on the shipped eq. 3.3.2
+// is warned at start-up (docs/control-core.md); with a load cell, or with
+// a calibrated brake model, it is not.
+TEST(GptdCli, ForceLoopWithoutALoadCellOnAnUncalibratedBrakeIsWarned) {
+  const fs::path d = fresh_dir("noloadcell");
+  const fs::path plus = fs::path(GPT_SOURCE_DIR) / "config" / "gpt-plus.yaml";
+  const auto rig = [&](const char* name, const char* micro, const char* extra) {
+    const fs::path f = d / name;
+    std::ofstream(f) << "base: " << plus.string() << "\ndaemon:\n  backend: rig\n" << extra
+                     << "devices:\n  - {type: mock, name: wearable, provides: [switches], switches: 65}\n"
+                     << "  - {type: mock, name: micro, provides: " << micro << "}\n"
+                     << "  - {type: mock, name: amplifiers, provides: [brake, motor]}\n";
+    return run({"--config", f.string(), "--no-dds", "--duration", "0.2"});
+  };
+  const char* warning = "force_loop.enabled without a load cell";
+  const Result none = rig("none.yaml", "[encoder]", "");
+  EXPECT_EQ(none.code, 0) << none.err;
+  EXPECT_NE(none.err.find(warning), std::string::npos) << none.err;
+  const Result with = rig("with.yaml", "[encoder, load_cell]", "");
+  EXPECT_EQ(with.code, 0) << with.err;
+  EXPECT_EQ(with.err.find(warning), std::string::npos) << with.err;
+  const Result cal = rig("cal.yaml", "[encoder]",
+                         "brake:\n  gpt: {c0_A: -0.32941, c1_A: 1.1999, c2_A: -4.1763, c3_A: 3.4026}\n");
+  EXPECT_EQ(cal.code, 0) << cal.err;
+  EXPECT_EQ(cal.err.find(warning), std::string::npos) << cal.err;
+}
+
 TEST(GptdCli, ScenarioScriptIsJudgedByTheDaemonsCommandRules) {
   const fs::path d = fresh_dir("scriptcheck");
   const fs::path f = d / "s.yaml";
