@@ -23,35 +23,18 @@ of real time): the slcan adapter's line unplugged mid-trial for 0.3 s, a
 second trial after it, then a storm of corrupted bytes on every wire; what
 it checks is in its docstring. DDS domain 223.
 """
-import csv
-import math
 import os
 import re
 import subprocess
 import sys
 import time
 
-import pytest
-
-SOURCE_DIR = os.environ.get("GPT_SOURCE_DIR") or os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
-BUILD_DIR = os.environ.get("GPT_BUILD_DIR") or os.path.join(SOURCE_DIR, "build")
-PKG_DIR = os.path.join(BUILD_DIR, "share", "gptd", "python")
-if not os.path.isdir(os.path.join(PKG_DIR, "gpt_analysis")):
-    PKG_DIR = os.path.join(SOURCE_DIR, "tools", "analysis")
-sys.path.insert(0, PKG_DIR)
-
-from gpt_analysis import recording as R  # noqa: E402
-from gpt_analysis import verification as V  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "hil"))
+from hil_common import (BUILD_DIR, SOURCE_DIR, R, check_device_fault, check_storm, env, gptd_log,  # noqa: E402
+                        need_tools, read_truth, trials)
+from gpt_analysis import verification as V  # noqa: E402 (hil_common puts the package on the path)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-FAULT_BACKEND = 1 << 6     # gpt::core::kFaultBackend: a device is down
-FAULT_LOOP_STALL = 1 << 8  # gpt::core::kFaultLoopStall: a control period beyond supervisor.max_tick_gap_s
-
-
-def env():
-    e = dict(os.environ)
-    e["CYCLONEDDS_URI"] = "file://" + os.path.join(SOURCE_DIR, "config", "dds", "loopback.xml")
-    return e
 
 
 def trial(rec):
@@ -65,14 +48,6 @@ def steps_and_force(tr):
     steps = [e for e in v.episodes if e.kind == "step"]
     force = [e.mean_force_N for e in steps if e.mean_force_N is not None]
     return len(steps), (sum(force) / len(force) if force else float("nan"))
-
-
-def need_tools(*exes):
-    for exe in exes:
-        if not os.access(os.path.join(BUILD_DIR, "bin", exe), os.X_OK):
-            pytest.skip(f"{BUILD_DIR}/bin/{exe} not built")
-    if not os.access("/dev/ptmx", os.R_OK | os.W_OK):
-        pytest.skip("no pseudo-terminals here (/dev/ptmx not usable)")
 
 
 def test_trial_with_the_motor_on_a_can_drive(tmp_path):
@@ -90,8 +65,7 @@ def test_trial_with_the_motor_on_a_can_drive(tmp_path):
     assert "recording in" in p.stdout
 
     # The motor current went through the CAN drive into the plant.
-    with open(os.path.join(hil, "plant-truth.csv"), newline="") as f:
-        motor = [float(r["motor_applied_A"]) for r in csv.DictReader(f)]
+    motor = [float(r["motor_applied_A"]) for r in read_truth(os.path.join(hil, "plant-truth.csv"))]
     assert 0.70 <= max(motor) <= 0.80, max(motor)
 
     a, b = trial(inproc), trial(hil)
@@ -114,11 +88,6 @@ def test_trial_with_the_motor_on_a_can_drive(tmp_path):
     m = re.search(r"can: frames from the host (\d+), adapter errors (\d+), RPDO deadline expiries (\d+)", plant_log)
     assert m, plant_log
     assert int(m.group(1)) > 1000 and int(m.group(3)) == 0, m.group(0)
-
-
-def trials(rec):
-    return [R.read_trial(os.path.join(rec, f)) for f in sorted(os.listdir(rec))
-            if f.startswith("trial-") and f.endswith(".csv")]
 
 
 def test_can_unplug_replug_and_corrupted_storm(tmp_path):
@@ -164,26 +133,11 @@ def test_can_unplug_replug_and_corrupted_storm(tmp_path):
     ts = trials(rec)
     assert len(ts) >= 2, [t.name for t in ts]
     t1, t2 = ts[0], ts[1]
-    # Trial 1 ends on the backend fault, soon after the unplug at 3.0 s.
-    f1 = t1.data["faults"].to_numpy().astype(int)
-    hit = [k for k in range(len(f1)) if f1[k] & FAULT_BACKEND]
-    assert hit, "no row of trial 1 carries the backend fault"
-    k0 = hit[0]
-    t_fault = t1.t[k0]
-    assert 3.0 <= t_fault < 3.3, t_fault
-    assert list(t1.data["state"])[-1] == "Idle"
+    # Trial 1 ends on the backend fault, soon after the unplug at 3.0 s; outputs safe from its row on.
+    check_device_fault(t1, 3.0, 3.3)
     assert t1.t[-1] < 3.8, t1.t[-1]
-    motor = t1.data["motor_cmd_A"].to_numpy()
-    brake = t1.data["brake_cmd_A"].to_numpy()
-    assert (motor[k0:] == 0.0).all(), "the motor command is not 0 from the fault row on"
-    assert all(b1 <= b0 + 1e-9 for b0, b1 in zip(brake[k0:], brake[k0 + 1:])), "the brake command rose after the fault"
-    release_s = t1._get(R.S.META_CONFIG, "brake", "release_time_s")
-    assert release_s is not None and release_s > 0, t1.meta
-    late = [b for t, b in zip(t1.t[k0:], brake[k0:]) if t > t_fault + release_s + 0.002]
-    assert all(b == 0.0 for b in late), "the brake is not released within brake.release_time_s"
     # The plant side: the drive removes its torque by itself 50 ms after the last RPDO.
-    with open(os.path.join(rec, "plant-truth.csv"), newline="") as f:
-        truth = list(csv.DictReader(f))
+    truth = read_truth(os.path.join(rec, "plant-truth.csv"))
     out_rows = [r for r in truth if r["can_plugged"] == "0"]
     assert out_rows, "the CAN link was never unplugged"
     t_unplug = float(out_rows[0]["plant_t_s"])
@@ -192,12 +146,10 @@ def test_can_unplug_replug_and_corrupted_storm(tmp_path):
     assert after and all(float(r["motor_applied_A"]) == 0.0 for r in after)
 
     # The device that failed and came back is named; the reconnect counted.
-    logs = re.search(r"hil: logs in (\S+)", out).group(1)
-    with open(os.path.join(logs, "gptd.log")) as f:
-        gptd_log = f.read()
-    assert re.search(r"device drive failed at t=3\.\d+ s: \S+", gptd_log), gptd_log
-    assert re.search(r"device drive recovered at t=[34]\.\d+ s: active again \(reconnect \d+\)", gptd_log), gptd_log
-    assert not re.search(r"device (wearable|micro) failed at t=[0-6]\.", gptd_log), gptd_log
+    log = gptd_log(out)
+    assert re.search(r"device drive failed at t=3\.\d+ s: \S+", log), log
+    assert re.search(r"device drive recovered at t=[34]\.\d+ s: active again \(reconnect \d+\)", log), log
+    assert not re.search(r"device (wearable|micro) failed at t=[0-6]\.", log), log
     assert t2.data["dev_reconnects"].iloc[0] > t1.data["dev_reconnects"].iloc[0], "no reconnect counted"
 
     # Trial 2 resists again before the storm: brake command and tension rise in a resisted stance.
@@ -211,29 +163,17 @@ def test_can_unplug_replug_and_corrupted_storm(tmp_path):
     assert max(tens[k] for k in res) > 20.0 + min(tens[k] for k in res), (min(tens[k] for k in res), max(tens[k] for k in res))
 
     # The storm never hangs the loop and never reaches an output.
-    max_gap_s = t1._get(R.S.META_CONFIG, "supervisor", "max_tick_gap_s")
-    assert max_gap_s is not None and max_gap_s > 0, t1.meta
-    for tr in ts:
-        t = tr.t
-        storm = [k for k in range(1, len(t)) if 7.5 <= t[k] <= 8.4]
-        if storm:
-            gap = max(t[k] - t[k - 1] for k in storm)
-            assert gap < max_gap_s, f"{tr.name}: tick gap {gap:.4f} s in the storm"
-        fl = tr.data["faults"].to_numpy().astype(int)
-        assert not (fl & FAULT_LOOP_STALL).any(), f"{tr.name}: loop_stall fault"
-        for col in ("brake_cmd_A", "motor_cmd_A", "force_des_N"):
-            v = tr.data[col].to_numpy()
-            assert not any(math.isnan(x) or math.isinf(x) for x in v), (tr.name, col)
+    check_storm(ts, 7.5, 8.4)
     assert any(7.5 <= x <= 7.6 for tr in ts for x in tr.t), "no trial was recording when the storm began"
-    storm_fail = re.search(r"device drive failed at t=(7\.[5-9]|8\.[0-3])\d* s", gptd_log)
+    storm_fail = re.search(r"device drive failed at t=(7\.[5-9]|8\.[0-3])\d* s", log)
     if storm_fail:
-        assert re.search(r"device drive recovered at t=(7\.[5-9]|8\.|9\.)\d* s: active again", gptd_log), gptd_log
+        assert re.search(r"device drive recovered at t=(7\.[5-9]|8\.|9\.)\d* s: active again", log), log
     else:
         assert sum(1 for tr in ts for x in tr.t if 7.5 <= x <= 8.3) > 700, "the storm ended the trial unnamed"
     # Per-device counters at exit: the drive's link counted the corrupted frames.
     dev = {m.group(1): [int(x) for x in m.groups()[1:]] for m in re.finditer(
         r"device (\w+): (\d+) frames, (\d+) bad, (\d+) missing \(sequence gaps\), (\d+) reconnects, (\d+) failures",
-        gptd_log)}
+        log)}
     assert set(dev) == {"wearable", "micro", "drive"}, dev
     assert dev["drive"][1] > 0, dev
     assert dev["drive"][3] >= 1, dev

@@ -26,45 +26,17 @@ tick gap in the storm stays below supervisor.max_tick_gap_s and no row
 carries the loop_stall fault; no NaN).
 DDS domains 220-224 only (the test suite's other tests use 180-199).
 """
-import csv
-import math
 import os
 import re
 import statistics
 import subprocess
-import sys
 
-import pytest
-
-SOURCE_DIR = os.environ.get("GPT_SOURCE_DIR") or os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
-BUILD_DIR = os.environ.get("GPT_BUILD_DIR") or os.path.join(SOURCE_DIR, "build")
-PKG_DIR = os.path.join(BUILD_DIR, "share", "gptd", "python")
-if not os.path.isdir(os.path.join(PKG_DIR, "gpt_analysis")):
-    PKG_DIR = os.path.join(SOURCE_DIR, "tools", "analysis")
-sys.path.insert(0, PKG_DIR)
-
-from gpt_analysis import recording as R  # noqa: E402
-from gpt_analysis import verification as V  # noqa: E402
+from hil_common import (BUILD_DIR, SOURCE_DIR, R, check_device_fault, check_storm, env, gptd_log, need_tools,
+                        read_truth, trials)
+from gpt_analysis import verification as V  # noqa: E402 (hil_common puts the package on the path)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-FAULT_BACKEND = 1 << 6     # gpt::core::kFaultBackend: a device is down
-FAULT_LOOP_STALL = 1 << 8  # gpt::core::kFaultLoopStall: a control period beyond supervisor.max_tick_gap_s
 STATES = ["Idle", "NonResisting", "Resisting", "ResistingTimer", "Reeling", "ManualReel", "MotorError"]
-
-
-def need_tools():
-    for exe in ("gptd", "gpt-plant"):
-        p = os.path.join(BUILD_DIR, "bin", exe)
-        if not os.access(p, os.X_OK):
-            pytest.skip(f"{p} not built")
-    if not os.access("/dev/ptmx", os.R_OK | os.W_OK):
-        pytest.skip("no pseudo-terminals here (/dev/ptmx not usable)")
-
-
-def env():
-    e = dict(os.environ)
-    e["CYCLONEDDS_URI"] = "file://" + os.path.join(SOURCE_DIR, "config", "dds", "loopback.xml")
-    return e
 
 
 def run_hil(scenario, rec, links, domain):
@@ -80,11 +52,6 @@ def run_inprocess(scenario, rec, domain):
                         "--record", rec, "--dds-domain", str(domain)],
                        capture_output=True, text=True, env=env(), timeout=180)
     assert p.returncode == 0, p.stdout + p.stderr
-
-
-def trials(rec):
-    return [R.read_trial(os.path.join(rec, f)) for f in sorted(os.listdir(rec))
-            if f.startswith("trial-") and f.endswith(".csv")]
 
 
 def stride_sequences(tr):
@@ -115,7 +82,7 @@ def summary(tr):
 
 
 def test_trial_matches_in_process(tmp_path):
-    need_tools()
+    need_tools("gptd", "gpt-plant")
     scen = os.path.join(HERE, "hil-short.yaml")
     run_inprocess(scen, str(tmp_path / "inproc"), 220)
     out = run_hil(scen, str(tmp_path / "hil"), str(tmp_path / "links"), 221)
@@ -143,13 +110,8 @@ def test_trial_matches_in_process(tmp_path):
     assert last["dev_gaps"] <= 30, last
 
 
-def read_truth(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
 def test_unplug_replug_and_corrupted_storm(tmp_path):
-    need_tools()
+    need_tools("gptd", "gpt-plant")
     scen = os.path.join(HERE, "hil-unplug.yaml")
     rec = str(tmp_path / "hil")
     out = run_hil(scen, rec, str(tmp_path / "links"), 222)
@@ -161,28 +123,11 @@ def test_unplug_replug_and_corrupted_storm(tmp_path):
     assert t1.t[-1] < 3.2, t1.t[-1]
     assert 3.4 < t2.t[0] and t2.t[-1] < 5.7, (t2.t[0], t2.t[-1])  # the start at 3.5 s was accepted
     assert t3.t[0] >= 5.9
-    release_s = t1._get(R.S.META_CONFIG, "brake", "release_time_s")
-    assert release_s is not None and release_s > 0, t1.meta
     for tr, t_unplug in ((t1, 2.5), (t2, 5.0)):
-        assert list(tr.data["state"])[-1] == "Idle"
-        # Ended by the device fault (the backend fault bit), not by the script.
-        fl = tr.data["faults"].to_numpy().astype(int)
-        hit = [k for k in range(len(fl)) if fl[k] & FAULT_BACKEND]
-        assert hit, f"{tr.name}: no row carries the backend fault"
-        k0 = hit[0]
-        t_fault = tr.t[k0]
-        assert t_unplug <= t_fault < t_unplug + 0.3, (tr.name, t_fault)
-        # Outputs safe from the fault row on: the motor off at once, the brake
-        # only falling and released within brake.release_time_s (DESIGN §9.8).
-        motor = tr.data["motor_cmd_A"].to_numpy()
-        brake = tr.data["brake_cmd_A"].to_numpy()
-        assert (motor[k0:] == 0.0).all(), f"{tr.name}: motor command not 0 after the fault row"
-        assert all(b <= a + 1e-9 for a, b in zip(brake[k0:], brake[k0 + 1:])), f"{tr.name}: brake rose after the fault"
-        assert all(b == 0.0 for t, b in zip(tr.t[k0:], brake[k0:]) if t > t_fault + release_s + 0.002), tr.name
+        # Ended by the device fault, not by the script; outputs safe from its row on.
+        check_device_fault(tr, t_unplug, t_unplug + 0.3)
     # gptd's log names the device that failed and the one that came back.
-    logs = re.search(r"hil: logs in (\S+)", out).group(1)
-    with open(os.path.join(logs, "gptd.log")) as f:
-        log = f.read()
+    log = gptd_log(out)
     assert re.search(r"device wearable failed at t=2\.\d+ s: \S+", log), log
     assert re.search(r"device wearable recovered at t=[23]\.\d+ s: active again \(reconnect 1\)", log), log
     assert re.search(r"device micro failed at t=5\.\d+ s: \S+", log), log
@@ -195,26 +140,10 @@ def test_unplug_replug_and_corrupted_storm(tmp_path):
     end = ts[-1].data
     assert end["dev_reconnects"].iloc[-1] >= 2, end["dev_reconnects"].iloc[-1]
     assert end["dev_bad_frames"].iloc[-1] > 0
-    # The storm (8.0 s, 0.8 s) never hangs the loop: no tick gap in it reaches
-    # supervisor.max_tick_gap_s, no row carries the loop_stall fault.
-    max_gap_s = t1._get(R.S.META_CONFIG, "supervisor", "max_tick_gap_s")
-    assert max_gap_s is not None and max_gap_s > 0, t1.meta
-    in_storm = 0
+    # The storm (8.0 s, 0.8 s) never hangs the loop and puts no NaN on an output.
+    assert check_storm(ts, 8.0, 8.8) > 500, "no trial was recording through the storm"
+    # The brake command is never negative.
     for tr in ts:
-        t = tr.t
-        storm = [k for k in range(1, len(t)) if 8.0 <= t[k] <= 8.8]
-        in_storm += len(storm)
-        if storm:
-            gap = max(t[k] - t[k - 1] for k in storm)
-            assert gap < max_gap_s, f"{tr.name}: tick gap {gap:.4f} s in the storm"
-        fl = tr.data["faults"].to_numpy().astype(int)
-        assert not (fl & FAULT_LOOP_STALL).any(), f"{tr.name}: loop_stall fault"
-    assert in_storm > 500, "no trial was recording through the storm"
-    # No NaN ever reached an output; the brake command is never negative.
-    for tr in ts:
-        for col in ("brake_cmd_A", "motor_cmd_A", "force_des_N"):
-            v = tr.data[col].to_numpy()
-            assert not any(math.isnan(x) or math.isinf(x) for x in v), col
         assert (tr.data["brake_cmd_A"].to_numpy() >= 0).all()
     # Outputs safe while the mcu line is out: the amplifiers' currents are
     # zero within the command timeout (0.1 s) plus a loop period.
@@ -228,7 +157,7 @@ def test_unplug_replug_and_corrupted_storm(tmp_path):
 
 def test_missing_link_names_the_path(tmp_path):
     """gptd on config/hil.yaml without gpt-plant: exit 4, the device and its path named."""
-    need_tools()
+    need_tools("gptd", "gpt-plant")
     cfg = tmp_path / "hil.yaml"
     with open(os.path.join(SOURCE_DIR, "config", "hil.yaml")) as f:
         text = f.read().replace("/tmp/gpt-hil/", str(tmp_path / "nowhere") + "/")
