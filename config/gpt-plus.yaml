@@ -17,7 +17,7 @@ release_boost:
   torque_Nm: 0.3                # forward unwinding torque at the end of a resisted step (0 = the seed)
 
 drag_comp:
-  torque_Nm: 0.105              # friction compensation while paying out beyond §3.3.3's (0 = the seed)
+  torque_Nm: 0.110              # friction compensation while paying out beyond §3.3.3's (0 = the seed)
 
 predict:
   enabled: true                 # predictive gait timing: early onset ramp and early release (docs/control-core.md)
