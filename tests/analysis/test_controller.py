@@ -122,6 +122,32 @@ def test_delay_split_adds_up_to_onset_and_termination(tmp_path):
     assert s["termination_force_s"]["mean"] == pytest.approx(synth.RELEASE_LAG_S)
 
 
+def test_half_force_times_of_a_step(tmp_path):
+    # The step tension is at its level (≥ half of the 50 N asked) from brake on + ONSET_LAG_S to
+    # brake off + RELEASE_LAG_S, as it is above the residual.
+    f, *_ = _figs(tmp_path, [40.0, 50.0, 60.0])
+    s = C.condition_figures([f])["delay_split_s"]
+    assert s["onset_half_force_s"]["n"] == 3 and s["termination_half_force_s"]["n"] == 3
+    assert s["onset_half_force_s"]["mean"] == pytest.approx(synth.BRAKE_AFTER_URTO_S + synth.ONSET_LAG_S)
+    assert s["termination_half_force_s"]["mean"] == pytest.approx(synth.BRAKE_AFTER_RTO_S + synth.RELEASE_LAG_S)
+
+
+def test_half_force_times_do_not_depend_on_the_drag(tmp_path):
+    # A 5 N drag (above the 4.5 N residual level) from 50 ms before each brake command to the
+    # tension's rise: the residual-level onset now falls on the brake command, 40 ms early; the
+    # half-force onset stays where the force really rose.
+    def drag(cols, r, ur, ep):
+        t = cols["t_s"]
+        for ton, _toff, _F in ep:
+            m = (t >= ton - 0.05 - 1e-9) & (t < ton + synth.ONSET_LAG_S - 1e-9)
+            cols["true_tension_N"] = np.where(m, 5.0, cols["true_tension_N"])
+    f, *_ = _figs(tmp_path, [50.0, 50.0], edit=drag)
+    s = C.condition_figures([f])["delay_split_s"]
+    assert s["onset_force_s"]["mean"] == pytest.approx(0.0, abs=1e-9)
+    assert s["onset_half_force_s"]["mean"] == pytest.approx(synth.BRAKE_AFTER_URTO_S + synth.ONSET_LAG_S)
+    assert s["termination_half_force_s"]["mean"] == pytest.approx(synth.BRAKE_AFTER_RTO_S + synth.RELEASE_LAG_S)
+
+
 def test_without_truth_only_the_step_figures(tmp_path):
     f, *_ = _figs(tmp_path, [40.0, 50.0, 60.0], sim=False, load_cell=lambda t, T: T)
     assert f["truth"] is False and f["full_force_steps"] == 3

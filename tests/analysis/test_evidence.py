@@ -20,8 +20,9 @@ from gpt_analysis import evidence as E
 TRIALS = int(os.environ.get("GPT_EVIDENCE_TRIALS", "2"))
 RESISTED = ["onset_ms", "termination_ms", "mean_error_pct", "peak_ratio", "sigma_N", "slack_pct", "wrong_phase_Ns",
             "outside_window_Ns", "positive_work_J", "onset_detect_ms", "onset_force_ms", "termination_detect_ms",
-            "termination_force_ms"]
-NO_TARGET = {"slack_pct", "onset_detect_ms", "onset_force_ms", "termination_detect_ms", "termination_force_ms"}
+            "termination_force_ms", "onset_half_ms", "termination_half_ms"]
+NO_TARGET = {"slack_pct", "onset_detect_ms", "onset_force_ms", "termination_detect_ms", "termination_force_ms",
+             "onset_half_ms", "termination_half_ms"}
 
 
 def _need_tools():
@@ -101,6 +102,8 @@ def test_cells_agree_with_gpt_analyze(bench):
             "onset_force_ms": 1e3 * g["delay_split_s"]["onset_force_s"]["mean"],
             "termination_detect_ms": 1e3 * g["delay_split_s"]["termination_command_s"]["mean"],
             "termination_force_ms": 1e3 * g["delay_split_s"]["termination_force_s"]["mean"],
+            "onset_half_ms": 1e3 * g["delay_split_s"]["onset_half_force_s"]["mean"],
+            "termination_half_ms": 1e3 * g["delay_split_s"]["termination_half_force_s"]["mean"],
         }
         for k, v in want.items():
             assert rows[k][tag] == pytest.approx(v, rel=1e-12, abs=1e-12), (tag, k)

@@ -48,6 +48,15 @@ residual − brake command on); termination = (brake command off − intended
 termination) + (force below the residual − brake command off). The first part
 is the gait detection (switch delay, radio, the core's decision), the second
 the current ramp, the brake's field and the cable.
+
+The residual level is Table 3.3's drag (4.5 N), so a controller whose drag is
+at or above it "crosses" it as soon as anything adds to the drag, and one with
+less drag crosses it later for the same rise. The half-force times do not
+depend on the drag: per counted step, from the intended onset to the first
+sample (from the brake command on) with the force at or above half the step's
+intended force (``onset_half_force_s``), and from the intended termination to
+the sample after the last one at or above it, up to the detected termination
+(``termination_half_force_s``).
 """
 from __future__ import annotations
 
@@ -77,6 +86,26 @@ def _last_edge(t: np.ndarray, ev: np.ndarray) -> np.ndarray:
     ev = np.sort(np.asarray(ev, dtype=float))
     k = np.searchsorted(ev, t + 1e-9, side="right") - 1
     return np.where(k >= 0, ev[np.maximum(k, 0)] if len(ev) else -np.inf, -np.inf)
+
+
+def _half_force_times(t: np.ndarray, des: np.ndarray, force: np.ndarray, counted: list) -> dict:
+    """Per counted step: intended onset → force at half the intended force, and intended
+    termination → force below it for good (the module's docstring)."""
+    rise, fall = [], []
+    for e in counted:
+        on = (t >= e.t_activate_s - 1e-9) & (t < e.t_release_s - 1e-9)
+        intended = float(des[on].max()) if on.any() else 0.0
+        if not intended > 0.0:
+            continue
+        seg = (t >= e.t_activate_s - 1e-9) & (t <= e.t_termination_s + 1e-9)
+        above = np.flatnonzero(seg & (force >= 0.5 * intended))
+        if len(above) == 0:
+            continue
+        if e.t_intended_onset_s is not None:
+            rise.append(float(t[above[0]]) - e.t_intended_onset_s)
+        if e.t_intended_termination_s is not None and above[-1] + 1 < len(t):
+            fall.append(float(t[above[-1] + 1]) - e.t_intended_termination_s)
+    return {"onset_half_force_s": rise, "termination_half_force_s": fall}
 
 
 def trial_figures(trial: Trial, ver: TrialVerification, force: np.ndarray, residual_N: float,
@@ -111,6 +140,7 @@ def trial_figures(trial: Trial, ver: TrialVerification, force: np.ndarray, resid
                                   if e.t_intended_termination_s is not None],
         "termination_force_s": [e.t_termination_s - e.t_release_s for e in counted
                                 if e.t_intended_termination_s is not None],
+        **_half_force_times(t, des, force, counted),
     }
 
     have_truth = all(trial.has(c) for c in TRUTH_COLUMNS)
@@ -171,7 +201,7 @@ def condition_figures(per_trial: list, slack_N: float = SLACK_N) -> dict:
         "slack_level_N": slack_N,
         "delay_split_s": {k: stat([x for f in per_trial for x in f["split"][k]])
                           for k in ("onset_command_s", "onset_force_s", "termination_command_s",
-                                    "termination_force_s")},
+                                    "termination_force_s", "onset_half_force_s", "termination_half_force_s")},
     }
     truth = [f for f in per_trial if f["truth"]]
     out["truth"] = bool(truth) and len(truth) == len(per_trial)

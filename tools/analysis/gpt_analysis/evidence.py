@@ -217,6 +217,11 @@ METRICS = [
      lambda c: _ms(_ctl(c, "delay_split_s", "termination_command_s", "mean")), "—", None, True),
     ("termination_force_ms", "termination: force below residual − command off", "ms",
      lambda c: _ms(_ctl(c, "delay_split_s", "termination_force_s", "mean")), "—", None, True),
+    # The same without the residual level, which a low-drag controller reaches later (controller.py).
+    ("onset_half_ms", "onset: force at half the set force − intended onset", "ms",
+     lambda c: _ms(_ctl(c, "delay_split_s", "onset_half_force_s", "mean")), "—", None, True),
+    ("termination_half_ms", "termination: force below half the set force − intended termination", "ms",
+     lambda c: _ms(_ctl(c, "delay_split_s", "termination_half_force_s", "mean")), "—", None, True),
 ]
 
 
