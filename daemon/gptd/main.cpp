@@ -391,10 +391,7 @@ int main(int argc, char** argv) {
     // model's error (docs/control-core.md, "Force on target").
     std::uint32_t provided = 0;
     for (std::size_t i = 0; i < devices.size(); ++i) provided |= devices.device(i).provides();
-    const gpt::core::PowerModel shipped = gpt::core::BrakeParams{}.gpt;
-    const gpt::core::PowerModel& m = cfg.params.brake.gpt;
-    const bool uncalibrated =
-        m.c0_A == shipped.c0_A && m.c1_A == shipped.c1_A && m.c2_A == shipped.c2_A && m.c3_A == shipped.c3_A;
+    const bool uncalibrated = cfg.params.brake.gpt == gpt::core::BrakeParams{}.gpt;
     if (cfg.params.profile == gpt::core::DeviceProfile::kGpt && cfg.params.force_loop.enabled &&
         (provided & gpt::kProvidesLoadCell) == 0 && uncalibrated)
       spdlog::warn("force_loop.enabled without a load cell and with eq. 3.3.2's shipped coefficients "

@@ -6,29 +6,8 @@
 
 namespace gpt::core {
 
-void GaitPredictor::History::push(double x, int capacity) noexcept {
-  v[next] = x;
-  next = (next + 1) % capacity;
-  if (n < capacity) ++n;
-}
-
-double GaitPredictor::History::mean() const noexcept {
-  if (n == 0) return 0.0;
-  double s = 0.0;
-  for (int k = 0; k < n; ++k) s += v[k];
-  return s / static_cast<double>(n);
-}
-
-double GaitPredictor::History::sd() const noexcept {
-  if (n < 2) return 0.0;
-  const double m = mean();
-  double s = 0.0;
-  for (int k = 0; k < n; ++k) s += (v[k] - m) * (v[k] - m);
-  return std::sqrt(s / static_cast<double>(n - 1));
-}
-
-GaitPredictor::GaitPredictor(const PredictParams& p) noexcept : p_(p) {
-  capacity_ = p.history_strides < 1 ? 1 : (p.history_strides > kMaxHistory ? kMaxHistory : p.history_strides);
+GaitPredictor::GaitPredictor(const PredictParams& p) noexcept
+    : p_(p), on_(p.history_strides), off_(p.history_strides) {
   reset();
 }
 
@@ -78,12 +57,12 @@ void GaitPredictor::update(double t_s, bool r_on, bool ur_on, bool usable) noexc
   const bool entry = !(prev_r_ && !prev_ur_) && (r_on && !ur_on);  // Ron·URoff begins (Fig. 3.6)
   prev_r_ = r_on;
   prev_ur_ = ur_on;
-  auto push = [&](History& h, double x) {
+  auto push = [&](IntervalHistory& h, double x) {
     if (x > p_.max_interval_s) {  // a pause, not a step
       on_.clear();
       off_.clear();
     } else {
-      h.push(x, capacity_);
+      h.push(x);
     }
   };
   if (r_toe_off) {
@@ -112,16 +91,16 @@ void GaitPredictor::update(double t_s, bool r_on, bool ur_on, bool usable) noexc
 
 bool GaitPredictor::trusted() const noexcept {
   const int need = p_.min_strides < 1 ? 1 : p_.min_strides;
-  return on_.n >= need && off_.n >= need && on_.sd() <= p_.max_sd_s && off_.sd() <= p_.max_sd_s;
+  return on_.size() >= need && off_.size() >= need && on_.sd() <= p_.max_sd_s && off_.sd() <= p_.max_sd_s;
 }
 
 double GaitPredictor::next_onset_s() const noexcept {
-  if (!awaiting_entry_ || on_.n == 0) return -1.0;
+  if (!awaiting_entry_ || on_.size() == 0) return -1.0;
   return last_roff_s_ + on_.mean();
 }
 
 double GaitPredictor::next_release_s() const noexcept {
-  if (!awaiting_release_ || off_.n == 0) return -1.0;
+  if (!awaiting_release_ || off_.size() == 0) return -1.0;
   return last_uroff_s_ + off_.mean();
 }
 

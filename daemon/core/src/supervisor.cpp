@@ -15,23 +15,6 @@ constexpr double kTimeEps_s = 1e-9;
 /// Phases a bound needs before the person's own median replaces the cap.
 constexpr int kMinHistory = 3;
 
-/// Median of n ≤ 8 values (copied; the history itself keeps its order).
-double median(const double* v, int n) noexcept {
-  double a[8];
-  for (int i = 0; i < n; ++i) {
-    double x = v[i];
-    int j = i;
-    for (; j > 0 && a[j - 1] > x; --j) a[j] = a[j - 1];
-    a[j] = x;
-  }
-  return (n % 2) != 0 ? a[n / 2] : 0.5 * (a[n / 2 - 1] + a[n / 2]);
-}
-
-void push(double* hist, int& n, int& next, int cap, double v) noexcept {
-  hist[next] = v;
-  next = (next + 1) % cap;
-  if (n < cap) ++n;
-}
 }  // namespace
 
 Supervisor::Supervisor(const Params& p) noexcept
@@ -70,8 +53,8 @@ void Supervisor::reset() noexcept {
   resisted_steps_ = 0;
   phase_ = kPhaseNone;
   phase_since_s_ = 0.0;
-  single_n_ = double_n_ = 0;
-  single_next_ = double_next_ = 0;
+  single_hist_s_.clear();
+  double_hist_s_.clear();
   bound_latch_ = false;
   episode_since_s_ = 0.0;
   reel_tension_since_s_ = reel_pulled_since_s_ = reel_slow_since_s_ = -1.0;
@@ -198,9 +181,9 @@ void Supervisor::track_phase(const GaitStatus& g, double t_s) noexcept {
   // at the unresisted heel strike, double support at the resisted toe-off.
   const double len = t_s - phase_since_s_;
   if (phase_ == kPhaseSingle && now == kPhaseDouble) {
-    push(single_hist_s_, single_n_, single_next_, kHistory, len);
+    single_hist_s_.push(len);
   } else if (phase_ == kPhaseDouble && now == kPhaseOther && g.ur_on) {
-    push(double_hist_s_, double_n_, double_next_, kHistory, len);
+    double_hist_s_.push(len);
   }
   phase_ = now;
   phase_since_s_ = t_s;
@@ -213,15 +196,15 @@ bool Supervisor::episode_over(double t_s) const noexcept {
 
 double Supervisor::single_stance_bound_s() const noexcept {
   const SupervisorParams& s = p_.supervisor;
-  if (single_n_ < kMinHistory) return s.single_stance_cap_s;
-  const double b = s.stance_bound_factor * median(single_hist_s_, single_n_);
+  if (single_hist_s_.size() < kMinHistory) return s.single_stance_cap_s;
+  const double b = s.stance_bound_factor * single_hist_s_.median();
   return b < s.single_stance_cap_s ? b : s.single_stance_cap_s;
 }
 
 double Supervisor::double_support_bound_s() const noexcept {
   const SupervisorParams& s = p_.supervisor;
-  if (double_n_ < kMinHistory) return s.double_support_cap_s;
-  double b = s.stance_bound_factor * median(double_hist_s_, double_n_);
+  if (double_hist_s_.size() < kMinHistory) return s.double_support_cap_s;
+  double b = s.stance_bound_factor * double_hist_s_.median();
   if (b < s.double_support_min_s) b = s.double_support_min_s;
   return b < s.double_support_cap_s ? b : s.double_support_cap_s;
 }
@@ -271,8 +254,8 @@ bool Supervisor::handle_command(const SupervisorInput& in, const OperatorCommand
       force_set_N_ = cmd.force_N;
       force_slew_N_s_ = 0.0;
       resisted_steps_ = 0;  // gentle start: a new trial fades in again
-      single_n_ = double_n_ = 0;  // the bounds learn this person's strides afresh
-      single_next_ = double_next_ = 0;
+      single_hist_s_.clear();  // the bounds learn this person's strides afresh
+      double_hist_s_.clear();
       bound_latch_ = false;
       faults_ &= ~(kFaultReelTimeout | kFaultLoopStall | kFaultTethered | kFaultFreePull);
       if (!display && p_.calibration.enabled) {

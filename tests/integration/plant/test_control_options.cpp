@@ -204,7 +204,9 @@ TEST(ControlOptions, WithoutALoadCellThePlusOptionsNeedTheCalibratedBrake) {
     std::uint32_t faults = 0;
     for (const Sample& x : rr->samples) {
       faults |= x.faults;
-      if (x.mode == WalkerMode::kWalking && x.attached) EXPECT_GE(x.motor_cmd_A, -1e-9) << "t " << x.t_s;
+      if (x.mode == WalkerMode::kWalking && x.attached) {
+        EXPECT_GE(x.motor_cmd_A, -1e-9) << "t " << x.t_s;
+      }
     }
     EXPECT_EQ(faults & ~static_cast<std::uint32_t>(gpt::core::kFaultSwitchImplausible), 0u) << "faults " << faults;
   }

@@ -364,8 +364,9 @@ TEST(FaultMatrix, RecoilReleaseEndsThePullBackAtTheWalksEnd) {
       std::printf("[recoil %s %.0f N] positive work %.3f J without the rule, %.3f J with it; first acted %.3f s, "
                   "last step %.3f s\n",
                   wk.name, force, w_off, w_on, diverge_s, last_step_s);
-      if (diverge_s >= 0.0)
+      if (diverge_s >= 0.0) {
         EXPECT_GE(diverge_s, last_step_s - 0.3) << wk.name << " " << force << " N: released while still walking";
+      }
       EXPECT_LE(w_on, w_off + 1e-3) << wk.name << " " << force << " N";
       EXPECT_TRUE(any(on.samples, 2.0, last_step_s, [](const Sample& a) { return a.state == core::State::kResisting; }))
           << "the walk resisted";

@@ -40,7 +40,9 @@ TEST(SameLoop, ValidationLoopAndGptdRecordTheSameTrajectory) {
     ASSERT_NEAR(row.true_tension_N, s.tension_N, 5e-7) << "t = " << row.t_s;
     // The plant applies the command written on one tick from the next one on.
     const auto next = by_tick.find(std::lround(row.t_s * 1000.0) + 1);
-    if (next != by_tick.end()) ASSERT_NEAR(row.brake_cmd_A, next->second->brake_cmd_A, 5e-7) << "t = " << row.t_s;
+    if (next != by_tick.end()) {
+      ASSERT_NEAR(row.brake_cmd_A, next->second->brake_cmd_A, 5e-7) << "t = " << row.t_s;
+    }
     ASSERT_NEAR(row.true_pelvis_x_m, s.x_m, 5e-7) << "t = " << row.t_s;
     ++compared;
   }

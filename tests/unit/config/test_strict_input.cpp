@@ -94,7 +94,7 @@ TEST(StrictInput, DeepNestingIsNamed) {
 
 TEST(StrictInput, GainsHaveUpperBounds) {
   // eqs. 2.3.4 and 2.3.5: a finite configuration must not overflow the laws.
-  for (const std::string& key :
+  for (const char* key :
        {"force_display:\n  reel_kp_1_s2: 1e308\n", "force_display:\n  reel_kd_1_s: 1e308\n", "ident:\n  kp_1_s2: 1e308\n",
         "ident:\n  kd_1_s: 1e308\n", "ident:\n  gamma_J: 1e308\n", "ident:\n  gamma_b: 1e308\n"}) {
     const std::string e = config_errors(key);

@@ -1,7 +1,7 @@
 # Unit tests of the control core (label: unit).
 gpt_add_gtest(NAME gpt_core_test
   SOURCES test_laws.cpp test_ident.cpp test_state_machine.cpp test_properties.cpp test_contracts.cpp test_safety.cpp test_actuators.cpp
-    test_tether.cpp test_free_pull.cpp test_recoil.cpp test_calibration.cpp test_force_loop.cpp test_gait_predictor.cpp
+    test_tether.cpp test_free_pull.cpp test_recoil.cpp test_calibration.cpp test_force_loop.cpp test_gait_predictor.cpp test_interval_history.cpp
   LIBS gpt_core rapidcheck
   LABELS unit TIMEOUT 120)
 

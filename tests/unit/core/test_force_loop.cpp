@@ -104,8 +104,9 @@ TEST(ForceLoop, MotorTorqueIsForwardAndBounded) {
     const ForceLoopOutput o = fl.step(in);
     EXPECT_GE(o.motor_torque_Nm, 0.0) << k;
     EXPECT_LE(o.motor_torque_Nm, p.motor.continuous_torque_Nm + 1e-12) << k;
-    if (!in.resist && k % 500 > p.release_boost.time_s * 1000 + 1)
+    if (!in.resist && k % 500 > p.release_boost.time_s * 1000 + 1) {
       EXPECT_LE(o.motor_torque_Nm, 0.95 * p.drag_comp.friction_Nm + 1e-12) << "drag compensation below friction, k " << k;
+    }
   }
 }
 

@@ -37,13 +37,14 @@
 // Pure: no I/O, no clocks (the frame time comes in), no allocation.
 #pragma once
 
+#include "gpt/core/interval_history.hpp"
 #include "gpt/core/params.hpp"
 
 namespace gpt::core {
 
 class GaitPredictor {
  public:
-  static constexpr int kMaxHistory = 8;
+  static constexpr int kMaxHistory = IntervalHistory::kMax;
 
   explicit GaitPredictor(const PredictParams& p) noexcept;
   void reset() noexcept;
@@ -66,28 +67,18 @@ class GaitPredictor {
   /// The predicted resisted toe-off of the running step, s; < 0 when none.
   double next_release_s() const noexcept;
 
-  int onset_intervals() const noexcept { return on_.n; }
-  int release_intervals() const noexcept { return off_.n; }
+  int onset_intervals() const noexcept { return on_.size(); }
+  int release_intervals() const noexcept { return off_.size(); }
   double onset_mean_s() const noexcept { return on_.mean(); }
   double release_mean_s() const noexcept { return off_.mean(); }
   double onset_sd_s() const noexcept { return on_.sd(); }
   double release_sd_s() const noexcept { return off_.sd(); }
 
  private:
-  struct History {
-    double v[kMaxHistory] = {};
-    int n = 0;     ///< intervals stored (≤ capacity)
-    int next = 0;  ///< ring position
-    void clear() noexcept { n = next = 0; }
-    void push(double x, int capacity) noexcept;
-    double mean() const noexcept;
-    double sd() const noexcept;  ///< sample standard deviation (0 below two)
-  };
   void clear() noexcept;
 
   PredictParams p_;
-  int capacity_;
-  History on_, off_;
+  IntervalHistory on_, off_;  ///< capacity predict.history_strides
   bool have_prev_ = false;
   bool prev_r_ = false, prev_ur_ = false;
   double last_roff_s_ = -1.0;   ///< last resisted toe-off (< 0: none since the last clear)

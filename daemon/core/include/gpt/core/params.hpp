@@ -40,6 +40,7 @@ struct PowerModel {
   double c1_A = 0.0;
   double c2_A = 0.0;
   double c3_A = 0.0;
+  bool operator==(const PowerModel&) const = default;
 };
 
 struct SpoolParams {

@@ -95,6 +95,7 @@
 #include <cstdint>
 
 #include "gpt/core/event_sink.hpp"
+#include "gpt/core/interval_history.hpp"
 #include "gpt/core/operator_params.hpp"
 #include "gpt/core/params.hpp"
 #include "gpt/core/types.hpp"
@@ -254,10 +255,8 @@ class Supervisor {
   enum Phase : std::uint8_t { kPhaseNone = 0, kPhaseSingle = 1, kPhaseDouble = 2, kPhaseOther = 3 };
   Phase phase_ = kPhaseNone;
   double phase_since_s_ = 0.0;
-  double single_hist_s_[kHistory] = {};
-  double double_hist_s_[kHistory] = {};
-  int single_n_ = 0, double_n_ = 0;   ///< samples stored (≤ kHistory)
-  int single_next_ = 0, double_next_ = 0;
+  IntervalHistory single_hist_s_{kHistory};  ///< the person's last single stances
+  IntervalHistory double_hist_s_{kHistory};  ///< ... and terminal double supports
   bool bound_latch_ = false;       ///< released by a bound: wait until the gait leaves Ron·URoff
   double episode_since_s_ = 0.0;   ///< entry into Resisting from NonResisting
   // tether check (DESIGN §9.10)
