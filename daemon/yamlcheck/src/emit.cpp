@@ -55,10 +55,15 @@ std::string text_problem(std::string_view s) {
 namespace {
 /// yaml-cpp writes DEL, U+2028 and U+2029 raw inside double quotes unless it
 /// escapes everything beyond ASCII; read back, such a scalar would then be
-/// written with escapes. These texts always go out escaped.
+/// written with escapes. A plain scalar with a control character (a lone
+/// carriage return, which yaml-cpp's scanner does not take for a line break)
+/// is written plain and read back as a different text. These texts always go
+/// out quoted, with escapes.
 bool needs_escapes(const std::string& s) {
-  return s.find('\x7f') != std::string::npos || s.find("\xe2\x80\xa8") != std::string::npos ||
-         s.find("\xe2\x80\xa9") != std::string::npos;
+  for (const char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == '\x7f') return true;
+  }
+  return s.find("\xe2\x80\xa8") != std::string::npos || s.find("\xe2\x80\xa9") != std::string::npos;
 }
 }  // namespace
 

@@ -89,6 +89,24 @@ TEST(Config, DeviceEntriesRefuseTextTheCanonicalYamlCannotKeep) {
   EXPECT_NE(e.find("test.yaml:6:5: devices[0]: key is not valid UTF-8"), std::string::npos) << e;
 }
 
+TEST(Config, DeviceTextWithControlCharactersKeepsItsCanonicalYaml) {
+  // A lone carriage return does not end a line for yaml-cpp's scanner, so it
+  // stays inside the plain scalar; written plain it was read back as another
+  // text (a fuzz_config finding). Such text now goes out quoted with escapes.
+  for (const char* value : {"wearable  \r\r\r  # c", "wearable\r\r", "wear\table \x01 x"}) {
+    const std::string text = std::string("daemon:\n  backend: rig\ndevices:\n  - type: mock\n    name: ") + value + "\n";
+    const gpt::config::Config c = gpt::config::load_string(text, "site.yaml");
+    ASSERT_EQ(c.devices.size(), 1u);
+    const std::string name = c.devices[0]["name"].Scalar();
+    const std::string y = gpt::config::to_yaml(c);
+    const gpt::config::Config back = gpt::config::load_string(y, "canonical.yaml");
+    ASSERT_EQ(back.devices.size(), 1u);
+    EXPECT_EQ(back.devices[0]["name"].Scalar(), name) << value;
+    EXPECT_EQ(gpt::config::to_yaml(back), y) << value;
+    EXPECT_EQ(gpt::config::digest(back), gpt::config::digest(c)) << value;
+  }
+}
+
 TEST(Config, UnknownTopLevelKey) {
   const std::string e = errors_of("motorr:\n  kt_Nm_A: 0.08\n");
   EXPECT_NE(e.find("test.yaml:1:1: motorr: unknown key"), std::string::npos) << e;
