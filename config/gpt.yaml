@@ -126,6 +126,7 @@ force_loop:
 
 release_boost:
   torque_Nm: 0.0                # forward unwinding torque at the end of a resisted step (0 = the seed)
+  reference_force_N: 0.0        # torque_Nm from this set force on, in proportion below it (0 = at every force)
   time_s: 0.04                  # for at most this long
   end_tension_N: 6.0            # the tension (load cell, else the shaft model) below this ends it
   overspeed_rad_s: 80.0         # so does unwinding this much faster than when the step ended (slack)

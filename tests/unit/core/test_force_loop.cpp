@@ -143,6 +143,35 @@ TEST(ForceLoop, ReleaseBoostIsBoundedInTimeAndEndsWhenTheSpoolRunsAhead) {
   EXPECT_LT(fl2.step(in).motor_torque_Nm, 0.2);
 }
 
+TEST(ForceLoop, ReleaseBoostScalesWithTheSetForceBelowTheReference) {
+  // The boost (motor torque with it − without it, same inputs) on the first
+  // tick after a step at `force_N`.
+  auto boost_after = [](double force_N, double reference_N) {
+    Params with = plus_params();
+    with.release_boost.torque_Nm = 0.24;  // with the seed's 0.06 N·m, below the motor's continuous torque
+    with.release_boost.reference_force_N = reference_N;
+    with.drag_comp.torque_Nm = 0.0;  // the boost replaces the drag compensation while it runs
+    Params without = with;
+    without.release_boost.torque_Nm = 0.0;
+    ForceLoop a(with), b(without);
+    ForceLoopInput in = resisting(with, 0.0, force_N);
+    in.tension_fresh = false;
+    for (int k = 0; k < 300; ++k) {
+      in.t_s = k * 0.001;
+      (void)a.step(in);
+      (void)b.step(in);
+    }
+    in.resist = false;
+    in.t_s = 0.300;
+    return a.step(in).motor_torque_Nm - b.step(in).motor_torque_Nm;
+  };
+  EXPECT_NEAR(boost_after(28.0, 84.0), 0.08, 1e-12);
+  EXPECT_NEAR(boost_after(56.0, 84.0), 0.16, 1e-12);
+  EXPECT_NEAR(boost_after(84.0, 84.0), 0.24, 1e-12);
+  EXPECT_NEAR(boost_after(140.0, 84.0), 0.24, 1e-12) << "never above torque_Nm";
+  EXPECT_NEAR(boost_after(28.0, 0.0), 0.24, 1e-12) << "reference 0: torque_Nm at every force";
+}
+
 TEST(ForceLoop, WalkingAngleShareScalesTheTorque) {
   EXPECT_DOUBLE_EQ(brake_torque_for_force_Nm(56.0, 0.0159, 0.0, 0.5), 56.0 * 0.0159);
   EXPECT_DOUBLE_EQ(brake_torque_for_force_Nm(56.0, 0.0159, 1.0, 0.5),

@@ -296,6 +296,11 @@ struct ForceLoopParams {
 /// only: the motor never reels while the person is tethered (DESIGN §9.10).
 struct ReleaseBoostParams {
   double torque_Nm = 0.0;  ///< 0 = off (the seed)
+  /// > 0: the boost is torque_Nm × (set force / this), at most torque_Nm: the
+  /// tension to shed grows with the set force, and a boost sized for a high
+  /// one throws the spool ahead of the person at a low one (slack cable).
+  /// 0: torque_Nm at every force.
+  double reference_force_N = 0.0;
   double time_s = 0.04;    ///< at most this long after the step ends
   /// With a fresh load cell the boost ends early once the tension is below
   /// this (the cable must not be driven slack).

@@ -179,6 +179,8 @@ void visit_params(P& p, V& v) {
   v.section("release_boost", [&] {
     auto& r = p.release_boost;
     v.real("torque_Nm", r.torque_Nm, closed(0, 10), "N·m", "ours: forward unwinding at release (0 = the seed)");
+    v.real("reference_force_N", r.reference_force_N, closed(0, 1000), "N",
+           "ours: the boost is torque_Nm from this set force on, in proportion below it (0 = at every force)");
     v.real("time_s", r.time_s, closed(0, 0.2), "s", "ours (Table 3.2 termination 113 ms)");
     v.real("end_tension_N", r.end_tension_N, closed(0, 100), "N", "ours (Table 3.3 residual 4.5 N)");
     v.real("overspeed_rad_s", r.overspeed_rad_s, above_upto(0, 1000), "rad/s", "ours");
