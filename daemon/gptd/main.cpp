@@ -34,6 +34,7 @@
 #include "gpt/core/operator_params.hpp"
 #include "gpt/core/params_fields.hpp"
 #include "gpt/dds/bridge.hpp"
+#include "gpt/rt/rt.hpp"
 #include "gpt/gptd/devices.hpp"
 #include "gpt/gptd/script.hpp"
 #include "gpt/plant/scenario.hpp"
@@ -58,6 +59,8 @@ constexpr int kExitUsage = 2;     // bad command line
 constexpr int kExitBadInput = 3;  // bad configuration, scenario or recording directory
 constexpr int kExitBackend = 4;   // no usable backend, or it failed to configure/activate/run
 constexpr int kExitScriptRejected = 5;  // the core rejected a command of the scenario's script
+// The drivers' I/O threads run this far below daemon.rt_priority (gpt/rt/rt.hpp).
+constexpr int kIoPriorityBelowControl = 10;
 
 constexpr const char* kFooter =
     "Exit codes: 0 ok (also after SIGTERM/SIGINT), 1 other/internal or recording error, 2 bad command line, "
@@ -375,6 +378,9 @@ int main(int argc, char** argv) {
     return kExitBackend;
   }
   gpt::DeviceSet& devices = *rig.devices;
+  // The drivers' I/O threads run at SCHED_FIFO 10 below the control thread
+  // (gpt/rt/rt.hpp) in real time; in virtual time nothing is raised.
+  gpt::rt::set_io_thread_priority(fast ? 0 : std::max(1, cfg.daemon.rt_priority - kIoPriorityBelowControl));
   {
     std::size_t which = 0;
     if (const auto s = devices.start(&which); s != gpt::BackendStatus::kOk) {
@@ -574,6 +580,13 @@ int main(int argc, char** argv) {
     if (bridge) bridge->set_rt_status(rtbuf, loop.rt_result().degraded());
     if (loop.rt_result().degraded()) spdlog::warn("control thread: {}", rtbuf);
     else spdlog::info("control thread: {}", rtbuf);
+    // Devices start their I/O threads in start(); a reconnect starts them again.
+    if (gpt::rt::io_threads_refused() > 0)
+      spdlog::warn("driver I/O threads: SCHED_FIFO {} refused for {} of {} (they run at SCHED_OTHER)",
+                   gpt::rt::io_thread_priority(), gpt::rt::io_threads_refused(),
+                   gpt::rt::io_threads_refused() + gpt::rt::io_threads_raised());
+    else if (gpt::rt::io_threads_raised() > 0)
+      spdlog::info("driver I/O threads: {} at SCHED_FIFO {}", gpt::rt::io_threads_raised(), gpt::rt::io_thread_priority());
     spdlog::info("control loop t0: CLOCK_MONOTONIC {:.6f} s (t_s = 0)", static_cast<double>(loop.t0_ns()) * 1e-9);
   }
   gpt::runtime::notify_ready(fast ? "running (virtual time)" : "running");

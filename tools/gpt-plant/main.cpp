@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   std::string scenario_file, link_dir, truth_file, side = "left", actuators = "mcu";
   double duration_s = -1.0, wait_host_s = 30.0;
   int api_mode = 2;
+  int rt_priority = 60;  // below the daemon's control (80) and I/O (70) threads on a shared machine
   long long encoder_offset = 0xFFFFF000LL;  // the 32-bit counter wraps ~1 rev after the start
   bool quiet = false;
   std::string t0_file;
@@ -109,6 +110,10 @@ int main(int argc, char** argv) {
   app.add_option("--encoder-offset", encoder_offset, "added to the microcontroller's 32-bit encoder counter");
   app.add_option("--daemon-t0-file", t0_file,
                  "file that will hold the daemon's loop t0 (CLOCK_MONOTONIC s): plant time = daemon time");
+  app.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority of the plant's loop, the rig's own hardware, so that the host's load "
+                 "cannot stall it (0 = SCHED_OTHER; refused without CAP_SYS_NICE, then it runs on and says so)")
+      ->check(CLI::Range(0, 99));
   app.add_flag("--quiet", quiet, "no progress lines");
   try {
     app.parse(argc, argv);
@@ -234,6 +239,16 @@ int main(int argc, char** argv) {
     mcu.remove();
     if (can) can->remove();
     return g_stop ? 0 : 5;
+  }
+  if (rt_priority > 0) {
+    gpt::rt::RtRequest req;
+    req.priority = rt_priority;
+    req.lock_memory = false;
+    req.prefault_stack_bytes = 0;
+    const gpt::rt::RtResult r = gpt::rt::setup_control_thread_rt(req);
+    if (!r.sched_ok)
+      std::fprintf(stderr, "gpt-plant: SCHED_FIFO %d refused (%s): the plant runs at SCHED_OTHER\n", rt_priority,
+                   std::strerror(r.sched_errno));
   }
   std::int64_t t0_ns = gpt::rt::monotonic_ns();
   if (!t0_file.empty()) {

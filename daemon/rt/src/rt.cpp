@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <sys/mman.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +15,34 @@
 #endif
 
 namespace gpt::rt {
+
+namespace {
+std::atomic<int> g_io_priority{0};
+std::atomic<unsigned> g_io_raised{0};
+std::atomic<unsigned> g_io_refused{0};
+}  // namespace
+
+void set_io_thread_priority(int priority) noexcept {
+  g_io_priority.store(priority < 0 ? 0 : (priority > 99 ? 99 : priority), std::memory_order_release);
+}
+
+int io_thread_priority() noexcept { return g_io_priority.load(std::memory_order_acquire); }
+
+bool enter_io_thread() noexcept {
+  const int prio = io_thread_priority();
+  if (prio <= 0) return true;
+  sched_param sp{};
+  sp.sched_priority = prio;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0) {
+    g_io_raised.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
+  g_io_refused.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+unsigned io_threads_raised() noexcept { return g_io_raised.load(std::memory_order_relaxed); }
+unsigned io_threads_refused() noexcept { return g_io_refused.load(std::memory_order_relaxed); }
 
 // [control thread]
 void prefault_stack(std::uint32_t bytes) noexcept {

@@ -263,7 +263,10 @@ BackendStatus ComediDevice::do_activate() {
   motor_A_.store(0.0);
   seen_samples_ = 0;
   stop_.store(false);
-  io_ = std::thread([this] { io_loop(); });
+  io_ = std::thread([this] {
+    (void)rt::enter_io_thread();  // below the control thread (gpt/rt/rt.hpp)
+    io_loop();
+  });
   return BackendStatus::kOk;
 }
 

@@ -169,7 +169,10 @@ BackendStatus McuDevice::do_activate() {
   command_.write(ActuatorCommand{});
   disconnected_.store(false, std::memory_order_release);
   stop_.store(false, std::memory_order_release);
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    (void)rt::enter_io_thread();  // below the control thread (gpt/rt/rt.hpp)
+    run();
+  });
   return BackendStatus::kOk;
 }
 

@@ -6,6 +6,9 @@
 
 #include "test_files.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -478,4 +481,36 @@ TEST(RtSetup, DescribesWhatWasRefused) {
   const RtResult skipped = setup_control_thread_rt(none);
   EXPECT_FALSE(skipped.requested);
   EXPECT_FALSE(skipped.degraded());
+}
+
+TEST(RtSetup, DriverIoThreadsRunBelowTheControlThreadWhenAsked) {
+  // Priority 0 (the default): an I/O thread stays SCHED_OTHER.
+  gpt::rt::set_io_thread_priority(0);
+  int policy = -1;
+  sched_param sp{};
+  std::thread([&] {
+    EXPECT_TRUE(gpt::rt::enter_io_thread());
+    pthread_getschedparam(pthread_self(), &policy, &sp);
+  }).join();
+  EXPECT_EQ(policy, SCHED_OTHER);
+  // Asked for SCHED_FIFO 70: raised where the kernel allows it, else counted as refused.
+  gpt::rt::set_io_thread_priority(70);
+  EXPECT_EQ(gpt::rt::io_thread_priority(), 70);
+  const unsigned raised0 = gpt::rt::io_threads_raised(), refused0 = gpt::rt::io_threads_refused();
+  bool ok = false;
+  std::thread([&] {
+    ok = gpt::rt::enter_io_thread();
+    pthread_getschedparam(pthread_self(), &policy, &sp);
+  }).join();
+  gpt::rt::set_io_thread_priority(0);
+  if (!ok) {
+    EXPECT_EQ(gpt::rt::io_threads_refused(), refused0 + 1);
+    GTEST_SKIP() << "SCHED_FIFO refused here (no CAP_SYS_NICE / RLIMIT_RTPRIO): the refusal is counted";
+  }
+  EXPECT_EQ(gpt::rt::io_threads_raised(), raised0 + 1);
+  EXPECT_EQ(policy, SCHED_FIFO);
+  EXPECT_EQ(sp.sched_priority, 70);
+  gpt::rt::set_io_thread_priority(150);  // clamped to the kernel's range
+  EXPECT_EQ(gpt::rt::io_thread_priority(), 99);
+  gpt::rt::set_io_thread_priority(0);
 }

@@ -242,7 +242,10 @@ BackendStatus CanopenDevice::do_configure() {
   torque_.store(0);
   read_updates_ = 0;
   stop_.store(false);
-  io_ = std::thread([this, base] { io_loop(base); });
+  io_ = std::thread([this, base] {
+    (void)rt::enter_io_thread();  // below the control thread (gpt/rt/rt.hpp)
+    io_loop(base);
+  });
   // Bring-up: every SDO may take its timeout, then NMT start and the 402 steps.
   const double budget = 30 * c_.sdo_timeout_s + c_.bringup_timeout_s + 0.5;
   if (wait_for([](const CanopenStats& s) { return s.phase == Phase::kReady; }, budget)) {

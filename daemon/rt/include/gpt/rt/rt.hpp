@@ -1,8 +1,12 @@
 // gpt/rt/rt.hpp — real-time setup of the control thread and its clock.
 //
-// Only the control thread is raised to SCHED_FIFO (pthread_setschedparam on
-// itself), never the process: DDS and logging threads must stay SCHED_OTHER
-// (NOTES "systemd 252"). Memory is locked (mlockall MCL_CURRENT|MCL_FUTURE)
+// Only the control thread and the drivers' I/O threads are raised to
+// SCHED_FIFO (pthread_setschedparam on each itself), never the process: DDS
+// and logging threads must stay SCHED_OTHER (NOTES "systemd 252"). The I/O
+// threads (serial radio, microcontroller link, CAN drive, DAQ) sit below the
+// control thread: a rig's other processes must not make them miss the
+// drive's RPDO deadline or the radio's frames, and they must never delay a
+// tick. Memory is locked (mlockall MCL_CURRENT|MCL_FUTURE)
 // and the stack prefaulted so the loop never page-faults. When the kernel
 // refuses (no CAP_SYS_NICE/LimitRTPRIO, no CAP_IPC_LOCK/LimitMEMLOCK), the
 // daemon runs anyway, flagged `degraded` (LinuxCNC's stance, STYLE.md).
@@ -39,6 +43,20 @@ struct RtResult {
 /// [control thread] Call from the control thread itself, before its loop.
 /// Never throws; reports what the kernel refused.
 RtResult setup_control_thread_rt(const RtRequest& req) noexcept;
+
+/// SCHED_FIFO priority for the drivers' I/O threads (1..99), set by the
+/// daemon before its devices start; 0 (the default, also in tests and in
+/// virtual time): they stay SCHED_OTHER. Thread-safe.
+void set_io_thread_priority(int priority) noexcept;
+int io_thread_priority() noexcept;
+
+/// [driver I/O thread] First thing on a driver's I/O thread: raise it to
+/// io_thread_priority(), if any. False when the kernel refused (counted in
+/// io_threads_refused(); the thread then runs on at SCHED_OTHER).
+bool enter_io_thread() noexcept;
+/// I/O threads raised / refused since the start.
+unsigned io_threads_raised() noexcept;
+unsigned io_threads_refused() noexcept;
 
 /// [control thread] Touch `bytes` of stack so later use never faults.
 void prefault_stack(std::uint32_t bytes) noexcept;
