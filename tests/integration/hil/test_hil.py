@@ -97,6 +97,15 @@ def test_trial_matches_in_process(tmp_path):
     assert abs(sb["onset_s"] - sa["onset_s"]) <= 0.030, (sa, sb)
     assert abs(sb["termination_s"] - sa["termination_s"]) <= 0.030, (sa, sb)
     assert abs(sb["force_N"] - sa["force_N"]) <= 0.10 * sa["force_N"], (sa, sb)
+    # The drivers' I/O threads (radio, microcontroller link) ask for SCHED_FIFO
+    # below the control thread; gptd says whether it got it.
+    log = gptd_log(out)
+    io = re.search(r"driver I/O threads: (\d+) at SCHED_FIFO (\d+)|driver I/O threads: SCHED_FIFO (\d+) refused", log)
+    assert io, "gptd names its drivers' I/O threads' scheduling"
+    ctl = re.search(r"control thread: SCHED_FIFO priority (\d+)", log)
+    if io.group(1) is not None:
+        assert int(io.group(1)) >= 2, io.group(0)          # radio and microcontroller link
+        assert ctl and int(io.group(2)) < int(ctl.group(1)), (io.group(0), ctl and ctl.group(0))
 
     qa, qb = stride_sequences(a), stride_sequences(b)
     assert qa and qb
