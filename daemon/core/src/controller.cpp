@@ -94,8 +94,7 @@ struct Controller::Impl {
     ramp_on = false;
     early_on = false;
     onset_missed = false;
-    taking_back = false;
-    resuming = false;
+    shaping = Shaping::kNone;
     scale = 1.0;
     early_off = false;
     early_off_checked = false;
@@ -190,19 +189,18 @@ struct Controller::Impl {
       e.force_N = supervisor.next_resist_force_N();
       e.restart_ramp = !ramp_on;  // §3.3.3 ramp from 0 A on the first tick
       early = true;
-      taking_back = false;
-      resuming = false;
+      shaping = Shaping::kNone;
       scale = 1.0;
     } else if (s == State::kResisting && d.restart_ramp && ramp_on) {
       e.restart_ramp = false;  // Resisting entered: the early ramp runs on
     } else if (ramp_on && s == State::kNonResisting && d.brake == BrakeMode::kOff) {
-      taking_back = true;  // taken back: the force falls linearly over t_r (DESIGN §9.8)
+      shaping = Shaping::kTakingBack;  // the force falls linearly over t_r (DESIGN §9.8)
     }
     // The take-back scales the early ramp's force down to 0 over t_r; a
     // Resisting that begins meanwhile scales it back up over t_r from where
     // it is (no 0 A gap, no step), the brake's ramp running on throughout.
     const double step = ramp_s > 0.0 ? dt / ramp_s : 1.0;
-    if (taking_back) {
+    if (shaping == Shaping::kTakingBack) {
       if (s == State::kNonResisting && d.brake == BrakeMode::kOff) {
         scale -= step;
         if (scale > 0.0) {
@@ -211,34 +209,33 @@ struct Controller::Impl {
           e.restart_ramp = false;
           early = true;
         } else {
-          taking_back = false;  // done: the brake is off (e = d)
+          shaping = Shaping::kNone;  // done: the brake is off (e = d)
           scale = 1.0;
         }
       } else if (s == State::kResisting && d.brake == BrakeMode::kResist) {
-        taking_back = false;
-        resuming = true;
+        shaping = Shaping::kResuming;  // from this tick on, below
       } else {
-        taking_back = false;  // Stop, a fault, a release: the supervisor's decision alone
+        shaping = Shaping::kNone;  // Stop, a fault, a release: the supervisor's decision alone
         scale = 1.0;
       }
     }
-    if (resuming) {
+    if (shaping == Shaping::kResuming) {
       if (s == State::kResisting && d.brake == BrakeMode::kResist) {
         scale += step;
         if (scale >= 1.0) {
           scale = 1.0;
-          resuming = false;
+          shaping = Shaping::kNone;
         }
         e.force_N = d.force_N * scale;
         e.restart_ramp = false;
       } else {
-        resuming = false;
+        shaping = Shaping::kNone;
         scale = 1.0;
       }
     }
     if (s == State::kResisting) onset_missed = false;
     ramp_on = on_now;
-    early_on = on_now || taking_back;
+    early_on = on_now || shaping == Shaping::kTakingBack;
     // Early release.
     if (s != State::kResisting && s != State::kResistingTimer) {
       early_off = false;
@@ -280,8 +277,11 @@ struct Controller::Impl {
   bool ramp_on = false;            ///< the early onset ramp ran on the last tick
   bool early_on = false;           ///< ... or its take-back: the brake was on ahead of the state
   bool onset_missed = false;       ///< this step's predicted Resisting has been judged late
-  bool taking_back = false;        ///< an early ramp is being taken back
-  bool resuming = false;           ///< Resisting began during a take-back: the force comes back
+  /// What shapes the early ramp's force after its tick: nothing, its take-back
+  /// (the predicted Resisting did not come), or its resumption (Resisting
+  /// began during the take-back: the force comes back from where it is).
+  enum class Shaping : std::uint8_t { kNone, kTakingBack, kResuming };
+  Shaping shaping = Shaping::kNone;
   double scale = 1.0;              ///< share of the force during a take-back or its resumption
   bool early_off = false;          ///< this resisted step's brake was released early
   bool early_off_checked = false;  ///< ... and whether its toe-off came has been judged
