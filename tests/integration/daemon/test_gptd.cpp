@@ -833,6 +833,15 @@ TEST(GptdSystemd, UnitVerifiesWithoutWarnings) {
       EXPECT_EQ(l.find("CPUSchedulingPolicy"), std::string::npos) << l;
     }
   }
+  // The backend comes from GPTD_BACKEND (--sim by default); the site's
+  // gptd.env, read after the defaults, can clear it on a rig.
+  const auto def = unit.find("Environment=\"GPTD_BACKEND=--sim\"");
+  const auto env = unit.find("EnvironmentFile=-/usr/local/etc/gptd/gptd.env");
+  const auto exec = unit.find("ExecStart=" + kGptd + " $GPTD_BACKEND --config ");
+  ASSERT_NE(def, std::string::npos);
+  ASSERT_NE(env, std::string::npos);
+  EXPECT_LT(def, env) << "gptd.env must come after the defaults to override them";
+  EXPECT_NE(exec, std::string::npos) << "ExecStart takes the backend from $GPTD_BACKEND";
 }
 
 TEST(GptdSystemd, NotifyReadyWatchdogAndStallStopsThePings) {
