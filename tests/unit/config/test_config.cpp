@@ -91,8 +91,9 @@ TEST(Config, DeviceEntriesRefuseTextTheCanonicalYamlCannotKeep) {
 
 TEST(Config, DeviceTextWithControlCharactersKeepsItsCanonicalYaml) {
   // A lone carriage return does not end a line for yaml-cpp's scanner, so it
-  // stays inside the plain scalar; written plain it was read back as another
-  // text (a fuzz_config finding). Such text now goes out quoted with escapes.
+  // stays inside the plain scalar; written plain it would be read back as
+  // another text. Text with a control character goes out quoted with escapes,
+  // and the canonical YAML of the canonical YAML is the same text.
   for (const char* value : {"wearable  \r\r\r  # c", "wearable\r\r", "wear\table \x01 x"}) {
     const std::string text = std::string("daemon:\n  backend: rig\ndevices:\n  - type: mock\n    name: ") + value + "\n";
     const gpt::config::Config c = gpt::config::load_string(text, "site.yaml");
