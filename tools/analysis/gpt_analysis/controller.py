@@ -88,13 +88,18 @@ def _last_edge(t: np.ndarray, ev: np.ndarray) -> np.ndarray:
     return np.where(k >= 0, ev[np.maximum(k, 0)] if len(ev) else -np.inf, -np.inf)
 
 
+def _intended_N(t: np.ndarray, des: np.ndarray, e) -> float:
+    """The intended force of an episode: the largest ``force_des_N`` while its brake was on."""
+    on = (t >= e.t_activate_s - 1e-9) & (t < e.t_release_s - 1e-9)
+    return float(des[on].max()) if on.any() else 0.0
+
+
 def _half_force_times(t: np.ndarray, des: np.ndarray, force: np.ndarray, counted: list) -> dict:
     """Per counted step: intended onset → force at half the intended force, and intended
     termination → force below it for good (the module's docstring)."""
     rise, fall = [], []
     for e in counted:
-        on = (t >= e.t_activate_s - 1e-9) & (t < e.t_release_s - 1e-9)
-        intended = float(des[on].max()) if on.any() else 0.0
+        intended = _intended_N(t, des, e)
         if not intended > 0.0:
             continue
         seg = (t >= e.t_activate_s - 1e-9) & (t <= e.t_termination_s + 1e-9)
@@ -119,8 +124,7 @@ def trial_figures(trial: Trial, ver: TrialVerification, force: np.ndarray, resid
     for e in ver.episodes:
         if e.kind != "step" or len(e.samples_N) == 0:
             continue
-        on = (t >= e.t_activate_s - 1e-9) & (t < e.t_release_s - 1e-9)
-        intended = float(des[on].max()) if on.any() else 0.0
+        intended = _intended_N(t, des, e)
         if run_max <= 0 or intended < FULL_FORCE_SHARE * run_max:
             continue
         seg = e.samples_N[~np.isnan(e.samples_N)]
