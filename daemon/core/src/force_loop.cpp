@@ -58,7 +58,6 @@ void ForceLoop::reset() noexcept {
   was_resisting_ = false;
   boost_until_s_ = -1.0;
   boost_omega_rad_s_ = 0.0;
-  boost_Nm_ = 0.0;
   resist_force_N_ = 0.0;
   trim_T_N_ = 0.0;
   omega_lp_rad_s_ = 0.0;
@@ -147,9 +146,6 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
     if (rb_.torque_Nm > 0.0 && rb_.time_s > 0.0) {
       boost_until_s_ = in.t_s + rb_.time_s;
       boost_omega_rad_s_ = fin(in.omega_rad_s) ? in.omega_rad_s : 0.0;
-      boost_Nm_ = rb_.torque_Nm;
-      if (rb_.reference_force_N > 0.0 && resist_force_N_ < rb_.reference_force_N)
-        boost_Nm_ = rb_.torque_Nm * std::max(0.0, resist_force_N_) / rb_.reference_force_N;
     }
   }
   if (in.resist && !was_resisting_) {
@@ -262,7 +258,10 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
       if (shed_T < rb_.end_tension_N || w > boost_omega_rad_s_ + rb_.overspeed_rad_s) {
         boost_until_s_ = -1.0;
       } else {
-        motor += boost_Nm_;
+        // In proportion to the step's set force below reference_force_N.
+        const double ref = rb_.reference_force_N;
+        motor += ref > 0.0 && resist_force_N_ < ref ? rb_.torque_Nm * std::max(0.0, resist_force_N_) / ref
+                                                     : rb_.torque_Nm;
       }
     } else if (dc_.torque_Nm > 0.0) {
       const double w = fin(in.omega_rad_s) ? in.omega_rad_s : 0.0;

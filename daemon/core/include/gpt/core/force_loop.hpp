@@ -119,7 +119,6 @@ class ForceLoop {
   bool was_resisting_ = false;
   double boost_until_s_ = -1.0;
   double boost_omega_rad_s_ = 0.0;  ///< shaft speed when the step ended
-  double boost_Nm_ = 0.0;           ///< the running boost (release_boost.reference_force_N)
   double resist_force_N_ = 0.0;     ///< the running (or last) step's largest set force
   double trim_T_N_ = 0.0;           ///< low-passed tension of the trim
   double omega_lp_rad_s_ = 0.0;     ///< ω̄ of the drag compensation's damping
