@@ -150,6 +150,9 @@ Reader::Reader(YAML::Node node, std::string file, std::string path, ErrorList& e
     issue_at(node_, path_, "must be a mapping of keys");
     node_ = YAML::Node(YAML::NodeType::Map);
   }
+  for (const auto& kv : node_) {
+    entries_.push_back({kv.first.IsScalar() ? kv.first.Scalar() : std::string(), kv.first, kv.second, false});
+  }
 }
 
 std::string Reader::sub(const char* key) const { return path_.empty() ? std::string(key) : path_ + "." + key; }
@@ -216,22 +219,29 @@ bool Reader::check_texts() {
 
 bool Reader::has(const char* key) const { return node_.IsMap() && at(key).IsDefined(); }
 
-// yaml-cpp's non-const operator[] inserts a (key, undefined value) pair for a
-// key the mapping lacks, and even a found key costs a node for the
-// comparison; those nodes live as long as the whole document. Every loader
-// asks for every key it knows, so a scenario of N script commands held
-// ~100 dead nodes per command (~5 KB) until loading ended. The const
-// operator[] only reads.
-YAML::Node Reader::at(const char* key) const { return std::as_const(node_)[key]; }
+// The pairs are indexed once, when the reader is made. yaml-cpp's own lookup
+// (operator[]) compares the key with every key of the mapping by converting
+// each one to a new string, and the non-const operator[] also inserts a
+// (key, undefined value) pair for a key the mapping lacks, a node that lives
+// as long as the whole document. Every loader asks for every key it knows,
+// so that cost grew with (keys asked) × (keys present).
+YAML::Node Reader::at(const char* key) const {
+  for (const Entry& e : entries_) {
+    if (e.key == key) return e.value;
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
 
 YAML::Node Reader::lookup(const char* key, bool required) {
-  used_.insert(key);
-  YAML::Node n = at(key);
-  if (!n.IsDefined()) {
-    if (required) issue_at(node_, sub(key), "required key is missing");
-    return YAML::Node(YAML::NodeType::Undefined);
+  const Entry* first = nullptr;
+  for (Entry& e : entries_) {
+    if (e.key != key) continue;
+    if (first == nullptr) first = &e;
+    e.used = true;
   }
-  return n;
+  if (first != nullptr) return first->value;
+  if (required) issue_at(node_, sub(key), "required key is missing");
+  return YAML::Node(YAML::NodeType::Undefined);
 }
 
 bool Reader::check_range(const YAML::Node& n, const std::string& p, double v, Range r) {
@@ -301,10 +311,7 @@ bool Reader::get(const char* key, int& out, Range r) {
   return true;
 }
 bool Reader::opt(const char* key, int& out, Range r) {
-  if (!has(key)) {
-    used_.insert(key);
-    return false;
-  }
+  if (!has(key)) return false;
   return get(key, out, r);
 }
 
@@ -326,10 +333,7 @@ bool Reader::get(const char* key, bool& out) {
   return true;
 }
 bool Reader::opt(const char* key, bool& out) {
-  if (!has(key)) {
-    used_.insert(key);
-    return false;
-  }
+  if (!has(key)) return false;
   return get(key, out);
 }
 
@@ -349,10 +353,7 @@ bool Reader::get(const char* key, std::string& out) {
   return true;
 }
 bool Reader::opt(const char* key, std::string& out) {
-  if (!has(key)) {
-    used_.insert(key);
-    return false;
-  }
+  if (!has(key)) return false;
   return get(key, out);
 }
 
@@ -371,10 +372,7 @@ bool Reader::get_enum(const char* key, int& out, const std::vector<std::string>&
   return false;
 }
 bool Reader::opt_enum(const char* key, int& out, const std::vector<std::string>& names) {
-  if (!has(key)) {
-    used_.insert(key);
-    return false;
-  }
+  if (!has(key)) return false;
   return get_enum(key, out, names);
 }
 
@@ -451,9 +449,8 @@ bool Reader::opt_names(const char* key, std::vector<std::string>& out, const std
 }
 
 void Reader::finish() {
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string k = it->first.Scalar();
-    if (!used_.count(k)) issue_at(it->first, sub(k.c_str()), "unknown key");
+  for (const Entry& e : entries_) {
+    if (!e.used) issue_at(e.key_node, sub(e.key.c_str()), "unknown key");
   }
 }
 

@@ -13,7 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <limits>
-#include <set>
+#include <vector>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -123,6 +123,14 @@ class Reader {
   void finish();
 
  private:
+  /// One pair of the mapping, in document order. A key that is not a
+  /// scalar has an empty `key` and matches no lookup (finish() names it).
+  struct Entry {
+    std::string key;
+    YAML::Node key_node;
+    YAML::Node value;
+    bool used = false;
+  };
   YAML::Node lookup(const char* key, bool required);
   YAML::Node at(const char* key) const;  ///< read-only lookup (adds nothing to the document)
   void issue_at(const YAML::Node& n, const std::string& path, const std::string& msg);
@@ -134,7 +142,7 @@ class Reader {
   std::string file_;
   std::string path_;
   ErrorList* errs_;
-  std::set<std::string> used_;
+  std::vector<Entry> entries_;
   bool ok_ = true;
 };
 
