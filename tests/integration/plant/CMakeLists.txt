@@ -34,6 +34,14 @@ gpt_add_gtest(NAME gpt_fault_matrix_test
   LABELS integration
   TIMEOUT 600)
 target_compile_definitions(gpt_fault_matrix_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Walkers drawn at random over the ranges the scenario loader accepts, both
+# shipped configurations: the safety invariants on every tick.
+gpt_add_gtest(NAME gpt_random_walkers_test
+  SOURCES test_random_walkers.cpp
+  LIBS gpt_assembly gpt_plant gpt_core gpt_config
+  LABELS integration
+  TIMEOUT 300)
+target_compile_definitions(gpt_random_walkers_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Controller options beyond the seed: the verification scenarios with
 # config/gpt.yaml and config/gpt-plus.yaml side by side (docs/control-core.md).
 gpt_add_gtest(NAME gpt_control_options_test
