@@ -42,6 +42,14 @@ gpt_add_gtest(NAME gpt_random_walkers_test
   LABELS integration
   TIMEOUT 300)
 target_compile_definitions(gpt_random_walkers_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Every number of the field list at either end of its range over both
+# shipped configurations: the outputs stay bounded (DESIGN §9.3).
+gpt_add_gtest(NAME gpt_config_extremes_test
+  SOURCES test_config_extremes.cpp
+  LIBS gpt_assembly gpt_plant gpt_core gpt_config
+  LABELS integration
+  TIMEOUT 600)
+target_compile_definitions(gpt_config_extremes_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Controller options beyond the seed: the verification scenarios with
 # config/gpt.yaml and config/gpt-plus.yaml side by side (docs/control-core.md).
 gpt_add_gtest(NAME gpt_control_options_test
