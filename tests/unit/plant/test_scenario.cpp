@@ -400,7 +400,9 @@ TEST(ShippedScenarios, TrialTimingLeavesRoomForWalkDetachReelAndReturn) {
         ++starts;
       } else if (c.kind == gp::ScriptKind::kStop) {
         ASSERT_GE(start, 0.0);
-        if (!stop_mid_walk && !reel_attached) EXPECT_GE(c.t_s, start + walk_s) << "stop before the walk ends";
+        if (!stop_mid_walk && !reel_attached) {
+          EXPECT_GE(c.t_s, start + walk_s) << "stop before the walk ends";
+        }
         stop = c.t_s;
       } else if (c.kind == gp::ScriptKind::kReel) {
         ASSERT_GE(stop, 0.0);
