@@ -47,6 +47,30 @@ double uniform(std::mt19937_64& g, double lo, double hi) {
   return lo + (hi - lo) * static_cast<double>(g() >> 11) * 0x1.0p-53;
 }
 
+/// One to three faults of any kind the plant injects, at random times in
+/// the trial (docs/scenarios.md "faults"), with random durations, values
+/// and switch masks.
+std::string faults_yaml(std::mt19937_64& g, double stop_s) {
+  static const char* const kinds[] = {"radio_loss",   "radio_burst",  "switch_stuck_on", "switch_dead",
+                                      "motor_runaway", "encoder_glitch", "cable_snap",    "serial_unplug",
+                                      "radio_unplug", "wire_corrupt", "sensor_nan",      "can_unplug"};
+  std::ostringstream y;
+  y.precision(6);
+  y << "faults:\n";
+  const int n = 1 + static_cast<int>(g() % 3);
+  for (int i = 0; i < n; ++i) {
+    const std::string kind = kinds[g() % 12];
+    y << "  - {t_s: " << uniform(g, 1.0, stop_s) << ", kind: " << kind;
+    if (kind != "cable_snap") y << ", duration_s: " << uniform(g, 0.02, 3.0);
+    if (kind == "radio_loss" || kind == "wire_corrupt") y << ", value: " << uniform(g, 0.0, 1.0);
+    if (kind == "motor_runaway") y << ", value: " << -uniform(g, 0.05, 3.0);
+    if (kind == "encoder_glitch") y << ", value: " << (static_cast<long>(g() % 20001) - 10000 | 1);
+    if (kind == "switch_stuck_on" || kind == "switch_dead") y << ", mask: " << (1 + g() % 4095);
+    y << "}\n";
+  }
+  return y.str();
+}
+
 struct Draw {
   std::string yaml;
   double stop_s = 0.0;
@@ -59,7 +83,7 @@ struct Draw {
 /// later. The ranges are the loader's (plant/src/scenario.cpp) for the
 /// subject, narrower for the sensors (the Table 3.2 lags and the radio of
 /// §3.3.1 scaled up to about twice) and the force up to supervisor.max_force_N.
-Draw draw(std::mt19937_64& g, int index) {
+Draw draw(std::mt19937_64& g, int index, bool with_faults) {
   const double speed = uniform(g, 0.05, 3.0);
   const double step_m = uniform(g, 0.1, 1.5);
   const double cadence = std::clamp(60.0 * speed / step_m, 20.0, 200.0);
@@ -107,6 +131,7 @@ Draw draw(std::mt19937_64& g, int index) {
     << "  toe_switch_lead_s: " << uniform(g, -0.03, 0.03) << "\n"
     << "  toe_switch_lead_sd_s: " << uniform(g, 0.0, 0.02) << "\n"
     << "  load_cell_rate_Hz: " << ((g() & 1u) != 0 ? 62.5 : 0.0) << "\n"
+    << (with_faults ? faults_yaml(g, d.stop_s) : std::string())
     << "script:\n"
     << "  - {t_s: 1.0, command: start, subject: 0, force_N: " << force << "}\n"
     << "  - {t_s: " << d.stop_s << ", command: stop}\n";
@@ -131,25 +156,40 @@ struct Tally {
   double worst_wrong_leg_s = 0.0, worst_held_s = 0.0;
 };
 
-void check_run(const Draw& d, const Scenario& s, const core::Params& p, const char* config, Tally& t) {
+/// `faulted`: the scenario injects faults; then only what no fault may
+/// break is checked (§9.3 bounds, a plant that steps, Stop obeyed, §9.2 in
+/// Motor Error); a non_finite fault and Motor Error are the core's answers
+/// to some faults.
+void check_run(const Draw& d, const Scenario& s, const core::Params& p, const char* config, bool faulted,
+               Tally& t) {
   const RunResult rr = run_closed_loop(s, p);
   ++t.runs;
   const std::string what = std::string(config) + ", " + s.name + "\n" + d.yaml;
   EXPECT_EQ(rr.trials_started, 1) << what;
   EXPECT_EQ(rr.stats.failures, 0u) << "plant steps failed: " << what;
-  bool resisted = false;
+  bool resisted = false, was_motor_error = false;
   int violations = 0;
+  // A motor_runaway fault drives the plant's motor itself (the applied
+  // current the samples hold is then the fault's, whatever the core commands).
+  bool runaway = false;
+  for (const FaultEvent& f : s.faults) runaway |= f.kind == FaultKind::kMotorRunaway;
   for (const Sample& a : rr.samples) {
     const bool ok_outputs = std::isfinite(a.brake_cmd_A) && std::isfinite(a.motor_cmd_A) &&
                             std::isfinite(a.force_des_N) && a.brake_cmd_A >= 0.0 &&
                             a.brake_cmd_A <= p.brake.max_current_A + 1e-12 &&
-                            std::fabs(a.motor_cmd_A) <= p.motor.max_current_A + 1e-12 &&
+                            (runaway || std::fabs(a.motor_cmd_A) <= p.motor.max_current_A + 1e-12) &&
                             a.force_des_N <= p.supervisor.max_force_N + 1e-9;
-    const bool ok_faults = (a.faults & core::kFaultNonFinite) == 0 && a.state != core::State::kMotorError;
-    // Stop releases within the release time; nothing resists after it.
+    const bool ok_faults =
+        faulted || ((a.faults & core::kFaultNonFinite) == 0 && a.state != core::State::kMotorError);
+    // Stop releases within the release time; nothing resists after it. A
+    // Motor Error (a motor fault) holds the brake at its lock level instead
+    // and the motor at 0 from the tick after its entry (§9.2).
+    const bool motor_error = a.state == core::State::kMotorError;
     const bool ok_after_stop = a.t_s < d.stop_s + p.brake.release_time_s + 0.002 ||
-                               (a.brake_cmd_A == 0.0 && a.state != core::State::kResisting);
-    if (!(ok_outputs && ok_faults && ok_after_stop) && violations++ < 3) {
+                               (motor_error ? true : a.brake_cmd_A == 0.0 && a.state != core::State::kResisting);
+    const bool ok_motor_error = !motor_error || !was_motor_error || runaway || a.motor_cmd_A == 0.0;
+    was_motor_error = motor_error;
+    if (!(ok_outputs && ok_faults && ok_after_stop && ok_motor_error) && violations++ < 3) {
       ADD_FAILURE() << "t " << a.t_s << ": brake " << a.brake_cmd_A << " A, motor " << a.motor_cmd_A
                     << " A, desired " << a.force_des_N << " N, state " << static_cast<int>(a.state) << ", faults "
                     << a.faults << " — " << what;
@@ -157,6 +197,7 @@ void check_run(const Draw& d, const Scenario& s, const core::Params& p, const ch
     resisted |= a.state == core::State::kResisting;
   }
   if (resisted) ++t.resisted;
+  if (faulted) return;
   const Span wrong = wrong_leg_brake(rr.samples, 0.0, d.stop_s);
   const Span held = held_standing(rr.samples);
   t.worst_wrong_leg_s = std::max(t.worst_wrong_leg_s, wrong.longest_s);
@@ -173,32 +214,51 @@ void check_run(const Draw& d, const Scenario& s, const core::Params& p, const ch
       << "brake held on the standing person from t " << held.begin_s << " — " << what;
 }
 
-TEST(RandomWalkers, EveryAcceptedWalkerKeepsTheSafetyInvariants) {
-  constexpr int kWalkers = 40;
-  std::mt19937_64 g(20261216);
+Tally run_walkers(int walkers, std::uint64_t seed, bool with_faults, int& refused) {
+  std::mt19937_64 g(seed);
   const core::Params seed_cfg = config_params("gpt.yaml");
   const core::Params plus_cfg = config_params("gpt-plus.yaml");
   Tally t;
-  int refused = 0;
-  for (int i = 0; i < kWalkers;) {
-    const Draw d = draw(g, i);
+  refused = 0;
+  for (int i = 0; i < walkers;) {
+    const Draw d = draw(g, i, with_faults);
     Scenario s;
     try {
       s = load_scenario_string(d.yaml, "random-walker-" + std::to_string(i) + ".yaml",
                                gpt::gptd::script_check(seed_cfg));
-    } catch (const gpt::yamlcheck::LoadError&) {
+    } catch (const gpt::yamlcheck::LoadError& e) {
       ++refused;
-      ASSERT_LT(refused, 10 * kWalkers) << "the draw's ranges are mostly refused by the loader";
+      if (refused >= 10 * walkers) {
+        ADD_FAILURE() << "the draw's ranges are mostly refused by the loader, e.g.\n" << e.what() << d.yaml;
+        return t;
+      }
       continue;
     }
-    check_run(d, s, seed_cfg, "gpt.yaml", t);
-    check_run(d, s, plus_cfg, "gpt-plus.yaml", t);
+    check_run(d, s, seed_cfg, "gpt.yaml", with_faults, t);
+    check_run(d, s, plus_cfg, "gpt-plus.yaml", with_faults, t);
     ++i;
   }
+  return t;
+}
+
+TEST(RandomWalkers, EveryAcceptedWalkerKeepsTheSafetyInvariants) {
+  constexpr int kWalkers = 40;
+  int refused = 0;
+  const Tally t = run_walkers(kWalkers, 20261216, false, refused);
   std::printf("[random walkers] %d walkers (%d drawn and refused by the loader), %d runs, %d resisted; longest "
               "brake on the lifted resisted foot %.3f s, held on the standing person %.3f s\n",
               kWalkers, refused, t.runs, t.resisted, t.worst_wrong_leg_s, t.worst_held_s);
   EXPECT_GE(t.resisted, t.runs / 2) << "most random trials ask for a force the brake gives";
+}
+
+// The same walkers' kind of draw with one to three faults of any kind each.
+TEST(RandomWalkers, FaultsOnAcceptedWalkersKeepTheOutputsBounded) {
+  constexpr int kWalkers = 40;
+  int refused = 0;
+  const Tally t = run_walkers(kWalkers, 20261217, true, refused);
+  std::printf("[random walkers with faults] %d walkers (%d drawn and refused by the loader), %d runs, %d resisted\n",
+              kWalkers, refused, t.runs, t.resisted);
+  EXPECT_GT(t.runs, 0);
 }
 
 }  // namespace
