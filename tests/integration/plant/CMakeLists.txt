@@ -42,6 +42,9 @@ gpt_add_gtest(NAME gpt_random_walkers_test
   LABELS integration
   TIMEOUT 300)
 target_compile_definitions(gpt_random_walkers_test PRIVATE GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The same tests with 1000 walkers each (label soak, opt-in; about 5 minutes).
+add_test(NAME RandomWalkers.Soak COMMAND gpt_random_walkers_test)
+set_tests_properties(RandomWalkers.Soak PROPERTIES LABELS soak TIMEOUT 3600 ENVIRONMENT "GPT_RANDOM_WALKERS=1000")
 # Every number of the field list at either end of its range over both
 # shipped configurations: the outputs stay bounded (DESIGN §9.3).
 gpt_add_gtest(NAME gpt_config_extremes_test

@@ -17,13 +17,16 @@
 //        beyond the radio-loss bound of docs/safety.md (320 ms);
 //   no Motor Error without a motor fault (the §3.3.4 speed check on a walk).
 // A walker the loader refuses (a flight phase, a swing too short) is drawn
-// again; the count of refusals is printed beside the figures.
+// again; the count of refusals is printed beside the figures. The suite
+// draws 40 walkers per test; GPT_RANDOM_WALKERS=N draws N (the soak label
+// runs 1000).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <sstream>
 #include <string>
@@ -214,6 +217,14 @@ void check_run(const Draw& d, const Scenario& s, const core::Params& p, const ch
       << "brake held on the standing person from t " << held.begin_s << " — " << what;
 }
 
+/// GPT_RANDOM_WALKERS, when set, overrides the suite's count (the soak run).
+int walker_count(int suite) {
+  const char* v = std::getenv("GPT_RANDOM_WALKERS");
+  if (v == nullptr || *v == '\0') return suite;
+  const int n = std::atoi(v);
+  return n > 0 ? n : suite;
+}
+
 Tally run_walkers(int walkers, std::uint64_t seed, bool with_faults, int& refused) {
   std::mt19937_64 g(seed);
   const core::Params seed_cfg = config_params("gpt.yaml");
@@ -242,22 +253,22 @@ Tally run_walkers(int walkers, std::uint64_t seed, bool with_faults, int& refuse
 }
 
 TEST(RandomWalkers, EveryAcceptedWalkerKeepsTheSafetyInvariants) {
-  constexpr int kWalkers = 40;
+  const int walkers = walker_count(40);
   int refused = 0;
-  const Tally t = run_walkers(kWalkers, 20261216, false, refused);
+  const Tally t = run_walkers(walkers, 20261216, false, refused);
   std::printf("[random walkers] %d walkers (%d drawn and refused by the loader), %d runs, %d resisted; longest "
               "brake on the lifted resisted foot %.3f s, held on the standing person %.3f s\n",
-              kWalkers, refused, t.runs, t.resisted, t.worst_wrong_leg_s, t.worst_held_s);
+              walkers, refused, t.runs, t.resisted, t.worst_wrong_leg_s, t.worst_held_s);
   EXPECT_GE(t.resisted, t.runs / 2) << "most random trials ask for a force the brake gives";
 }
 
 // The same walkers' kind of draw with one to three faults of any kind each.
 TEST(RandomWalkers, FaultsOnAcceptedWalkersKeepTheOutputsBounded) {
-  constexpr int kWalkers = 40;
+  const int walkers = walker_count(40);
   int refused = 0;
-  const Tally t = run_walkers(kWalkers, 20261217, true, refused);
+  const Tally t = run_walkers(walkers, 20261217, true, refused);
   std::printf("[random walkers with faults] %d walkers (%d drawn and refused by the loader), %d runs, %d resisted\n",
-              kWalkers, refused, t.runs, t.resisted);
+              walkers, refused, t.runs, t.resisted);
   EXPECT_GT(t.runs, 0);
 }
 
