@@ -191,12 +191,19 @@ void walk_texts(const YAML::Node& n, const std::string& path, Report& report, in
     }
     case YAML::NodeType::Map:
       for (const auto& kv : n) {
-        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
-        if (kv.first.IsScalar()) {
-          if (const std::string why = text_problem(key); !why.empty()) {
-            report(kv.first, path, "key " + why);
-            continue;  // the key itself cannot be named in the path
-          }
+        // A key is a name: an empty key (`~: x`) or a list or mapping as a
+        // key (YAML's complex keys, `[]: x`, `? {a: 1}`) has no text, and
+        // yaml-cpp cannot read back the form its emitter writes for the latter.
+        if (!kv.first.IsScalar()) {
+          report(kv.first, path,
+                 kv.first.IsNull() ? "key is empty: a key must be a name (text)"
+                                   : "key must be a name (text), not a list or mapping");
+          continue;
+        }
+        const std::string& key = kv.first.Scalar();
+        if (const std::string why = text_problem(key); !why.empty()) {
+          report(kv.first, path, "key " + why);
+          continue;  // the key itself cannot be named in the path
         }
         walk_texts(kv.second, path + "." + key, report, depth + 1);
       }

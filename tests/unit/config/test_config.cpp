@@ -89,6 +89,26 @@ TEST(Config, DeviceEntriesRefuseTextTheCanonicalYamlCannotKeep) {
   EXPECT_NE(e.find("test.yaml:6:5: devices[0]: key is not valid UTF-8"), std::string::npos) << e;
 }
 
+// A key in a device entry is a name. A list or mapping as a key (YAML's
+// complex keys) was kept, and yaml-cpp could not read back the `[]: ~` its
+// emitter wrote for it: the canonical YAML failed to load (fuzz_config,
+// regression-device-complex-key.yaml). An empty key has no name either.
+TEST(Config, DeviceEntryKeysMustBeNames) {
+  const std::string base = "daemon:\n  backend: rig\ndevices:\n  - type: mock\n    name: wearable\n";
+  std::string e = errors_of(base + "    opts:\n      - {a: 1, [x, y]: 2}\n");
+  EXPECT_NE(e.find("test.yaml:7:16: devices[0].opts[0]: key must be a name (text), not a list or mapping"),
+            std::string::npos) << e;
+  e = errors_of(base + "    ? {k: v}\n    : 3\n");
+  EXPECT_NE(e.find("devices[0]: key must be a name (text), not a list or mapping"), std::string::npos) << e;
+  e = errors_of(base + "    ~: 3\n");
+  EXPECT_NE(e.find("test.yaml:6:5: devices[0]: key is empty: a key must be a name (text)"), std::string::npos) << e;
+  // The fuzzer's input: a flow sequence left as a key after a comment line.
+  const std::string found =
+      "#ig\n\ndevices:\n- t(\xc2\xa7" "66 .,\xc2\xa7" "3.4.1):\n  - t$$$&$$(\xc2\xa7" "3.3, =.8.1):\n# codnievice s:\n  []";
+  e = errors_of(found);
+  EXPECT_NE(e.find("key must be a name (text), not a list or mapping"), std::string::npos) << e;
+}
+
 TEST(Config, DeviceTextWithControlCharactersKeepsItsCanonicalYaml) {
   // A lone carriage return does not end a line for yaml-cpp's scanner, so it
   // stays inside the plain scalar; written plain it would be read back as
