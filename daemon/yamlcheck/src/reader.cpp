@@ -176,6 +176,15 @@ void Reader::error(const std::string& message, const char* key) {
 }
 
 namespace {
+/// Why a mapping key that is not a scalar cannot be a key: a key is a name.
+/// An empty key (`~: x`) has none; nor has a list or mapping as a key
+/// (YAML's complex keys, `[]: x`, `? {a: 1}`), and yaml-cpp cannot read
+/// back the form its emitter writes for one.
+const char* key_not_a_name(const YAML::Node& key) {
+  return key.IsNull() ? "key is empty: a key must be a name (text)"
+                      : "key must be a name (text), not a list or mapping";
+}
+
 /// Depth-first over `n`: each scalar (keys too) that text_problem rejects.
 template <class Report>
 void walk_texts(const YAML::Node& n, const std::string& path, Report& report, int depth) {
@@ -191,13 +200,8 @@ void walk_texts(const YAML::Node& n, const std::string& path, Report& report, in
     }
     case YAML::NodeType::Map:
       for (const auto& kv : n) {
-        // A key is a name: an empty key (`~: x`) or a list or mapping as a
-        // key (YAML's complex keys, `[]: x`, `? {a: 1}`) has no text, and
-        // yaml-cpp cannot read back the form its emitter writes for the latter.
         if (!kv.first.IsScalar()) {
-          report(kv.first, path,
-                 kv.first.IsNull() ? "key is empty: a key must be a name (text)"
-                                   : "key must be a name (text), not a list or mapping");
+          report(kv.first, path, key_not_a_name(kv.first));
           continue;
         }
         const std::string& key = kv.first.Scalar();
@@ -457,7 +461,12 @@ bool Reader::opt_names(const char* key, std::vector<std::string>& out, const std
 
 void Reader::finish() {
   for (const Entry& e : entries_) {
-    if (!e.used) issue_at(e.key_node, sub(e.key.c_str()), "unknown key");
+    if (e.used) continue;
+    if (!e.key_node.IsScalar()) {
+      issue_at(e.key_node, path_, key_not_a_name(e.key_node));
+    } else {
+      issue_at(e.key_node, sub(e.key.c_str()), "unknown key");
+    }
   }
 }
 

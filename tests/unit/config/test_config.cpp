@@ -109,6 +109,15 @@ TEST(Config, DeviceEntryKeysMustBeNames) {
   EXPECT_NE(e.find("key must be a name (text), not a list or mapping"), std::string::npos) << e;
 }
 
+// The same in the sections the loader reads key by key: named as such, at
+// the key, not as an "unknown key" without a name.
+TEST(Config, SectionKeysMustBeNames) {
+  const std::string e = errors_of("brake:\n  ramp_time_s: 0.06\n  [a]: 1\n  ~: 2\n");
+  EXPECT_NE(e.find("test.yaml:3:3: brake: key must be a name (text), not a list or mapping"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.yaml:4:3: brake: key is empty: a key must be a name (text)"), std::string::npos) << e;
+  EXPECT_EQ(e.find("unknown key"), std::string::npos) << e;
+}
+
 TEST(Config, DeviceTextWithControlCharactersKeepsItsCanonicalYaml) {
   // A lone carriage return does not end a line for yaml-cpp's scanner, so it
   // stays inside the plain scalar; written plain it would be read back as
