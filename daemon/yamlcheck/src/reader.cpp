@@ -74,7 +74,19 @@ void check_keys(const YAML::Node& n, const std::string& name, const std::string&
 
 YAML::Node parse_impl(std::istream& in, const std::string& name, ErrorList& errs) {
   try {
-    YAML::Node n = YAML::Load(in);
+    // A file is one document. YAML::Load would read the first and drop the
+    // rest unseen: keys after a `---` or `...` would silently not apply.
+    // Empty documents (a lone trailing `---`) carry nothing and pass.
+    const std::vector<YAML::Node> docs = YAML::LoadAll(in);
+    for (std::size_t i = 1; i < docs.size(); ++i) {
+      if (docs[i].IsDefined() && !docs[i].IsNull()) {
+        errs.add({name, docs[i].Mark().line + 1, docs[i].Mark().column + 1, "",
+                  "a second YAML document (after '---' or '...'): a file holds one document, and this one would "
+                  "be ignored"});
+        return YAML::Node();
+      }
+    }
+    YAML::Node n = docs.empty() ? YAML::Node() : docs.front();
     if (!n.IsDefined() || n.IsNull()) return YAML::Node(YAML::NodeType::Map);
     if (!n.IsMap()) {
       errs.add({name, n.Mark().line + 1, n.Mark().column + 1, "", "top level must be a mapping of keys"});

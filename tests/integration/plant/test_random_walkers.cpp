@@ -67,7 +67,7 @@ std::string faults_yaml(std::mt19937_64& g, double stop_s) {
     if (kind != "cable_snap") y << ", duration_s: " << uniform(g, 0.02, 3.0);
     if (kind == "radio_loss" || kind == "wire_corrupt") y << ", value: " << uniform(g, 0.0, 1.0);
     if (kind == "motor_runaway") y << ", value: " << -uniform(g, 0.05, 3.0);
-    if (kind == "encoder_glitch") y << ", value: " << (static_cast<long>(g() % 20001) - 10000 | 1);
+    if (kind == "encoder_glitch") y << ", value: " << ((static_cast<long>(g() % 20001) - 10000) | 1);
     if (kind == "switch_stuck_on" || kind == "switch_dead") y << ", mask: " << (1 + g() % 4095);
     y << "}\n";
   }

@@ -1,5 +1,6 @@
 // Strict input shared by every loader (gpt/yamlcheck): repeated keys, files
-// that are not regular files, unreadable files, deep nesting.
+// that are not regular files, unreadable files, deep nesting, a second
+// document.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -59,6 +60,29 @@ TEST(StrictInput, RepeatedKeysInsideSequencesAreFound) {
   EXPECT_NE(errs.str().find("s.yaml:3:15: script[1].at_s: duplicate key (first at line 3, column 6)"),
             std::string::npos)
       << errs.str();
+}
+
+// YAML::Load reads a file's first document and drops the rest: a site that
+// appended a second document got "configuration ok" and the limit of the
+// first. Every loader reads one document; a second one with content is an
+// error at its first key. Document markers alone are fine.
+TEST(StrictInput, ASecondYamlDocumentIsAnError) {
+  for (const char* marker : {"---", "..."}) {
+    const std::string e =
+        config_errors(std::string("brake:\n  ramp_time_s: 0.06\n") + marker + "\nsupervisor:\n  max_force_N: 70\n");
+    EXPECT_NE(e.find("site.yaml:4:1: a second YAML document (after '---' or '...'): a file holds one document, and "
+                     "this one would be ignored"),
+              std::string::npos)
+        << marker << ": " << e;
+  }
+  EXPECT_NE(config_errors("---\n---\nbrake:\n  ramp_time_s: 0.07\n").find("site.yaml:3:1: a second YAML document"),
+            std::string::npos)
+      << "an empty first document does not hide the second";
+  EXPECT_EQ(config_errors("---\nbrake:\n  ramp_time_s: 0.06\n...\n"), "");
+  EXPECT_EQ(config_errors("brake:\n  ramp_time_s: 0.06\n---\n"), "");
+  ErrorList errs;
+  (void)gpt::yamlcheck::parse_string("name: a\nend_time_s: 5\n---\nend_time_s: 9\n", "s.yaml", errs);
+  EXPECT_NE(errs.str().find("s.yaml:4:1: a second YAML document"), std::string::npos) << errs.str();
 }
 
 TEST(StrictInput, DistinctKeysStillLoad) { EXPECT_EQ(config_errors("supervisor:\n  max_force_N: 100\n"), ""); }

@@ -546,19 +546,28 @@ TEST(ScenarioScript, ElementByElementGivesTheTreesMessages) {
 }
 
 TEST(ScenarioScript, UnusualLayoutsStillLoad) {
-  // A flow sequence, an indentless sequence and a second document take the
-  // whole-tree path; a last command without a line break the element path.
+  // A flow sequence and an indentless sequence take the whole-tree path; a
+  // last command without a line break the element path.
   const char* flow = "end_time_s: 30\nscript: [{t_s: 1, command: stop}, {t_s: 2, command: reel}]\n";
   const char* indentless = "end_time_s: 30\nscript:\n- {t_s: 1, command: stop}\n- {t_s: 2, command: reel}\n";
   const char* last = "end_time_s: 30\nscript:\n  - {t_s: 1, command: stop}\n  - {t_s: 2, command: reel}";
-  const char* two_docs = "end_time_s: 30\nscript:\n  - {t_s: 1, command: stop}\n  - {t_s: 2, command: reel}\n---\na: 1\n";
-  for (const char* t : {flow, indentless, last, two_docs}) {
+  for (const char* t : {flow, indentless, last}) {
     SCOPED_TRACE(t);
     const gp::Scenario s = gp::load_scenario_string(t, "x.yaml");
     ASSERT_EQ(s.script.size(), 2u);
     EXPECT_EQ(s.script[0].kind, gp::ScriptKind::kStop);
     EXPECT_EQ(s.script[1].kind, gp::ScriptKind::kReel);
   }
+}
+
+TEST(ScenarioScript, ASecondDocumentIsRefusedNotIgnored) {
+  // The whole-tree path reads every document: the second one's keys would
+  // not apply, so the file is refused at them.
+  const auto two_docs =
+      issues_of("end_time_s: 30\nscript:\n  - {t_s: 1, command: stop}\n  - {t_s: 2, command: reel}\n---\na: 1\n");
+  ASSERT_EQ(two_docs.size(), 1u) << issues_text(two_docs);
+  EXPECT_EQ(two_docs[0].line, 6);
+  EXPECT_NE(two_docs[0].message.find("a second YAML document"), std::string::npos) << issues_text(two_docs);
 }
 
 TEST(ScenarioScript, ANestedValueGivesTheTreesMessage) {

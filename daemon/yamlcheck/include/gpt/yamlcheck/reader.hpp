@@ -13,7 +13,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <limits>
-#include <vector>
 #include <stdexcept>
 #include <string>
 #include <utility>
