@@ -1,7 +1,8 @@
 // Walkers nobody tuned the controllers for: scenarios drawn at random over
 // the ranges the scenario loader accepts (body mass, speed, cadence, stance
 // share, paretic asymmetry, walking angle, reaction, stride noise, how the
-// walker answers the cable; radio loss; with or without a load cell), each
+// walker answers the cable; switch and radio lags, radio loss; with or
+// without a load cell), each
 // written as YAML and loaded as gptd loads it, then run through the loop
 // gptd ships (closed_loop.hpp) with config/gpt.yaml and config/gpt-plus.yaml.
 // Whatever the loader accepts must keep the safety invariants of DESIGN §9
@@ -14,8 +15,11 @@
 //        release;
 //   §9.8 Stop releases within brake.release_time_s, and nothing resists after;
 //   the brake never on with the resisted foot in the air (the wrong leg)
-//        beyond the radio-loss bound of docs/safety.md (320 ms);
+//        beyond the radio-loss bound of docs/safety.md, computed from the
+//        walker's own switch and radio lags;
 //   no Motor Error without a motor fault (the §3.3.4 speed check on a walk).
+// The second test gives the same kind of walkers random faults and checks
+// what no fault may break (see check_run).
 // A walker the loader refuses (a flight phase, a swing too short) is drawn
 // again; the count of refusals is printed beside the figures. The suite
 // draws 40 walkers per test; GPT_RANDOM_WALKERS=N draws N (the soak label
