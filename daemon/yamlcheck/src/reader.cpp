@@ -4,6 +4,9 @@
 
 #include <sys/stat.h>
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -72,21 +75,71 @@ void check_keys(const YAML::Node& n, const std::string& name, const std::string&
   }
 }
 
-YAML::Node parse_impl(std::istream& in, const std::string& name, ErrorList& errs) {
-  try {
-    // A file is one document. YAML::Load would read the first and drop the
-    // rest unseen: keys after a `---` or `...` would silently not apply.
-    // Empty documents (a lone trailing `---`) carry nothing and pass.
-    const std::vector<YAML::Node> docs = YAML::LoadAll(in);
-    for (std::size_t i = 1; i < docs.size(); ++i) {
-      if (docs[i].IsDefined() && !docs[i].IsNull()) {
-        errs.add({name, docs[i].Mark().line + 1, docs[i].Mark().column + 1, "",
-                  "a second YAML document (after '---' or '...'): a file holds one document, and this one would "
-                  "be ignored"});
-        return YAML::Node();
-      }
+/// Sees whether a YAML document holds anything (a null is nothing) and where
+/// its first content begins, from the parser's events (no nodes are built).
+class DocumentProbe : public YAML::EventHandler {
+ public:
+  bool content = false;
+  YAML::Mark first;
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { note(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void note(const YAML::Mark& m) {
+    if (!content) first = m;
+    content = true;
+  }
+};
+
+/// More documents than this is not a file of ours. It also bounds the walk:
+/// yaml-cpp's parser can return empty documents without end on a stray
+/// flow indicator (a lone `,`), which made YAML::LoadAll grow until it ran
+/// out of memory.
+constexpr int kMaxDocuments = 64;
+
+/// A file is one document. YAML::Load reads the first and drops the rest
+/// unseen: keys after a `---` or `...` would silently not apply. Empty
+/// documents (a lone trailing `---`) carry nothing and pass. Only a text
+/// with a document marker can hold a second document.
+bool one_document(const std::string& text, const std::string& name, ErrorList& errs) {
+  if (text.find("---") == std::string::npos && text.find("...") == std::string::npos) return true;
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  for (int docs = 0;; ++docs) {
+    DocumentProbe probe;
+    if (!parser.HandleNextDocument(probe)) return true;
+    if (docs > 0 && probe.content) {
+      errs.add({name, probe.first.line + 1, probe.first.column + 1, "",
+                "a second YAML document (after '---' or '...'): a file holds one document, and this one would "
+                "be ignored"});
+      return false;
     }
-    YAML::Node n = docs.empty() ? YAML::Node() : docs.front();
+    if (docs >= kMaxDocuments) {
+      errs.add({name, 0, 0, "",
+                "more than " + std::to_string(kMaxDocuments) +
+                    " YAML documents, or a stray ',', ']' or '}' that the YAML parser does not get past: a file "
+                    "holds one document"});
+      return false;
+    }
+  }
+}
+
+YAML::Node parse_impl(const std::string& text, const std::string& name, ErrorList& errs) {
+  try {
+    std::istringstream in(text);
+    YAML::Node n = YAML::Load(in);
+    if (!one_document(text, name, errs)) return YAML::Node();
     if (!n.IsDefined() || n.IsNull()) return YAML::Node(YAML::NodeType::Map);
     if (!n.IsMap()) {
       errs.add({name, n.Mark().line + 1, n.Mark().column + 1, "", "top level must be a mapping of keys"});
@@ -123,13 +176,9 @@ bool check_regular(const std::string& file, ErrorList& errs) {
 }  // namespace
 
 YAML::Node parse_file(const std::string& file, ErrorList& errs) {
-  if (!check_regular(file, errs)) return YAML::Node();
-  std::ifstream in(file);
-  if (!in) {
-    errs.add({file, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)});
-    return YAML::Node();
-  }
-  return parse_impl(in, file, errs);
+  std::string text;
+  if (!read_file(file, text, errs)) return YAML::Node();
+  return parse_impl(text, file, errs);
 }
 
 bool read_file(const std::string& file, std::string& out, ErrorList& errs) {
@@ -150,8 +199,7 @@ bool read_file(const std::string& file, std::string& out, ErrorList& errs) {
 }
 
 YAML::Node parse_string(const std::string& text, const std::string& name, ErrorList& errs) {
-  std::istringstream in(text);
-  return parse_impl(in, name, errs);
+  return parse_impl(text, name, errs);
 }
 
 Reader::Reader(YAML::Node node, std::string file, std::string path, ErrorList& errs)

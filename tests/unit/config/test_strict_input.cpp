@@ -85,6 +85,17 @@ TEST(StrictInput, ASecondYamlDocumentIsAnError) {
   EXPECT_NE(errs.str().find("s.yaml:4:1: a second YAML document"), std::string::npos) << errs.str();
 }
 
+// A stray flow indicator after a document marker: yaml-cpp's parser returns
+// empty documents without end, and reading them all grew without bound
+// (fuzz_config and fuzz_scenario: out of memory on ",", "!.r_0,"). The walk
+// stops after a bounded number of documents, with an error.
+TEST(StrictInput, AStrayCommaAfterADocumentMarkerEndsInAnError) {
+  for (const char* text : {",\n---\n", "brake:\n  ramp_time_s: 0.06\n---\n,\n", "!.r_0,\n...\n"}) {
+    const std::string e = config_errors(text);
+    EXPECT_NE(e.find("site.yaml: more than 64 YAML documents, or a stray ','"), std::string::npos) << text << ": " << e;
+  }
+}
+
 TEST(StrictInput, DistinctKeysStillLoad) { EXPECT_EQ(config_errors("supervisor:\n  max_force_N: 100\n"), ""); }
 
 TEST(StrictInput, ADirectoryIsNotReadAsAFile) {
