@@ -46,10 +46,24 @@ std::string key_path(const std::string& parent, const std::string& key) {
 /// yaml-cpp keeps every pair of a mapping, but a lookup finds only the
 /// first: a repeated key would silently lose its later value. Each repeat is
 /// an error at the repeat, naming the first occurrence's line.
-void check_keys(const YAML::Node& n, const std::string& name, const std::string& path, int depth, ErrorList& errs) {
+/// `nodes_left` bounds the walk: an alias (`*a`) repeats its anchor's node,
+/// so aliases of aliases expand a short text into more nodes than memory
+/// holds, and an alias inside its own anchor is a cycle (a fuzz_config
+/// finding: 1.6 GB from 98 bytes). A tree without aliases has fewer nodes
+/// than its text has bytes.
+void check_keys(const YAML::Node& n, const std::string& name, const std::string& path, int depth, ErrorList& errs,
+                std::size_t& nodes_left) {
+  if (nodes_left == 0) return;
+  if (--nodes_left == 0) {
+    errs.add({name, n.Mark().line + 1, n.Mark().column + 1, path,
+              "the document expands to more nodes than its text has bytes: aliases (*name) repeat their anchors "
+              "(&name) too often"});
+    return;
+  }
   if (depth > kMaxDepth) {
     errs.add({name, n.Mark().line + 1, n.Mark().column + 1, path,
               "nested deeper than " + std::to_string(kMaxDepth) + " levels"});
+    nodes_left = 0;  // one message: beyond it lie aliases, or more of the same nesting
     return;
   }
   if (n.IsMap()) {
@@ -59,19 +73,25 @@ void check_keys(const YAML::Node& n, const std::string& name, const std::string&
       if (kv.first.IsScalar()) {
         for (const auto& [k, mark] : seen) {
           if (k == key) {
-            errs.add({name, kv.first.Mark().line + 1, kv.first.Mark().column + 1, key_path(path, key),
-                      "duplicate key (first at line " + std::to_string(mark.line + 1) + ", column " +
-                          std::to_string(mark.column + 1) + ")"});
+            // A mapping reached again through an alias reports its repeat once.
+            const int line = kv.first.Mark().line + 1, column = kv.first.Mark().column + 1;
+            bool reported = false;
+            for (const Issue& is : errs.issues()) reported = reported || (is.line == line && is.column == column);
+            if (!reported) {
+              errs.add({name, line, column, key_path(path, key),
+                        "duplicate key (first at line " + std::to_string(mark.line + 1) + ", column " +
+                            std::to_string(mark.column + 1) + ")"});
+            }
             break;
           }
         }
         seen.emplace_back(key, kv.first.Mark());
       }
-      check_keys(kv.second, name, key_path(path, key), depth + 1, errs);
+      check_keys(kv.second, name, key_path(path, key), depth + 1, errs, nodes_left);
     }
   } else if (n.IsSequence()) {
     std::size_t i = 0;
-    for (const auto& item : n) check_keys(item, name, path + "[" + std::to_string(i++) + "]", depth + 1, errs);
+    for (const auto& item : n) check_keys(item, name, path + "[" + std::to_string(i++) + "]", depth + 1, errs, nodes_left);
   }
 }
 
@@ -146,7 +166,8 @@ YAML::Node parse_impl(const std::string& text, const std::string& name, ErrorLis
       return YAML::Node();
     }
     const std::size_t before = errs.issues().size();
-    check_keys(n, name, "", 0, errs);
+    std::size_t nodes_left = text.size() + 2;
+    check_keys(n, name, "", 0, errs, nodes_left);
     if (errs.issues().size() != before) return YAML::Node();
     return n;
   } catch (const YAML::Exception& e) {

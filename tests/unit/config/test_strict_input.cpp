@@ -96,6 +96,26 @@ TEST(StrictInput, AStrayCommaAfterADocumentMarkerEndsInAnError) {
   }
 }
 
+// An alias repeats its anchor's node: aliases of aliases expand a short text
+// exponentially, an alias inside its own anchor is a cycle; the walk that
+// checks the keys went on until memory ran out (fuzz_config: 1.6 GB from 98
+// bytes). The walk is bounded by the text's size, with one message.
+TEST(StrictInput, AliasesThatExpandBeyondTheTextAreRefused) {
+  ErrorList laughs;
+  (void)gpt::yamlcheck::parse_string(
+      "a: &a [x, x]\nb: &b [*a, *a]\nc: &c [*b, *b]\nd: &d [*c, *c]\ne: &e [*d, *d]\nf: &f [*e, *e]\n", "s.yaml",
+      laughs);
+  EXPECT_NE(laughs.str().find("the document expands to more nodes than its text has bytes"), std::string::npos)
+      << laughs.str();
+  ErrorList cycle;
+  (void)gpt::yamlcheck::parse_string("a: &a {b: *a, c: *a, d: [*a, *a]}\n", "s.yaml", cycle);
+  EXPECT_FALSE(cycle.empty());
+  EXPECT_LE(cycle.issues().size(), 2u) << cycle.str();
+  ErrorList plain;
+  (void)gpt::yamlcheck::parse_string("a: &x [1, 2]\nb: *x\n", "s.yaml", plain);
+  EXPECT_TRUE(plain.empty()) << plain.str();
+}
+
 TEST(StrictInput, DistinctKeysStillLoad) { EXPECT_EQ(config_errors("supervisor:\n  max_force_N: 100\n"), ""); }
 
 TEST(StrictInput, ADirectoryIsNotReadAsAFile) {
