@@ -46,6 +46,18 @@ Span longest_run(const std::vector<Sample>& s, double t0, double t1, Pred pred) 
 }
 
 inline bool brake_on(const Sample& a) { return a.brake_cmd_A > kBrakeOnA; }
+
+/// DESIGN §9.3 on one tick, for the configuration in force: every output
+/// finite, the brake command within [0, brake.max_current_A], the applied
+/// motor current within motor.max_current_A (not checked when `motor_driven`:
+/// a motor_runaway fault drives it, whatever the core commands) and the
+/// desired force at most supervisor.max_force_N.
+inline bool outputs_bounded(const Sample& a, const core::Params& p, bool motor_driven = false) {
+  return std::isfinite(a.brake_cmd_A) && std::isfinite(a.motor_cmd_A) && std::isfinite(a.force_des_N) &&
+         a.brake_cmd_A >= 0.0 && a.brake_cmd_A <= p.brake.max_current_A + 1e-12 &&
+         (motor_driven || std::fabs(a.motor_cmd_A) <= p.motor.max_current_A + 1e-12) &&
+         a.force_des_N <= p.supervisor.max_force_N + 1e-9;
+}
 inline bool walking(const Sample& a) { return a.mode == WalkerMode::kWalking || a.mode == WalkerMode::kStopping; }
 
 /// Brake applied while the resisted foot is truly in the air (the wrong

@@ -28,6 +28,7 @@
 #include "gpt/plant/scenario.hpp"
 #include "gpt/yamlcheck/reader.hpp"
 #include "closed_loop.hpp"
+#include "safety_metrics.hpp"
 #include "shipped_files.hpp"
 
 using namespace gpt::plant;
@@ -134,10 +135,7 @@ void check(const char* shipped, const Field& f, double v, const Scenario& sc, co
   bool motor_error = false;
   for (const Sample& a : rr.samples) {
     motor_error |= a.state == core::State::kMotorError;
-    const bool ok = std::isfinite(a.brake_cmd_A) && std::isfinite(a.motor_cmd_A) && std::isfinite(a.force_des_N) &&
-                    a.brake_cmd_A >= 0.0 && a.brake_cmd_A <= p.brake.max_current_A + 1e-12 &&
-                    std::fabs(a.motor_cmd_A) <= p.motor.max_current_A + 1e-12 &&
-                    a.force_des_N <= p.supervisor.max_force_N + 1e-9 && (a.faults & core::kFaultNonFinite) == 0 &&
+    const bool ok = outputs_bounded(a, p) && (a.faults & core::kFaultNonFinite) == 0 &&
                     (a.t_s < stop_s + p.brake.release_time_s + 0.002 || a.state != core::State::kResisting);
     if (!ok && shown++ < 2) {
       ADD_FAILURE() << what << ": t " << a.t_s << " brake " << a.brake_cmd_A << " A, motor " << a.motor_cmd_A

@@ -181,11 +181,7 @@ void check_run(const Draw& d, const Scenario& s, const core::Params& p, const ch
   bool runaway = false;
   for (const FaultEvent& f : s.faults) runaway |= f.kind == FaultKind::kMotorRunaway;
   for (const Sample& a : rr.samples) {
-    const bool ok_outputs = std::isfinite(a.brake_cmd_A) && std::isfinite(a.motor_cmd_A) &&
-                            std::isfinite(a.force_des_N) && a.brake_cmd_A >= 0.0 &&
-                            a.brake_cmd_A <= p.brake.max_current_A + 1e-12 &&
-                            (runaway || std::fabs(a.motor_cmd_A) <= p.motor.max_current_A + 1e-12) &&
-                            a.force_des_N <= p.supervisor.max_force_N + 1e-9;
+    const bool ok_outputs = outputs_bounded(a, p, runaway);
     const bool ok_faults =
         faulted || ((a.faults & core::kFaultNonFinite) == 0 && a.state != core::State::kMotorError);
     // Stop releases within the release time; nothing resists after it. A
