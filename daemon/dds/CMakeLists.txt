@@ -16,6 +16,18 @@ target_link_libraries(gpt_dds PUBLIC gpt_dds_types CycloneDDS::ddsc gpt_core gpt
   nlohmann_json::nlohmann_json
   PRIVATE gpt_warnings OpenSSL::Crypto)
 
+# gptd's DDS side as a module (gpt/dds/daemon_module.hpp): gptd maps it,
+# and with it Cyclone DDS, iceoryx and OpenSSL, only when DDS is on. Only
+# its entry point is exported. GPT_DDS_MODULE_DIR (daemon/CMakeLists.txt)
+# is where gptd looks for it, relative to its own directory, in the build
+# tree and after installation alike.
+add_library(gptd_dds MODULE src/daemon_module.cpp)
+target_link_libraries(gptd_dds PRIVATE gpt_dds gpt_warnings)
+target_link_options(gptd_dds PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+set_target_properties(gptd_dds PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/${GPT_DDS_MODULE_BUILD_DIR})
+install(TARGETS gptd_dds LIBRARY DESTINATION ${GPT_DDS_MODULE_INSTALL_DIR})
+
 install(FILES idl/gpt.idl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt/dds)
 install(DIRECTORY include/gpt/dds DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gpt.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gpt/dds)

@@ -33,9 +33,10 @@
 #include "gpt/core/command_check.hpp"
 #include "gpt/core/operator_params.hpp"
 #include "gpt/core/params_fields.hpp"
-#include "gpt/dds/bridge.hpp"
+#include "gpt/dds/daemon_module.hpp"
 #include "gpt/rt/rt.hpp"
 #include "gpt/gptd/devices.hpp"
+#include "gpt/gptd/dds_module.hpp"
 #include "gpt/gptd/script.hpp"
 #include "gpt/plant/scenario.hpp"
 #include "gpt/runtime/control_loop.hpp"
@@ -366,6 +367,14 @@ int main(int argc, char** argv) {
     }
   }
 
+  // Under a service manager the readiness notice and the watchdog pings
+  // need libsystemd; without them systemd would kill the unit later, for a
+  // reason it could not name.
+  if (const std::string why = gpt::runtime::notify_unavailable(); !why.empty()) {
+    std::fprintf(stderr, "gptd: systemd notification ($NOTIFY_SOCKET / $WATCHDOG_USEC set): %s\n", why.c_str());
+    return kExitBackend;
+  }
+
   // --- devices
   gpt::gptd::Rig rig;
   try {
@@ -419,10 +428,8 @@ int main(int argc, char** argv) {
   gpt::runtime::TelemetryRing status_ring(status ? 256 : 2);
   gpt::runtime::CommandMailbox mailbox;
   std::unique_ptr<gpt::runtime::TelemetryRing> dds_ring;  // only with DDS
-  std::unique_ptr<gpt::dds::Bridge> bridge;
+  std::unique_ptr<gpt::dds::DaemonDds> bridge;
   if (!no_dds) {
-    gpt::dds::BridgeOptions bo;
-    bo.domain_id = dds_domain;
     // Closed by default (docs/security.md): a rig joins DDS on loopback only
     // unless an interface is named, and with DDS Security unless it is turned
     // off explicitly; --sim alone keeps the process's CYCLONEDDS_URI and runs
@@ -434,45 +441,43 @@ int main(int argc, char** argv) {
       devices.stop();
       return kExitUsage;
     }
-    try {
-      if (!dds_security_dir.empty()) {
-        bo.identities = std::make_shared<const gpt::dds::IdentityTable>(dds_security_dir);
-        spdlog::info("DDS Security on: identities in {} ({} known), network interface {}", dds_security_dir,
-                     bo.identities->identities().size(), dds_interface.empty() ? "lo" : dds_interface);
-      } else {
-        spdlog::warn("DDS Security is OFF: anyone who reaches DDS domain {} can command the device "
-                     "(run with --dds-security DIR; docs/security.md)",
-                     dds_domain);
-      }
-      if (!dds_security_dir.empty() || !dds_interface.empty() || !use_sim) {
-        gpt::dds::NetworkOptions no;
-        no.interface = dds_interface;
-        no.security_dir = dds_security_dir;
-        bo.dds_config = gpt::dds::domain_config_xml(no);
-      }
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "gptd: DDS: %s\n", e.what());
-      devices.stop();
-      return kExitBadInput;
-    }
-    bo.telemetry_rate_Hz = std::min(cfg.daemon.telemetry_rate_Hz, cfg.params.control_rate_Hz);
-    bo.params = cfg.params;
-    bo.software_version = GPT_VERSION_STRING;
-    bo.backend = devices.name();
-    bo.config_digest = config_digest;
-    bo.rt_status = "starting";
-    try {
-      // Two producer rings: the second is the Stop / ManualReelStop lane, so a
-      // flood of other commands never delays a Stop by more than one tick.
-      gpt::runtime::CommandRing& commands = mailbox.add_producer();
-      gpt::runtime::CommandRing& stops = mailbox.add_producer();
-      dds_ring = std::make_unique<gpt::runtime::TelemetryRing>(1u << 12);
-      bridge = std::make_unique<gpt::dds::Bridge>(bo, *dds_ring, commands, &stops);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "gptd: DDS: %s\n", e.what());
+    std::string why;
+    const gpt::dds::DaemonModuleOpen open_dds = gpt::gptd::load_dds_module(why);
+    if (open_dds == nullptr) {
+      std::fprintf(stderr, "gptd: DDS: cannot load the DDS module (%s); without DDS: --no-dds\n", why.c_str());
       devices.stop();
       return kExitBackend;
     }
+    gpt::dds::DaemonDdsOptions dopt;
+    dopt.domain_id = dds_domain;
+    dopt.security_dir = dds_security_dir;
+    dopt.interface = dds_interface;
+    dopt.use_sim = use_sim;
+    dopt.telemetry_rate_Hz = std::min(cfg.daemon.telemetry_rate_Hz, cfg.params.control_rate_Hz);
+    dopt.params = cfg.params;
+    dopt.software_version = GPT_VERSION_STRING;
+    dopt.backend = devices.name();
+    dopt.config_digest = config_digest;
+    // Two producer rings: the second is the Stop / ManualReelStop lane, so a
+    // flood of other commands never delays a Stop by more than one tick.
+    gpt::runtime::CommandRing& commands = mailbox.add_producer();
+    gpt::runtime::CommandRing& stops = mailbox.add_producer();
+    dds_ring = std::make_unique<gpt::runtime::TelemetryRing>(1u << 12);
+    gpt::dds::DaemonDdsOpened opened;
+    open_dds(dopt, *dds_ring, commands, stops, opened);
+    if (!opened.dds) {
+      std::fprintf(stderr, "gptd: DDS: %s\n", opened.message.c_str());
+      devices.stop();
+      return opened.error == gpt::dds::DaemonDdsOpened::Error::kBadInput ? kExitBadInput : kExitBackend;
+    }
+    bridge = std::move(opened.dds);
+    if (!dds_security_dir.empty())
+      spdlog::info("DDS Security on: identities in {} ({} known), network interface {}", dds_security_dir,
+                   bridge->identities(), dds_interface.empty() ? "lo" : dds_interface);
+    else
+      spdlog::warn("DDS Security is OFF: anyone who reaches DDS domain {} can command the device "
+                   "(run with --dds-security DIR; docs/security.md)",
+                   dds_domain);
   }
 
   gpt::runtime::RecorderMeta meta;

@@ -14,6 +14,9 @@ add_library(gpt_runtime STATIC
 target_include_directories(gpt_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gpt_runtime
   PUBLIC gpt_core gpt_backend gpt_rt gpt_recording gpt_panel Threads::Threads
-  PRIVATE spdlog::spdlog yaml-cpp gpt_yamlcheck PkgConfig::SYSTEMD gpt_warnings)
+  PRIVATE spdlog::spdlog yaml-cpp gpt_yamlcheck ${CMAKE_DL_LIBS} gpt_warnings)
+# libsystemd's header only: src/notify.cpp loads the library under a
+# service manager.
+target_include_directories(gpt_runtime PRIVATE ${SYSTEMD_INCLUDE_DIRS})
 add_library(gpt::runtime ALIAS gpt_runtime)
 

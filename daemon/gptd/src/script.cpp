@@ -62,8 +62,10 @@ std::vector<runtime::ScriptEntry> translate_script(const std::vector<plant::Scri
                                   core::to_string(why) + ")");
     out.push_back(e);
   }
-  std::stable_sort(out.begin(), out.end(),
-                   [](const runtime::ScriptEntry& a, const runtime::ScriptEntry& b) { return a.t_s < b.t_s; });
+  // A loaded scenario's script is sorted already (plant::Scenario::script);
+  // std::stable_sort would still take a buffer of half the script.
+  const auto by_time = [](const runtime::ScriptEntry& a, const runtime::ScriptEntry& b) { return a.t_s < b.t_s; };
+  if (!std::is_sorted(out.begin(), out.end(), by_time)) std::stable_sort(out.begin(), out.end(), by_time);
   return out;
 }
 

@@ -307,6 +307,48 @@ TEST(GptdCli, VersionAndHelp) {
   EXPECT_EQ(h.out.find("--test-stall-after"), std::string::npos) << "test-only flag is hidden";
 }
 
+// gptd maps Cyclone DDS (with iceoryx and OpenSSL) only when DDS is on, as
+// the module gptd_dds.so (gpt/dds/daemon_module.hpp), and libsystemd only
+// under a service manager: ld.so's own account of the files it loads.
+TEST(GptdCli, DdsAndSystemdLibrariesAreLoadedOnlyWhenUsed) {
+  gpt::test::SpawnOptions o;
+  o.extra_env = {"LD_DEBUG=files"};
+  const Result off = gpt::test::run(kGptd, {"--sim", "--fast", "--no-dds", "--duration", "2"}, fresh_dir("nodds"), 60, o);
+  ASSERT_EQ(off.code, 0) << off.err.substr(0, 4000);
+  ASSERT_NE(off.err.find("file=libyaml-cpp"), std::string::npos) << "LD_DEBUG=files lists the libraries loaded";
+  for (const char* lib : {"gptd_dds.so", "libddsc", "libiceoryx", "libcrypto", "libsystemd"})
+    EXPECT_EQ(off.err.find(lib), std::string::npos) << lib << " was loaded by a --no-dds run";
+
+  const Result on = gpt::test::run(kGptd, {"--sim", "--fast", "--duration", "2", "--dds-domain", "177", "--dds-interface", "lo"},
+                                   fresh_dir("dds"), 60, o);
+  ASSERT_EQ(on.code, 0) << on.err.substr(0, 4000);
+  EXPECT_NE(on.err.find("gptd_dds.so"), std::string::npos);
+  EXPECT_NE(on.err.find("file=libddsc"), std::string::npos);
+  EXPECT_NE(on.err.find("telemetry samples published"), std::string::npos) << "the module's bridge ran";
+
+  o.extra_env = {"LD_DEBUG=files", "NOTIFY_SOCKET=/nonexistent/gptd-test-notify"};
+  o.drop_systemd_env = true;  // the inherited ones; this one is added after
+  const Result sd = gpt::test::run(kGptd, {"--sim", "--fast", "--no-dds", "--duration", "1"}, fresh_dir("sd"), 60, o);
+  EXPECT_EQ(sd.code, 0) << sd.err.substr(0, 4000);
+  EXPECT_NE(sd.err.find("file=libsystemd.so.0"), std::string::npos) << "NOTIFY_SOCKET set: libsystemd loaded";
+}
+
+// A gptd without its module beside it (copied elsewhere, a broken install)
+// says so and what to do, and runs without DDS when told to.
+TEST(GptdCli, AMissingDdsModuleIsAClearError) {
+  const fs::path dir = fresh_dir("lonely");
+  fs::create_directories(dir / "bin");
+  fs::copy_file(kGptd, dir / "bin" / "gptd");
+  const std::string exe = (dir / "bin" / "gptd").string();
+  const Result r = gpt::test::run(exe, {"--sim", "--fast", "--duration", "1"}, fresh_dir("lonely-run"), 60);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("cannot load the DDS module"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find((dir / "lib" / "gptd" / "gptd_dds.so").string() + ": not found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--no-dds"), std::string::npos) << r.err;
+  const Result n = gpt::test::run(exe, {"--sim", "--fast", "--no-dds", "--duration", "1"}, fresh_dir("lonely-nodds"), 60);
+  EXPECT_EQ(n.code, 0) << n.err;
+}
+
 TEST(GptdCli, BadFlagsAreUsageErrors) {
   Result r = run({"--no-such-flag"});
   EXPECT_EQ(r.code, 2);

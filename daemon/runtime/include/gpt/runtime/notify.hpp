@@ -1,6 +1,7 @@
 // gpt/runtime/notify.hpp — systemd readiness, watchdog and stopping notices.
 //
-// sd_notify(3) over $NOTIFY_SOCKET (a no-op when the variable is unset).
+// sd_notify(3) over $NOTIFY_SOCKET (a no-op when the variable is unset;
+// libsystemd is loaded only when it or $WATCHDOG_USEC is set).
 // The watchdog supervisor is its own (non-real-time) thread: every half of
 // $WATCHDOG_USEC it sends WATCHDOG=1 only if the control loop's tick counter
 // advanced since the previous check, so a stuck control thread stops the
@@ -16,6 +17,11 @@
 #include <thread>
 
 namespace gpt::runtime {
+
+/// "" when notices can be sent, or when no service manager asked for them;
+/// otherwise why libsystemd could not be loaded although $NOTIFY_SOCKET or
+/// $WATCHDOG_USEC is set (readiness and watchdog pings would then be lost).
+std::string notify_unavailable();
 
 void notify_ready(const std::string& status);
 void notify_stopping();
