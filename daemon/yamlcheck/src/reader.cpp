@@ -209,13 +209,30 @@ bool read_file(const std::string& file, std::string& out, ErrorList& errs) {
     errs.add({file, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)});
     return false;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // One buffer of the file's size (an ostringstream doubles its buffer as
+  // it reads: about 2.6 times the file at its peak), then whatever a file
+  // that grew meanwhile still has.
+  out.clear();
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0 && in) {
+    out.resize(static_cast<std::size_t>(size));
+    in.read(out.data(), size);
+    out.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  if (!in.bad()) {
+    in.clear();
+    std::ostringstream rest;
+    if (in.peek() != std::ifstream::traits_type::eof()) {
+      rest << in.rdbuf();
+      out += std::move(rest).str();
+    }
+  }
   if (in.bad()) {
     errs.add({file, 0, 0, "", std::string("cannot read file: ") + std::strerror(errno)});
     return false;
   }
-  out = std::move(ss).str();
   return true;
 }
 

@@ -1,6 +1,9 @@
 // The strict YAML reader shared by every loader.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
 #include "gpt/yamlcheck/reader.hpp"
 
 namespace {
@@ -63,6 +66,40 @@ TEST(YamlCheck, TopLevelMustBeMapping) {
   (void)parse_string("- 1\n- 2\n", "f.yaml", errs);
   ASSERT_EQ(errs.issues().size(), 1u);
   EXPECT_NE(errs.str().find("f.yaml:1:1: top level must be a mapping"), std::string::npos) << errs.str();
+}
+
+}  // namespace
+
+namespace {
+
+// read_file returns the file's bytes exactly (NUL bytes, no final newline,
+// sizes around stream buffer boundaries), an empty file as "", and a
+// missing one as an error naming it.
+TEST(YamlCheck, ReadFileReturnsExactlyTheFilesBytes) {
+  const std::string dir = ::testing::TempDir();
+  for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{4095}, std::size_t{4096}, std::size_t{70001}}) {
+    std::string bytes(n, 'x');
+    for (std::size_t i = 0; i < n; ++i) bytes[i] = static_cast<char>((i * 131 + 7) % 256);
+    const std::string path = dir + "/gpt-read-file-" + std::to_string(n);
+    {
+      std::FILE* f = std::fopen(path.c_str(), "wb");
+      ASSERT_NE(f, nullptr);
+      ASSERT_EQ(std::fwrite(bytes.data(), 1, n, f), n);
+      std::fclose(f);
+    }
+    ErrorList errs;
+    std::string got = "left over";
+    EXPECT_TRUE(read_file(path, got, errs)) << n;
+    EXPECT_TRUE(errs.empty()) << n;
+    EXPECT_EQ(got.size(), n);
+    EXPECT_TRUE(got == bytes) << "size " << n;
+    std::remove(path.c_str());
+  }
+  ErrorList errs;
+  std::string got;
+  EXPECT_FALSE(read_file(dir + "/gpt-read-file-missing", got, errs));
+  ASSERT_FALSE(errs.empty());
+  EXPECT_NE(errs.issues()[0].file.find("gpt-read-file-missing"), std::string::npos);
 }
 
 }  // namespace

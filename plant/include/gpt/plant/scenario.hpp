@@ -173,19 +173,21 @@ enum class ScriptKind : std::uint8_t {
 /// One operator action at a time. `start` takes subject and a force given
 /// either as force_N or as percent_bl of baseline_N (resolved at load time).
 /// Force-display starts (§2.5) may also name a haptic element.
+// Numbers first, then the name, then the one-byte fields: 80 bytes instead
+// of 96 with padding (the loaded script holds one per command).
 struct ScriptCommand {
   double t_s = 0.0;
-  ScriptKind kind = ScriptKind::kStart;
-  int subject = 0;
   double force_N = 0.0;
+  double stiffness_N_m = 0.0;  ///< kStart: spring k, 0..1e5 N/m (core::ParamBounds)
+  double damping_Ns_m = 0.0;   ///< kStart: damper c, 0..1e4 N·s/m (core::ParamBounds)
+  double value = 0.0;  ///< kSet
+  std::string param;   ///< kSet: a name of the daemon's operator table (docs/parameters.md)
+  int subject = 0;
+  ScriptKind kind = ScriptKind::kStart;
   /// kStart, force display: haptic element in the core's numbering
   /// (core::HapticKind, not included here): 0 free_space, 1 constant_force,
   /// 2 spring, 3 damper. Ignored by the GPT profile.
   std::uint8_t haptic = 0;
-  double stiffness_N_m = 0.0;  ///< kStart: spring k, 0..1e5 N/m (core::ParamBounds)
-  double damping_Ns_m = 0.0;   ///< kStart: damper c, 0..1e4 N·s/m (core::ParamBounds)
-  std::string param;   ///< kSet: a name of the daemon's operator table (docs/parameters.md)
-  double value = 0.0;  ///< kSet
   /// The scenario expects the daemon to refuse this command when it arrives
   /// (`expect: rejected`, e.g. Reel after a Motor Error): gptd's exit code
   /// then says whether every command met its expectation.

@@ -57,17 +57,19 @@ enum class HapticKind : std::uint8_t {
 };
 const char* to_string(HapticKind h) noexcept;
 
+// The one-byte fields first: 48 bytes instead of 64 with padding (a
+// scenario's script holds one per command for the whole run).
 struct OperatorCommand {
   CommandKind kind = CommandKind::kNone;
+  ParamId param = ParamId::kNone;  ///< SetParam
+  // Force-display Start only (params.profile == kForceDisplay).
+  HapticKind haptic = HapticKind::kFreeSpace;
   std::uint32_t seq = 0;        ///< sender's sequence number (echoed in events)
   std::int32_t subject = 0;     ///< Start: subject number
   double force_N = 0.0;         ///< Start: desired resistance force
-  ParamId param = ParamId::kNone;  ///< SetParam
-  double value = 0.0;              ///< SetParam
-  // Force-display Start only (params.profile == kForceDisplay).
-  HapticKind haptic = HapticKind::kFreeSpace;
-  double stiffness_N_m = 0.0;     ///< kSpring: k
-  double damping_Ns_m = 0.0;      ///< kDamper: c
+  double value = 0.0;           ///< SetParam
+  double stiffness_N_m = 0.0;   ///< force display kSpring: k
+  double damping_Ns_m = 0.0;    ///< force display kDamper: c
 };
 
 enum class RejectReason : std::uint8_t {
