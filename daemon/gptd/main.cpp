@@ -358,6 +358,7 @@ int main(int argc, char** argv) {
   // a rig (hardware-in-the-loop: gpt-plant cues its simulated person from
   // the same script, tools/hil).
   std::vector<gpt::runtime::ScriptEntry> script;
+  std::string scenario_yaml;  // the canonical copy for the trial files (--record only)
   if (scenario) {
     try {
       script = gpt::gptd::translate_script(scenario->script, cfg.params);
@@ -365,6 +366,15 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "gptd: %s: %s\n", scenario->source.c_str(), e.what());
       return kExitBadInput;
     }
+    // The canonical YAML copies go only into trial files: without --record
+    // they are not made (yaml-cpp's emitter is most of the start-up's own
+    // work, and a long script's copy would stay resident for the whole run).
+    if (!record_dir.empty()) scenario_yaml = gpt::plant::to_yaml(*scenario);
+    // From here on the script lives only in the session, as translated
+    // commands (the plant keeps none of it): one copy for the run, released
+    // before the rings are made so that the two copies and the rings are
+    // never resident together.
+    std::vector<gpt::plant::ScriptCommand>().swap(scenario->script);
   }
 
   // Under a service manager the readiness notice and the watchdog pings
@@ -490,18 +500,13 @@ int main(int argc, char** argv) {
   meta.backend = devices.name();
   meta.config_source = cfg.source;
   meta.config_digest = config_digest;
-  // The canonical YAML copies go only into trial files: without --record
-  // they are not made (yaml-cpp's emitter is most of the start-up's own
-  // work, and a long script's copy would stay resident for the whole run).
+  // The configuration's canonical YAML likewise only with --record.
   if (!record_dir.empty()) meta.config_yaml = gpt::config::to_yaml(cfg);
   if (scenario) {
     meta.scenario_source = scenario->source;
     meta.scenario_name = scenario->name;
-    if (!record_dir.empty()) meta.scenario_yaml = gpt::plant::to_yaml(*scenario);
+    meta.scenario_yaml = std::move(scenario_yaml);
     meta.seed = scenario->seed;
-    // From here on the script lives only in the session, as translated
-    // commands (the plant keeps none of it): one copy for the run.
-    std::vector<gpt::plant::ScriptCommand>().swap(scenario->script);
   }
   if (bridge) {
     meta.on_trial = [b = bridge.get()](bool saved, std::uint32_t trial, const std::string& file, double t_s) {
