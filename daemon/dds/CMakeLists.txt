@@ -18,9 +18,9 @@ target_link_libraries(gpt_dds PUBLIC gpt_dds_types CycloneDDS::ddsc gpt_core gpt
 
 # gptd's DDS side as a module (gpt/dds/daemon_module.hpp): gptd maps it,
 # and with it Cyclone DDS, iceoryx and OpenSSL, only when DDS is on. Only
-# its entry point is exported. GPT_DDS_MODULE_DIR (daemon/CMakeLists.txt)
-# is where gptd looks for it, relative to its own directory, in the build
-# tree and after installation alike.
+# its entry point is exported. GPT_DDS_MODULE_BUILD_DIR and
+# GPT_DDS_MODULE_INSTALL_DIR (daemon/CMakeLists.txt) are where it goes;
+# gptd looks for it relative to its own directory in both layouts.
 add_library(gptd_dds MODULE src/daemon_module.cpp)
 target_link_libraries(gptd_dds PRIVATE gpt_dds gpt_warnings)
 target_link_options(gptd_dds PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <utility>
 
@@ -223,11 +224,7 @@ bool read_file(const std::string& file, std::string& out, ErrorList& errs) {
   }
   if (!in.bad()) {
     in.clear();
-    std::ostringstream rest;
-    if (in.peek() != std::ifstream::traits_type::eof()) {
-      rest << in.rdbuf();
-      out += std::move(rest).str();
-    }
+    out.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   if (in.bad()) {
     errs.add({file, 0, 0, "", std::string("cannot read file: ") + std::strerror(errno)});
