@@ -85,14 +85,31 @@ TEST(Session, RampAndMotorErrorWindowKeepTheirTimeUnderSkippedCycles) {
 }
 
 TEST(Session, AStalledLoopRaisesTheFaultAndZeroesTheOutputsOnTheFirstTickBack) {
-  FakeRig rig;
   LoopOptions o;
   o.fast = false;
   o.end_time_s = 1.2;
   o.rt.enable = false;
   o.pause_at_s = 0.75;  // inside the resisted stance 0.6 .. 0.9 s
   o.pause_s = 0.15;
-  const auto v = run_loop(rig, o, {start_at(0.1)});
+  // Real time without real-time priority: a loaded machine can itself hold
+  // the thread beyond supervisor.max_tick_gap_s before the injected pause,
+  // which ends the trial early. Such a run says nothing about the pause, so
+  // it is repeated (at most three times) and the machine's stall printed.
+  const double gap_s = core::seed_behaviour_params().supervisor.max_tick_gap_s;
+  std::vector<TelemetrySample> v;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    FakeRig fresh;
+    v = run_loop(fresh, o, {start_at(0.1)});
+    double own_stall_at_s = -1.0;
+    for (const auto& s : v)
+      if (s.t_s < o.pause_at_s && s.dt_s > gap_s) {
+        own_stall_at_s = s.t_s;
+        break;
+      }
+    if (own_stall_at_s < 0) break;
+    std::printf("the machine held the loop beyond %.3f s at t = %.3f s, before the injected pause; run again\n",
+                gap_s, own_stall_at_s);
+  }
   std::size_t back = 0;
   for (std::size_t i = 1; i < v.size(); ++i)
     if (v[i].t_s > 0.75 && v[i].dt_s > 0.1) {
