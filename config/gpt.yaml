@@ -71,6 +71,11 @@ supervisor:
   free_pull_settle_s: 0.3       # ... once the brake command has been 0 A this long (field decay, §3.3.3)
   recoil_drop_N: 3.0            # Resisting: the load cell this far below its peak with the shaft standing
   recoil_speed_rad_s: 0.5       # ... (slower than this) = the held cable pulls the person back: release; 0 N = off
+  recoil_still_rise_N: 0.0      # ... or the person stopped against the brake: the load cell rose less than this ...
+  recoil_still_s: 0.04          # ... within this, the shaft slower than ...
+  recoil_still_speed_rad_s: 4.0 # ... this (6 cm/s of cable), reading at least ...
+  recoil_still_min_N: 10.0      # ... this: release before the cable pulls them back; 0 N = off (docs/safety.md: the cost)
+  recoil_release_time_s: -1.0   # a recoil releases over this (-1: brake.release_time_s)
 
 force_display:
   actuators: both               # Fig. 2.3c: both actuators on the shaft (brake_only / motor_only: one off it)

@@ -62,7 +62,9 @@ void Supervisor::reset() noexcept {
   calibration_start_s_ = 0.0;
   brake_free_since_s_ = 0.0;
   free_pull_since_s_ = -1.0;
-  recoil_peak_N_ = -1.0;
+  recoil_peak_N_ = recoil_rise_N_ = -1.0;
+  recoil_rise_s_ = 0.0;
+  recoil_armed_ = false;
 }
 
 bool Supervisor::is_walking() const noexcept {
@@ -151,10 +153,10 @@ void Supervisor::warn_min_force(double force_N, std::uint32_t seq, double t_s, E
 }
 
 // [control thread]
-void Supervisor::begin_release(double t_s, std::uint32_t reason, EventSink& ev) noexcept {
+void Supervisor::begin_release(double t_s, std::uint32_t reason, EventSink& ev, double release_s) noexcept {
   const bool was_on = brake_on(t_s);
   const bool running = state_ == State::kNonResisting && releasing_;
-  const double release_s = p_.brake.release_time_s;
+  if (release_s < 0.0) release_s = p_.brake.release_time_s;
   set_state(State::kNonResisting, t_s, ev, reason);
   if (!running && was_on && release_s > 0.0) {
     releasing_ = true;  // DESIGN §9.8: never a step; the motor keeps cancelling friction
@@ -437,7 +439,7 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
           // release lets the stretched cable throw the spool out into slack,
           // which a later reel then meets late), and no new episode until
           // the gait moves on.
-          begin_release(t, kReasonRecoil, ev);
+          begin_release(t, kReasonRecoil, ev, p_.supervisor.recoil_release_time_s);
           bound_latch_ = true;
         }
         break;
@@ -509,7 +511,17 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
     brake_free_since_s_ = t;
     free_pull_since_s_ = -1.0;
   }
-  if (state_ != State::kResisting) recoil_peak_N_ = -1.0;
+  if (state_ != State::kResisting) recoil_peak_N_ = recoil_rise_N_ = -1.0;
+  // The stop-ahead rule is armed by the shaft paying out at walking speed
+  // while the brake is on or ramping ahead of a stance, and disarmed in the
+  // free phase.
+  const bool brake_free =
+      state_ != State::kResisting && state_ != State::kResistingTimer && !brake_on(t) && !in.brake_ahead;
+  if (brake_free)
+    recoil_armed_ = false;
+  else if (!in.encoder_stale && finite(in.omega_rad_s) &&
+           std::fabs(in.omega_rad_s) >= 2.0 * p_.supervisor.recoil_still_speed_rad_s)
+    recoil_armed_ = true;
   return decide(in);
 }
 
@@ -532,15 +544,36 @@ bool Supervisor::free_pull(const SupervisorInput& in) noexcept {
 // device: the energy the person put into the stretched cable comes back to
 // them. Any turn of the shaft (the brake slipping, the person walking on)
 // starts the peak afresh; so does a stale load cell or encoder.
+// The stop ahead of it: the pelvis's speed is the cable paid out (r·ω) plus
+// the cable's stretch (its tension's rise over its stiffness), so a shaft
+// slower than recoil_still_speed_rad_s with a load cell that has not risen
+// recoil_still_rise_N within recoil_still_s is a person who has come to a
+// stop against the brake; the next thing the stretched cable does is pull
+// them back. It is armed once the shaft has paid out faster than twice that
+// speed with the brake on (or ramping ahead of the stance): a person who
+// walked into the stance, not one who starts to walk from standing (the
+// first step creeps the shaft out just as slowly, and speeds up).
 bool Supervisor::recoil(const SupervisorInput& in) noexcept {
   const SupervisorParams& s = p_.supervisor;
-  const bool standing = !in.encoder_stale && finite(in.omega_rad_s) && std::fabs(in.omega_rad_s) < s.recoil_speed_rad_s;
-  if (s.recoil_drop_N <= 0.0 || calibrating_ || !in.tension_fresh || !finite(in.tension_N) || !standing) {
-    recoil_peak_N_ = -1.0;
+  const bool usable = s.recoil_drop_N > 0.0 && !calibrating_ && in.tension_fresh && finite(in.tension_N) &&
+                      !in.encoder_stale && finite(in.omega_rad_s);
+  const bool standing = usable && std::fabs(in.omega_rad_s) < s.recoil_speed_rad_s;
+  const bool slow = usable && s.recoil_still_rise_N > 0.0 && std::fabs(in.omega_rad_s) < s.recoil_still_speed_rad_s;
+  if (!standing) recoil_peak_N_ = -1.0;
+  if (!slow) recoil_rise_N_ = -1.0;
+  if (standing) {
+    if (in.tension_N > recoil_peak_N_) recoil_peak_N_ = in.tension_N;
+    if (recoil_peak_N_ - in.tension_N + 1e-9 >= s.recoil_drop_N) return true;
+  }
+  if (!slow || !recoil_armed_) return false;
+  // The still window starts with the shaft slow and restarts with every rise
+  // of recoil_still_rise_N.
+  if (recoil_rise_N_ < 0.0 || in.tension_N >= recoil_rise_N_ + s.recoil_still_rise_N) {
+    recoil_rise_N_ = in.tension_N;
+    recoil_rise_s_ = in.t_s;
     return false;
   }
-  if (in.tension_N > recoil_peak_N_) recoil_peak_N_ = in.tension_N;
-  return recoil_peak_N_ - in.tension_N + 1e-9 >= s.recoil_drop_N;
+  return in.tension_N >= s.recoil_still_min_N && in.t_s - recoil_rise_s_ + kTimeEps_s >= s.recoil_still_s;
 }
 
 Decision Supervisor::decide(const SupervisorInput& in) noexcept {

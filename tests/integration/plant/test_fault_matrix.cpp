@@ -321,7 +321,9 @@ TEST(FaultMatrix, FastCadenceKeepsWrongPhaseResistanceWithinTheBound) {
 // they stretched pulls them back (positive work on the person, the plant's
 // truth: tension × pelvis speed towards the device). The recoil release
 // (supervisor.recoil_*) lets go once the load cell falls with the shaft
-// standing. Each walk runs with the rule and without it; the loop is
+// standing, and with the stop ahead (recoil_still_*, off when shipped)
+// already once the person has stopped against the brake, before the cable
+// pulls them back. Each walk runs with the rules and without them; the loop is
 // deterministic, so the two runs are the same tick for tick until the rule
 // first acts — which must not be before the walk's last step.
 TEST(FaultMatrix, RecoilReleaseEndsThePullBackAtTheWalksEnd) {
@@ -332,7 +334,11 @@ TEST(FaultMatrix, RecoilReleaseEndsThePullBackAtTheWalksEnd) {
   const Walker walkers[] = {{"healthy", 1.2, 110.0, 70.0}, {"fast", 1.5, 132.0, 70.0}, {"slow", 0.6, 80.0, 90.0}};
   core::Params off = shipped_params();
   off.supervisor.recoil_drop_N = 0.0;
-  double w_on_total = 0.0, w_off_total = 0.0;
+  // The stop ahead of the recoil (off in the shipped configurations), releasing over 50 ms.
+  core::Params still = shipped_params();
+  still.supervisor.recoil_still_rise_N = 4.0;
+  still.supervisor.recoil_release_time_s = 0.05;
+  double w_on_total = 0.0, w_off_total = 0.0, w_still_total = 0.0;
   for (const Walker& wk : walkers)
     for (double force : {56.0, 84.0, 140.0}) {
       Scenario s = trial({}, 16.0, 17.0);
@@ -342,7 +348,9 @@ TEST(FaultMatrix, RecoilReleaseEndsThePullBackAtTheWalksEnd) {
       s.script[0].force_N = force;
       const RunResult on = run_closed_loop(s, shipped_params());
       const RunResult no = run_closed_loop(s, off);
+      const RunResult st = run_closed_loop(s, still);
       ASSERT_EQ(on.samples.size(), no.samples.size());
+      ASSERT_EQ(st.samples.size(), no.samples.size());
       const auto positive_work_J = [](const std::vector<Sample>& v) {
         double w = 0.0;
         for (std::size_t i = 1; i < v.size(); ++i)
@@ -352,27 +360,35 @@ TEST(FaultMatrix, RecoilReleaseEndsThePullBackAtTheWalksEnd) {
       double last_step_s = 0.0;  // the walk's last step: the last non-zero AP-GRF
       for (const Sample& a : on.samples)
         if (a.grf_r_N != 0.0 || a.grf_ur_N != 0.0) last_step_s = a.t_s;
-      double diverge_s = -1.0;
-      for (std::size_t i = 0; i < on.samples.size(); ++i)
-        if (on.samples[i].brake_cmd_A != no.samples[i].brake_cmd_A || on.samples[i].state != no.samples[i].state) {
-          diverge_s = on.samples[i].t_s;
-          break;
-        }
+      const auto first_difference_s = [&](const RunResult& r) {
+        for (std::size_t i = 0; i < r.samples.size(); ++i)
+          if (r.samples[i].brake_cmd_A != no.samples[i].brake_cmd_A || r.samples[i].state != no.samples[i].state)
+            return r.samples[i].t_s;
+        return -1.0;
+      };
+      const double diverge_s = first_difference_s(on), still_s = first_difference_s(st);
       const double w_on = positive_work_J(on.samples), w_off = positive_work_J(no.samples);
+      const double w_still = positive_work_J(st.samples);
       w_on_total += w_on;
       w_off_total += w_off;
-      std::printf("[recoil %s %.0f N] positive work %.3f J without the rule, %.3f J with it; first acted %.3f s, "
-                  "last step %.3f s\n",
-                  wk.name, force, w_off, w_on, diverge_s, last_step_s);
+      w_still_total += w_still;
+      std::printf("[recoil %s %.0f N] positive work %.3f J without the rule, %.3f J with it, %.4f J with the stop "
+                  "ahead; first acted %.3f s / %.3f s, last step %.3f s\n",
+                  wk.name, force, w_off, w_on, w_still, diverge_s, still_s, last_step_s);
       if (diverge_s >= 0.0) {
         EXPECT_GE(diverge_s, last_step_s - 0.3) << wk.name << " " << force << " N: released while still walking";
       }
+      if (still_s >= 0.0) {
+        EXPECT_GE(still_s, last_step_s - 0.3) << wk.name << " " << force << " N: the stop ahead acted while walking";
+      }
       EXPECT_LE(w_on, w_off + 1e-3) << wk.name << " " << force << " N";
+      EXPECT_LT(w_still, 1e-3) << wk.name << " " << force << " N: released before the cable pulls the person back";
       EXPECT_TRUE(any(on.samples, 2.0, last_step_s, [](const Sample& a) { return a.state == core::State::kResisting; }))
           << "the walk resisted";
     }
-  std::printf("[recoil] positive work over the 9 walks: %.3f J without the rule, %.3f J with it\n", w_off_total,
-              w_on_total);
+  std::printf("[recoil] positive work over the 9 walks: %.3f J without the rule, %.3f J with it, %.4f J with the "
+              "stop ahead\n",
+              w_off_total, w_on_total, w_still_total);
   // What is left: the 3 N fall the rule waits for (10 × the load cell's
   // noise, at 16 ms per sample, §2.2.2) and the release over
   // brake.release_time_s with the brake's field decay after it (§3.3.3).

@@ -1,8 +1,12 @@
 // The recoil release (kReasonRecoil, docs/safety.md): while Resisting with the
 // shaft standing, the cable's length is fixed, so a load cell that falls from
 // its peak means the pelvis moves back towards the device — the cable the
-// person stretched is pulling them back. The brake lets go over
-// brake.release_time_s (DESIGN §9.8).
+// person stretched is pulling them back. Before that, with
+// supervisor.recoil_still_rise_N > 0 (off in the shipped configurations), a person who has
+// stopped against the held brake (the shaft slow, the tension no longer
+// rising) is released: the next thing the cable does is pull them back. The
+// brake lets go over brake.release_time_s (DESIGN §9.8), or
+// supervisor.recoil_release_time_s when that is ≥ 0.
 #include <gtest/gtest.h>
 
 #include "gpt/core/controller.hpp"
@@ -131,6 +135,93 @@ TEST(Recoil, NeedsAFreshLoadCellAndEncoder) {
     long reason = -1;
     hold(r, 100, [](int i) { return 50.0 - 0.2 * i; }, &reason);
     EXPECT_NE(reason, static_cast<long>(kReasonRecoil));
+  }
+}
+
+/// The stop-ahead rule on, releasing over 50 ms (off by default; docs/safety.md).
+Params still_params() {
+  Params p;
+  p.supervisor.recoil_still_rise_N = 4.0;
+  p.supervisor.recoil_release_time_s = 0.05;
+  return p;
+}
+
+TEST(Recoil, APositiveReleaseTimeReplacesTheBrakesReleaseTime) {
+  Params p = still_params();
+  ASSERT_LT(p.supervisor.recoil_release_time_s + 0.03, p.brake.release_time_s);
+  Rig r(p);
+  enter_resisting(r, 0.0);
+  hold(r, 100, [](int i) { return 10.0 + 0.5 * i; });
+  ASSERT_GE(hold(r, 200, [](int i) { return 60.0 - 0.1 * i; }), 0);
+  r.run(p.supervisor.recoil_release_time_s - 0.02);
+  EXPECT_GT(tick_lc(r, 40.0).brake_current_A, 0.0) << "a ramp (DESIGN §9.8), not a step";
+  r.run(0.03);
+  EXPECT_EQ(tick_lc(r, 30.0).brake_current_A, 0.0) << "released within supervisor.recoil_release_time_s";
+}
+
+/// Walked into the resisted stance: the shaft paid out at walking speed
+/// (30 rad/s ≈ 0.48 m/s of cable) with the brake on, then stands while the
+/// stretched cable's tension rises from 20 N at `rise_N_per_tick`.
+void walk_in_then_stand(Rig& r, int stand_ticks, double rise_N_per_tick) {
+  enter_resisting(r, 30.0);
+  for (int i = 0; i < 20; ++i) tick_lc(r, 20.0);
+  ASSERT_EQ(r.c.state(), State::kResisting);
+  r.omega_true = 0.0;
+  ASSERT_EQ(hold(r, stand_ticks, [&](int i) { return 20.0 + rise_N_per_tick * i; }), -1)
+      << "a tension rising with the shaft standing is the person moving on";
+}
+
+TEST(Recoil, APersonWhoStopsAgainstTheBrakeIsReleasedBeforeTheCablePullsThemBack) {
+  Rig r(still_params());
+  const SupervisorParams& s = r.p.supervisor;
+  // 0.3 N per tick: 12 N in recoil_still_s (40 ms), the pelvis still moving.
+  walk_in_then_stand(r, 150, 0.3);
+  // The pelvis stops: the tension stays (load-cell noise only), nothing
+  // falls yet, so the drop alone would wait. The stop releases it.
+  const double held_N = 20.0 + 0.3 * 149;
+  long reason = -1;
+  const int k = hold(r, 300, [&](int i) { return held_N + noise(i); }, &reason);
+  ASSERT_GE(k, 0) << "a person standing against the held brake is released";
+  EXPECT_EQ(reason, static_cast<long>(kReasonRecoil));
+  EXPECT_NEAR(k * 1e-3, s.recoil_still_s, 0.005) << "after recoil_still_s without a rise of recoil_still_rise_N";
+  r.run(s.recoil_release_time_s + 0.01);
+  const ControlOutput& o = tick_lc(r, held_N);
+  EXPECT_EQ(o.brake_current_A, 0.0) << "released within supervisor.recoil_release_time_s";
+  EXPECT_EQ(o.faults, 0u) << "a release, not a fault";
+}
+
+TEST(Recoil, AStartFromStandingAndAPersonMovingOnAreNotAStop) {
+  {
+    // From standing: the first resisted step creeps the shaft out (2 rad/s)
+    // under a flat tension; the rule was never armed.
+    Rig r(still_params());
+    enter_resisting(r, 0.0);
+    EXPECT_EQ(hold(r, 300, [](int i) { return 20.0 + noise(i); }), -1);
+    r.omega_true = 2.0;
+    EXPECT_EQ(hold(r, 300, [](int i) { return 20.0 + noise(i); }), -1);
+  }
+  {
+    // Walked in, and the shaft still pays out faster than
+    // recoil_still_speed_rad_s at a flat tension: the brake slips as it should.
+    Rig r(still_params());
+    enter_resisting(r, 30.0);
+    r.omega_true = 2.0 * r.p.supervisor.recoil_still_speed_rad_s;
+    EXPECT_EQ(hold(r, 300, [](int i) { return 50.0 + noise(i); }), -1);
+  }
+  {
+    // Walked in, the shaft stands and the tension rises by more than
+    // recoil_still_rise_N in every recoil_still_s: moving on.
+    Rig r(still_params());
+    const SupervisorParams& s = r.p.supervisor;
+    const double per_tick = 1.5 * s.recoil_still_rise_N / (s.recoil_still_s * 1e3);
+    walk_in_then_stand(r, 400, per_tick);
+  }
+  {
+    // Walked in and stopped, with the rule off (the default): only the drop.
+    Rig r;
+    ASSERT_EQ(r.p.supervisor.recoil_still_rise_N, 0.0);
+    walk_in_then_stand(r, 150, 0.3);
+    EXPECT_EQ(hold(r, 300, [](int i) { return 64.7 + noise(i); }), -1);
   }
 }
 

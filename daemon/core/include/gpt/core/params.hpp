@@ -230,6 +230,29 @@ struct SupervisorParams {
   /// Roff); without a load cell the rule cannot run.
   double recoil_drop_N = 3.0;
   double recoil_speed_rad_s = 0.5;
+  /// The stop ahead of the recoil: the pelvis moves away as fast as the
+  /// cable pays out (r·ω) plus as fast as it stretches (the tension's rise
+  /// over the cable's stiffness), so a shaft slower than
+  /// recoil_still_speed_rad_s with a load cell that has not risen
+  /// recoil_still_rise_N within recoil_still_s, above recoil_still_min_N, is
+  /// a person who has come to a stop against the brake and is about to be
+  /// pulled back: released as the recoil. Armed once the shaft has paid out
+  /// faster than 2 × recoil_still_speed_rad_s with the brake on (a person
+  /// starting to walk from standing creeps it out as slowly). 0 N =
+  /// off (only the drop, the shipped configurations); off with the drop.
+  /// The cost (docs/safety.md): the cable's stretch, let go while the person
+  /// still moves on, leaves the cable slack at the walk's end, so a Reel
+  /// pressed while they are still attached is no longer refused on the load
+  /// cell and is stopped by the stall rule instead.
+  double recoil_still_rise_N = 0.0;
+  double recoil_still_speed_rad_s = 4.0;
+  double recoil_still_s = 0.04;
+  double recoil_still_min_N = 10.0;
+  /// The recoil's release time (a person being pulled back gains from every
+  /// millisecond the cable holds; the spool, unloaded that fast, throws out
+  /// the cable's stretch as slack, which a motor that only cancels friction
+  /// does not take up); < 0: brake.release_time_s.
+  double recoil_release_time_s = -1.0;
 };
 
 /// Where the force loop reads the cable tension (gpt/core/force_loop.hpp).

@@ -141,6 +141,14 @@ void visit_params(P& p, V& v) {
            "docs/safety.md (0 = off, the seed; load-cell noise 0.3 N, §2.2.2)");
     v.real("recoil_speed_rad_s", s.recoil_speed_rad_s, above_upto(0, 20), "rad/s",
            "docs/safety.md (walking pays out ≈ v/r = 16 rad/s at 0.2 m/s, r = 1.27 cm)");
+    v.real("recoil_still_rise_N", s.recoil_still_rise_N, closed(0, 500), "N",
+           "docs/safety.md (0 = off; the cable ≈ 1.5 kN/m × the pelvis's speed)");
+    v.real("recoil_still_speed_rad_s", s.recoil_still_speed_rad_s, above_upto(0, 100), "rad/s",
+           "docs/safety.md (4 rad/s × r = 6 cm/s of cable paid out)");
+    v.real("recoil_still_s", s.recoil_still_s, closed(0.005, 1), "s", "docs/safety.md (load cell 62.5 Hz, §2.2.2)");
+    v.real("recoil_still_min_N", s.recoil_still_min_N, closed(0, 500), "N", "docs/safety.md");
+    v.real("recoil_release_time_s", s.recoil_release_time_s, closed(-1, 1), "s",
+           "docs/safety.md (< 0: brake.release_time_s)");
   });
   v.section("force_display", [&] {
     auto& f = p.force_display;

@@ -186,7 +186,7 @@ class Supervisor {
   void set_state(State s, double t_s, EventSink& ev, std::uint32_t reason = kReasonNone) noexcept;
   /// Leave Resisting/ResistingTimer (or finish Stop/a device fault) through a
   /// release over brake.release_time_s in NonResisting (DESIGN §9.8).
-  void begin_release(double t_s, std::uint32_t reason, EventSink& ev) noexcept;
+  void begin_release(double t_s, std::uint32_t reason, EventSink& ev, double release_s = -1.0) noexcept;
   /// The brake is on now (resisting, held, or a release running).
   bool brake_on(double t_s) const noexcept;
   /// Phase of the gait inside a resisting episode, and its bound.
@@ -269,6 +269,9 @@ class Supervisor {
   double free_pull_since_s_ = -1.0;  ///< tension above free_pull_N since (< 0: not)
   // recoil release (kReasonRecoil)
   double recoil_peak_N_ = -1.0;  ///< highest load cell since the shaft last turned (< 0: none yet)
+  double recoil_rise_N_ = -1.0;  ///< the load cell when it last rose recoil_still_rise_N (< 0: none yet)
+  double recoil_rise_s_ = 0.0;   ///< ... and when
+  bool recoil_armed_ = false;    ///< the shaft paid out at walking speed since the brake was last free
   // calibration run (§2.3.1)
   bool calibrating_ = false;
   double calibration_start_s_ = 0.0;
