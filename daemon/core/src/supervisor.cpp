@@ -434,8 +434,9 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
         } else if (phase_ == kPhaseDouble && t - phase_since_s_ + kTimeEps_s >= double_support_bound_s()) {
           begin_release(t, kReasonDoubleSupportBound, ev);  // the person stopped (DESIGN §9.7)
         } else if (recoil(in)) {
-          // The held cable pulls the person back (docs/safety.md): let go
-          // over brake.release_time_s like the stance bounds (a faster
+          // The held cable pulls the person back, or is about to
+          // (docs/safety.md): let go over supervisor.recoil_release_time_s,
+          // by default brake.release_time_s like the stance bounds (a faster
           // release lets the stretched cable throw the spool out into slack,
           // which a later reel then meets late), and no new episode until
           // the gait moves on.
@@ -506,17 +507,18 @@ Decision Supervisor::step(const SupervisorInput& in, const OperatorCommand& cmd,
   faults_ = (faults_ & ~kLive) | live;
   pattern_violations_ = in.gait.violations;
   suspect_switches_ = in.gait.suspect_switches;
+  // The brake neither on, ramping ahead of a stance, nor in a resisting state.
+  const bool brake_free =
+      state_ != State::kResisting && state_ != State::kResistingTimer && !brake_on(t) && !in.brake_ahead;
   // The free phase begins on the first tick after the brake was last on.
-  if (state_ != State::kNonResisting || brake_on(t) || in.brake_ahead) {
+  if (state_ != State::kNonResisting || !brake_free) {
     brake_free_since_s_ = t;
     free_pull_since_s_ = -1.0;
   }
   if (state_ != State::kResisting) recoil_peak_N_ = recoil_rise_N_ = -1.0;
   // The stop-ahead rule is armed by the shaft paying out at walking speed
-  // while the brake is on or ramping ahead of a stance, and disarmed in the
-  // free phase.
-  const bool brake_free =
-      state_ != State::kResisting && state_ != State::kResistingTimer && !brake_on(t) && !in.brake_ahead;
+  // while the brake is on or ramping ahead of a stance, and disarmed while
+  // it is free.
   if (brake_free)
     recoil_armed_ = false;
   else if (!in.encoder_stale && finite(in.omega_rad_s) &&
