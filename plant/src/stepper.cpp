@@ -1,6 +1,8 @@
 // CVODE stepping of the plant model. See gpt/plant/stepper.hpp.
 #include "gpt/plant/stepper.hpp"
 
+#include "fixed_vector_ops.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -94,6 +96,9 @@ Stepper::Stepper(const ModelParams& p, double t0, const StateVec& x0, double rto
   if (m.y) N_VEnableFusedOps_Serial(m.y, SUNTRUE);
   m.abstol = N_VNew_Serial(kStateCount, m.ctx);
   if (!m.y || !m.abstol) throw std::runtime_error("N_VNew_Serial failed");
+  // CVODE's work vectors are clones of y and carry its operations table.
+  if (!use_fixed_vector_ops(m.y) || !use_fixed_vector_ops(m.abstol))
+    throw std::runtime_error("fixed-length vector operations: unexpected vector length");
   double* yp = N_VGetArrayPointer(m.y);
   for (int k = 0; k < kStateCount; ++k) yp[k] = x0[k];
   double* at = N_VGetArrayPointer(m.abstol);
@@ -204,6 +209,14 @@ bool Stepper::advance(double t1, const ModelInput& u, bool discontinuity) noexce
   for (int k = 0; k < kStateCount; ++k) x_[k] = yp[k];
   t_ = t1;
   return true;
+}
+
+// [control thread]
+double Stepper::integrator_time_s() const noexcept {
+  if (rk4_h_s_ > 0.0) return t_;
+  double tcur = t_;
+  if (CVodeGetCurrentTime(impl_->mem, &tcur) != CV_SUCCESS) return t_;
+  return tcur;
 }
 
 StepperStats Stepper::stats() const noexcept {

@@ -16,6 +16,13 @@ constexpr double kMotorJumpA = 0.1;
 // §3.3.3: a command jump from (near) zero produces the stiction-like overshoot.
 constexpr double kOvershootFromA = 0.005;
 constexpr double kOvershootStepA = 0.02;
+// Run-ahead: CVODE's internal steps span at most kRunAheadPeriods control
+// periods while the inputs move; after kSteadyPeriods periods in which no
+// input changed the bound is kSteadyRunAheadPeriods (error control alone,
+// bounded so that a re-init discards little).
+constexpr double kRunAheadPeriods = 2.0;
+constexpr double kSteadyRunAheadPeriods = 50.0;
+constexpr int kSteadyPeriods = 10;
 // Hand-held user (§2.5): effective mass of hand + arm on the cable.
 constexpr double kHandMassKg = 2.0;
 
@@ -40,7 +47,8 @@ struct VirtualPlant::Impl {
     // 60 ms brake ramp, §3.3.3, moves ~2 mA per period; the reel law, eq.
     // 3.3.1) reach the plant at most one period late. Jumps above
     // kBrakeJumpA / kMotorJumpA still re-initialise at the period start.
-    stepper.set_run_ahead(2.0 * dt);
+    // With steady inputs the bound is lifted (run_ahead()).
+    stepper.set_run_ahead(kRunAheadPeriods * dt);
     u.x_attach_m = s.walk.start_x_m;
     u.theta_attach_rad = 0.0;
     u.attached = true;
@@ -113,6 +121,7 @@ struct VirtualPlant::Impl {
       u.theta_attach_rad = x[kTheta];
       disc = true;
     }
+    if (run_ahead(t0, disc, brake, motor)) disc = true;
     if (!stepper.advance(t1, u, disc)) failed = true;
     const double f_prev = out.path_force_N;
     out = gpt::plant::outputs(t1, stepper.state().data(), u, p);
@@ -120,6 +129,33 @@ struct VirtualPlant::Impl {
                       0.5 * (f_prev + out.path_force_N) * (t1 - t0));
     fill_truth(t1);
     sensors.update(truth);
+  }
+
+  // [control thread] The step bound for this period. Inputs are steady when
+  // neither command nor the brake's hysteresis memory changed, nothing was
+  // re-initialised and the walker's force law is the previous period's: then
+  // CVODE's steps are left to its error control (bounded by
+  // kSteadyRunAheadPeriods), because nothing it integrates past the boundary
+  // can be invalidated by an input that stays. The first change after such a
+  // stretch that finds CVODE more than one period ahead returns true: a
+  // re-init at t0, so that the change reaches the plant on time and no input
+  // is ever applied more than one period late (the two-period bound's
+  // guarantee).
+  bool run_ahead(double t0, bool disc, double brake, double motor) noexcept {
+    const bool steady = !disc && brake == last_brake_A && motor == last_motor_A &&
+                        u.brake_peak_A == last_peak_A && walker.force_law_unchanged();
+    last_brake_A = brake;
+    last_motor_A = motor;
+    last_peak_A = u.brake_peak_A;
+    steady_periods = steady ? steady_periods + 1 : 0;
+    const bool restart = !steady && !disc && run_ahead_periods > kRunAheadPeriods &&
+                         stepper.integrator_time_s() > t0 + dt_s * (1.0 + 1e-9);
+    const double want = steady_periods >= kSteadyPeriods ? kSteadyRunAheadPeriods : kRunAheadPeriods;
+    if (want != run_ahead_periods) {
+      run_ahead_periods = want;
+      stepper.set_run_ahead(want * dt_s);
+    }
+    return restart;
   }
 
   double dt_s;
@@ -133,6 +169,12 @@ struct VirtualPlant::Impl {
   TruthSample truth;
   ActuatorCommand cmd;
   bool failed = false;
+  // run_ahead()'s memory: the previous period's inputs.
+  double last_brake_A = 0.0;
+  double last_motor_A = 0.0;
+  double last_peak_A = 0.0;
+  int steady_periods = 0;
+  double run_ahead_periods = kRunAheadPeriods;
 };
 
 VirtualPlant::VirtualPlant(const Scenario& s, double dt, double rtol) {

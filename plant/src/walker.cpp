@@ -200,6 +200,16 @@ void Walker::plan_step(double t_hs, double t_s, double x, double v) noexcept {
 
 // [control thread]
 bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
+  const WalkerMode before = mode_;
+  new_move_ = false;
+  const bool reinit = begin_period_law(t0, t1, x, v);
+  law_unchanged_ = !reinit && !new_move_ && mode_ == before && mode_ != WalkerMode::kWalking &&
+                   mode_ != WalkerMode::kStopping;
+  return reinit;
+}
+
+// [control thread] begin_period's mode logic; true when the force law jumps.
+bool Walker::begin_period_law(double t0, double t1, double x, double v) noexcept {
   just_attached_ = false;
   t_period0_s_ = t0;
   bool reinit = false;
@@ -214,6 +224,7 @@ bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
       t_mode_s_ = t0;
       hand_speed_m_s_ = std::min(3.0, plan_.hand_speed_m_s + plan_.hand_speed_step_m_s * hand_moves_);
       ++hand_moves_;
+      new_move_ = true;  // the reference starts again at t0
     }
     return false;  // the hand's force law is continuous in time
   }

@@ -26,6 +26,7 @@ struct Verification {
   Stat walk_tension_N;      ///< all samples while walking away (0 % BL statistic)
   Stat active_tension_N;    ///< samples between detected onset and termination (20–60 % BL)
   Stat onset_s, termination_s, heel_strike_s, toe_off_s;
+  std::vector<double> onset_each_s;  ///< onset_s's samples, episode by episode
   int episodes = 0;
   double work_neg_J = 0, work_pos_J = 0;  ///< cable work on the walker while the brake acts
   int episodes_with_net_positive_work = 0;
@@ -85,7 +86,10 @@ inline Verification analyse(const std::vector<Sample>& s, double residual_N = 4.
     ++v.episodes;
     const double io = latest_before(ur_to, s[ka].t_s, 0.3);
     const double it = latest_before(r_to, s[kr].t_s, 0.3);
-    if (!std::isnan(io) && kon < kr) v.onset_s.add(s[kon].t_s - io);
+    if (!std::isnan(io) && kon < kr) {
+      v.onset_s.add(s[kon].t_s - io);
+      v.onset_each_s.push_back(s[kon].t_s - io);
+    }
     if (!std::isnan(it)) v.termination_s.add(s[koff].t_s - it);
     double w = 0;
     for (std::size_t j = kon; j < koff; ++j) v.active_tension_N.add(s[j].tension_N);

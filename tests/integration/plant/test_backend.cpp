@@ -89,11 +89,13 @@ TEST(VirtualPlant, DeterministicSameSeedSameBytes) {
 
 TEST(VirtualPlant, DefaultToleranceAgreesWithTightTolerance) {
   // rtol 1e-4 (the default, for speed) vs 1e-6 on one 40 % BL trial.
-  // The termination is compared release by release: the tension after a
-  // release settles at the ≈ 4.5–4.9 N residual, right at the 4.5 N
-  // detection level, so in a rare release the two tolerances cross it tens
-  // of ms apart (one such flip moves a mean over 8 releases by ~6 ms). At
-  // most one such release; every other within 2 ms.
+  // Onsets and terminations are compared episode by episode: the tension
+  // before an onset and after a release hovers at the ≈ 4.3–4.9 N residual,
+  // right at the 4.5 N detection level, so in a rare episode the two
+  // tolerances cross it tens of ms apart (an onset whose tension grazed
+  // 4.503 N against 4.494 N was detected 31 ms later; one such flip moves a
+  // mean over 8 releases by ~6 ms). At most one such onset and one such
+  // release; every other within 2 ms.
   const Scenario s = load("verification-40bl.yaml");
   const RunResult ra = run_closed_loop(s, seed_params(), 25.0, true, 1e-4);
   const RunResult rb = run_closed_loop(s, seed_params(), 25.0, true, 1e-6);
@@ -103,7 +105,13 @@ TEST(VirtualPlant, DefaultToleranceAgreesWithTightTolerance) {
               b.active_tension_N.mean(), b.termination_s.mean());
   ASSERT_GT(a.episodes, 5);
   EXPECT_NEAR(a.active_tension_N.mean(), b.active_tension_N.mean(), 0.01 * b.active_tension_N.mean());
-  EXPECT_NEAR(a.onset_s.mean(), b.onset_s.mean(), 0.002);
+  ASSERT_EQ(a.onset_each_s.size(), b.onset_each_s.size());
+  int onset_flips = 0;
+  for (std::size_t i = 0; i < a.onset_each_s.size(); ++i) {
+    std::printf("  onset %zu: %.3f s vs %.3f s\n", i, a.onset_each_s[i], b.onset_each_s[i]);
+    if (std::fabs(a.onset_each_s[i] - b.onset_each_s[i]) > 0.002) ++onset_flips;
+  }
+  EXPECT_LE(onset_flips, 1);
   const std::vector<double> ta = release_to_residual_s(ra.samples), tb = release_to_residual_s(rb.samples);
   ASSERT_EQ(ta.size(), tb.size());
   ASSERT_GE(ta.size(), 6u);
@@ -265,3 +273,47 @@ TEST(VirtualPlant, HandHeldUserForceDisplay) {
 }
 
 }  // namespace
+
+TEST(VirtualPlant, SteadyInputsLetCvodeStepFarYetAChangeArrivesOnTime) {
+  // docs/plant.md, Stepping: while no input changes (a standing person, brake
+  // off, a constant motor current) CVODE's steps are no longer bounded by two
+  // periods; the first change after such a stretch, even one too small to be
+  // a discontinuity, must still reach the plant at its period boundary. The
+  // reference is the same plant stepped by fixed-step RK4 (inputs applied
+  // exactly at the boundaries) at a step short enough for the stuck spool.
+  const Scenario s = load("verification-0bl.yaml");
+  VirtualPlant cv(s, 1e-3), rk(s, 1e-3);
+  rk.use_fixed_step_rk4(2e-6);
+  for (VirtualPlant* p : {&cv, &rk}) {
+    p->configure();
+    p->activate();
+  }
+  // The motor pulls the standing person's cable taut, then a little harder
+  // (0.08 A: below the 0.1 A that re-initialises CVODE as a jump).
+  auto motor_A = [](double t) { return t < 1.0 ? -1.2 : -1.28; };
+  gpt::SensorFrame f;
+  std::uint64_t steps_at_0_5 = 0, steps_at_1 = 0;
+  double worst_N = 0.0, moved_N = 0.0, tension_before_N = 0.0;
+  for (int k = 1; k <= 1150; ++k) {
+    const double t = k * 1e-3;
+    for (VirtualPlant* p : {&cv, &rk}) {
+      p->read(t, f);
+      p->write(gpt::ActuatorCommand{0.0, motor_A(t)});
+    }
+    if (k == 500) steps_at_0_5 = cv.stats().steps;
+    if (k == 1000) {
+      steps_at_1 = cv.stats().steps;
+      tension_before_N = rk.outputs().tension_N;
+    }
+    if (k > 1000) {
+      worst_N = std::max(worst_N, std::fabs(cv.outputs().tension_N - rk.outputs().tension_N));
+      moved_N = std::max(moved_N, std::fabs(rk.outputs().tension_N - tension_before_N));
+    }
+  }
+  const double steps_per_period = static_cast<double>(steps_at_1 - steps_at_0_5) / 500.0;
+  std::printf("steady 0.5-1 s: %.3f CVODE steps per period; after the change: tension moved %.3f N, "
+              "CVODE - RK4 at most %.4f N\n", steps_per_period, moved_N, worst_N);
+  EXPECT_LT(steps_per_period, 0.2) << "with the two-period bound CVODE takes 0.5 steps per period";
+  EXPECT_GT(moved_N, 0.03) << "the change must move the tension for the comparison to mean anything";
+  EXPECT_LT(worst_N, 0.05 * moved_N) << "the change reached the CVODE plant late";
+}

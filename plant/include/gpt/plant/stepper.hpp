@@ -49,7 +49,8 @@ class Stepper {
   /// least). The state at t1 is then CVODE's interpolant; an input change
   /// the caller does not report as a discontinuity takes effect at CVODE's
   /// next internal step, i.e. up to max_step_s − (t1 − t0) late. Reported
-  /// discontinuities re-initialise at the period start as before. Setup time.
+  /// discontinuities re-initialise at the period start as before. May be
+  /// changed between periods (no allocation).
   void set_run_ahead(double max_step_s) noexcept;
   /// Reference stepping for benchmarks (docs/performance.md, figure 2):
   /// h_s > 0 replaces CVODE by the classical fixed-step 4th-order
@@ -61,6 +62,10 @@ class Stepper {
   }
   /// [control thread] Overwrite the state (a discontinuity; next advance re-inits).
   void set_state(const StateVec& x) noexcept;
+
+  /// [control thread] CVODE's own time: how far its last internal step
+  /// reached (≥ time_s() when it ran ahead of the boundary).
+  double integrator_time_s() const noexcept;
 
   const StateVec& state() const noexcept { return x_; }
   double time_s() const noexcept { return t_; }

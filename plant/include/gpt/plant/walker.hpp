@@ -91,6 +91,12 @@ class Walker {
   bool attached() const noexcept { return attached_; }
   /// Set when the harness was (re-)attached during the last begin_period (backend re-anchors the cable).
   bool just_attached() const noexcept { return just_attached_; }
+  /// After begin_period: the external force law of this period is the same
+  /// function of (t, x, v) as in the previous one. False while walking or
+  /// stopping (each period plans steps and updates the felt tension the
+  /// load response answers) and in a period that changed the mode or began
+  /// a hand move.
+  bool force_law_unchanged() const noexcept { return law_unchanged_; }
   int steps_taken() const noexcept { return steps_taken_; }
   int trials_started() const noexcept { return trials_; }
   double start_x_m() const noexcept { return plan_.start_x_m; }
@@ -101,6 +107,7 @@ class Walker {
 
  private:
   void plan_step(double t_hs, double t_s, double x, double v) noexcept;
+  bool begin_period_law(double t0_s, double t1_s, double x_m, double v_m_s) noexcept;
   void depart(double t0) noexcept;
   double window(int leg, double t_s) const noexcept;
   double mean_speed(double t_s, double x, double v) const noexcept;
@@ -112,6 +119,8 @@ class Walker {
   WalkerMode mode_ = WalkerMode::kStandAttached;
   bool attached_ = true;
   bool just_attached_ = false;
+  bool law_unchanged_ = false;
+  bool new_move_ = false;  ///< this period began a hand move
   bool pending_start_ = false;
   double t_depart_s_ = 0.0;
   double t_mode_s_ = 0.0;
