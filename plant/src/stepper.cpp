@@ -1,7 +1,7 @@
 // CVODE stepping of the plant model. See gpt/plant/stepper.hpp.
 #include "gpt/plant/stepper.hpp"
 
-#include "fixed_vector_ops.hpp"
+#include "fixed_size_ops.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -115,7 +115,7 @@ Stepper::Stepper(const ModelParams& p, double t0, const StateVec& x0, double rto
   CVodeSetUserData(m.mem, impl_.get());
   m.A = SUNDenseMatrix(kStateCount, kStateCount, m.ctx);
   m.LS = SUNLinSol_Dense(m.y, m.A, m.ctx);
-  if (!m.A || !m.LS || CVodeSetLinearSolver(m.mem, m.LS, m.A) != CV_SUCCESS)
+  if (!m.A || !m.LS || !use_fixed_dense_solver(m.LS) || CVodeSetLinearSolver(m.mem, m.LS, m.A) != CV_SUCCESS)
     throw std::runtime_error("CVODE dense linear solver setup failed");
   CVodeSetJacFn(m.mem, Impl::jac);
   CVodeSetMaxOrd(m.mem, kMaxOrder);

@@ -71,6 +71,7 @@ void ControlLoop::run() noexcept {
   double t_s = 0.0;
   std::uint64_t prev_tick = 0;  // the first tick is handed the nominal period
   bool paused = false;
+  std::int64_t last_end_ns = -1;
   for (;;) {
     t_s = static_cast<double>(tick_) * dt;
     if (stop_.load(std::memory_order_acquire)) { why = LoopEnd::kStopRequested; break; }
@@ -92,7 +93,10 @@ void ControlLoop::run() noexcept {
       wake_ns = rt::monotonic_ns();
       latency_s = static_cast<double>(wake_ns - deadline_ns) * 1e-9;
     } else {
-      wake_ns = rt::monotonic_ns();
+      // Virtual time: ticks follow each other without a wait, so the end of
+      // the previous tick is this one's start (one clock read per tick; the
+      // loop's own bookkeeping between them counts to this tick).
+      wake_ns = last_end_ns >= 0 ? last_end_ns : rt::monotonic_ns();
     }
 
     // The measured period: whole control periods since the previous tick
@@ -108,6 +112,7 @@ void ControlLoop::run() noexcept {
       rt::sleep_until_ns(rt::monotonic_ns() + static_cast<std::int64_t>(opt_.pause_s * 1e9));
     }
     const std::int64_t end_ns = rt::monotonic_ns();
+    last_end_ns = end_ns;
     stats_.record(latency_s, static_cast<double>(end_ns - wake_ns) * 1e-9);
     ++tick_;
     if (!opt_.fast) {

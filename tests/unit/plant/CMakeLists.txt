@@ -11,8 +11,8 @@ gpt_add_gtest(NAME gpt_plant_sensors_scenario_test
   TIMEOUT 60)
 target_compile_definitions(gpt_plant_sensors_scenario_test PRIVATE
   GPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gpt_add_gtest(NAME gpt_plant_vector_ops_test
-  SOURCES test_fixed_vector_ops.cpp
-  LIBS gpt_plant SUNDIALS::nvecserial
+gpt_add_gtest(NAME gpt_plant_fixed_size_ops_test
+  SOURCES test_fixed_size_ops.cpp
+  LIBS gpt_plant SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
   LABELS unit
   TIMEOUT 60)

@@ -11,9 +11,12 @@
 // T must be trivially copyable (plain records, no owning members).
 #pragma once
 
+#include <sys/mman.h>
+
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <new>
 #include <stdexcept>
@@ -29,10 +32,11 @@ class SpscRing {
   /// capacity must be a power of two >= 2. Throws std::invalid_argument
   /// otherwise (construction happens outside the control thread).
   explicit SpscRing(std::size_t capacity)
-      : capacity_(capacity), mask_(capacity - 1), buf_(new T[capacity]) {
+      : capacity_(capacity), mask_(capacity - 1) {
     if (capacity < 2 || (capacity & (capacity - 1)) != 0) {
       throw std::invalid_argument("SpscRing capacity must be a power of two >= 2");
     }
+    buf_.reset(allocate(capacity));
   }
   SpscRing(const SpscRing&) = delete;
   SpscRing& operator=(const SpscRing&) = delete;
@@ -44,7 +48,7 @@ class SpscRing {
     const std::size_t head = head_.load(std::memory_order_relaxed);
     const std::size_t tail = tail_.load(std::memory_order_acquire);
     if (head - tail >= capacity_) return false;
-    buf_[head & mask_] = v;
+    buf_.get()[head & mask_] = v;
     head_.store(head + 1, std::memory_order_release);
     return true;
   }
@@ -62,7 +66,7 @@ class SpscRing {
     const std::size_t tail = tail_.load(std::memory_order_relaxed);
     const std::size_t head = head_.load(std::memory_order_acquire);
     if (tail == head) return false;
-    out = buf_[tail & mask_];
+    out = buf_.get()[tail & mask_];
     tail_.store(tail + 1, std::memory_order_release);
     return true;
   }
@@ -81,7 +85,31 @@ class SpscRing {
   static constexpr std::size_t kLine = 64;  // keep producer and consumer indices on separate cache lines
   const std::size_t capacity_;
   const std::size_t mask_;
-  std::unique_ptr<T[]> buf_;
+  struct Free {
+    void operator()(T* p) const noexcept { std::free(p); }
+  };
+  std::unique_ptr<T, Free> buf_;
+
+  // The storage: one block, allocated and written here, so the producer never
+  // page-faults on it. A block of kHugeMin bytes or more is aligned to and
+  // rounded up to kHuge and offered to the kernel's transparent huge pages
+  // (madvise; without THP it stays on small pages): it then faults in as one
+  // 2 MiB page instead of hundreds of 4 KiB ones (a fault costs ~10 µs on the
+  // VM of docs/performance.md), and the producer's writes miss the TLB less.
+  static constexpr std::size_t kHuge = std::size_t{2} << 20;
+  static constexpr std::size_t kHugeMin = kHuge / 4;
+  static T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    const bool huge = bytes >= kHugeMin;
+    const std::size_t align = huge ? kHuge : (alignof(T) < alignof(std::max_align_t) ? alignof(std::max_align_t) : alignof(T));
+    const std::size_t size = (bytes + align - 1) / align * align;
+    void* p = std::aligned_alloc(align, size);
+    if (p == nullptr) throw std::bad_alloc();
+    if (huge) (void)madvise(p, size, MADV_HUGEPAGE);
+    T* b = static_cast<T*>(p);
+    for (std::size_t i = 0; i < n; ++i) ::new (static_cast<void*>(b + i)) T();
+    return b;
+  }
   alignas(kLine) std::atomic<std::size_t> head_{0};  // written by the producer only
   alignas(kLine) std::atomic<std::size_t> tail_{0};  // written by the consumer only
   alignas(kLine) std::atomic<std::uint64_t> dropped_{0};

@@ -1,7 +1,9 @@
-// Fixed-length N_Vector operations. See fixed_vector_ops.hpp.
-#include "fixed_vector_ops.hpp"
+// Fixed-length N_Vector operations. See fixed_size_ops.hpp.
+#include "fixed_size_ops.hpp"
 
 #include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
 
@@ -234,7 +236,99 @@ int scale_add_multi(int nvec, double* a, N_Vector xv, N_Vector* Y, N_Vector* Z) 
   return 0;
 }
 
+// SUNDlsMat_denseGETRF at n = m = N: column-oriented LU with partial
+// pivoting, multipliers stored below the diagonal; 0, or k + 1 when the k-th
+// pivot is zero.
+sunindextype lu_factor(double** a, sunindextype* p) {
+  for (int k = 0; k < N; ++k) {
+    double* col_k = a[k];
+    int l = k;
+    for (int i = k + 1; i < N; ++i)
+      if (std::fabs(col_k[i]) > std::fabs(col_k[l])) l = i;
+    p[k] = l;
+    if (col_k[l] == 0.0) return k + 1;
+    if (l != k) {
+      for (int i = 0; i < N; ++i) {
+        const double t = a[i][l];
+        a[i][l] = a[i][k];
+        a[i][k] = t;
+      }
+    }
+    const double mult = 1.0 / col_k[k];
+    for (int i = k + 1; i < N; ++i) col_k[i] *= mult;
+    for (int j = k + 1; j < N; ++j) {
+      double* col_j = a[j];
+      const double a_kj = col_j[k];
+      if (a_kj != 0.0) {
+        for (int i = k + 1; i < N; ++i) col_j[i] -= a_kj * col_k[i];
+      }
+    }
+  }
+  return 0;
+}
+
+// SUNDlsMat_denseGETRS at n = N: permute, L y = b, U x = y, in place.
+void lu_solve(double** a, const sunindextype* p, double* b) {
+  for (int k = 0; k < N; ++k) {
+    const sunindextype pk = p[k];
+    if (pk != k) {
+      const double t = b[k];
+      b[k] = b[pk];
+      b[pk] = t;
+    }
+  }
+  for (int k = 0; k < N - 1; ++k) {
+    const double* col_k = a[k];
+    for (int i = k + 1; i < N; ++i) b[i] -= col_k[i] * b[k];
+  }
+  for (int k = N - 1; k > 0; --k) {
+    const double* col_k = a[k];
+    b[k] /= col_k[k];
+    for (int i = 0; i < k; ++i) b[i] -= col_k[i] * b[k];
+  }
+  b[0] /= a[0][0];
+}
+
+SUNLinearSolverContent_Dense content(SUNLinearSolver s) {
+  return static_cast<SUNLinearSolverContent_Dense>(s->content);
+}
+
+// SUNLinSolSetup_Dense's contract: the factorisation's flag is kept as the
+// last flag; a zero pivot is SUNLS_LUFACT_FAIL.
+int dense_setup(SUNLinearSolver s, SUNMatrix A) {
+  if (A == nullptr || s == nullptr) return SUNLS_MEM_NULL;
+  if (SUNMatGetID(A) != SUNMATRIX_DENSE) {
+    content(s)->last_flag = SUNLS_ILL_INPUT;
+    return SUNLS_ILL_INPUT;
+  }
+  const sunindextype flag = lu_factor(SUNDenseMatrix_Cols(A), content(s)->pivots);
+  content(s)->last_flag = flag;
+  return flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+}
+
+// SUNLinSolSolve_Dense's contract: x = A⁻¹ b with the factors of setup.
+int dense_solve(SUNLinearSolver s, SUNMatrix A, N_Vector x, N_Vector b, double /*tol*/) {
+  if (A == nullptr || s == nullptr || x == nullptr || b == nullptr) return SUNLS_MEM_NULL;
+  double* xd = d(x);
+  if (x != b) {
+    const double* bd = d(b);
+    for (int i = 0; i < N; ++i) xd[i] = bd[i];
+  }
+  lu_solve(SUNDenseMatrix_Cols(A), content(s)->pivots, xd);
+  content(s)->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
 }  // namespace
+
+bool use_fixed_dense_solver(SUNLinearSolver s) noexcept {
+  if (s == nullptr || s->ops == nullptr || s->ops->setup == nullptr || s->content == nullptr ||
+      SUNLinSolGetType(s) != SUNLINEARSOLVER_DIRECT || content(s)->N != N)
+    return false;
+  s->ops->setup = dense_setup;
+  s->ops->solve = dense_solve;
+  return true;
+}
 
 bool use_fixed_vector_ops(N_Vector v) noexcept {
   if (v == nullptr || v->ops == nullptr || N_VGetLength_Serial(v) != N) return false;

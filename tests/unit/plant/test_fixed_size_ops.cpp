@@ -1,16 +1,18 @@
-// The plant's fixed-length N_Vector operations (plant/src/fixed_vector_ops.hpp)
+// The plant's fixed-length N_Vector operations (plant/src/fixed_size_ops.hpp)
 // against SUNDIALS' serial implementation: same inputs, same aliasing, the
 // coefficients that select each special case; results compared bit for bit.
 #include <gtest/gtest.h>
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 
 #include <cstring>
 #include <random>
 #include <vector>
 
-#include "../../../plant/src/fixed_vector_ops.hpp"
+#include "../../../plant/src/fixed_size_ops.hpp"
 #include "gpt/plant/model.hpp"
 
 namespace {
@@ -145,4 +147,70 @@ TEST(FixedVectorOps, FusedOperationsMatchSerial) {
       for (Pair* p : X) delete p;
       for (int k = 0; k < nvec; ++k) delete Y[k], delete Z[k];
     }
+}
+
+TEST(FixedDenseSolver, FactorAndSolveMatchSunLinSolDense) {
+  Ctx c;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  N_Vector y = N_VNew_Serial(N, c.ctx);
+  SUNMatrix As = SUNDenseMatrix(N, N, c.ctx), Af = SUNDenseMatrix(N, N, c.ctx);
+  SUNLinearSolver Ss = SUNLinSol_Dense(y, As, c.ctx), Sf = SUNLinSol_Dense(y, Af, c.ctx);
+  ASSERT_TRUE(gpt::plant::use_fixed_dense_solver(Sf));
+  SUNLinSolInitialize(Ss);
+  SUNLinSolInitialize(Sf);
+  N_Vector bs = N_VNew_Serial(N, c.ctx), bf = N_VNew_Serial(N, c.ctx);
+  N_Vector xs = N_VNew_Serial(N, c.ctx), xf = N_VNew_Serial(N, c.ctx);
+  int pivoted = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // Like CVODE's I - gamma J: a dominant diagonal in most trials, a general
+    // matrix (which needs row swaps) in the others, a singular one in one.
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < N; ++i) {
+        double v = u(rng);
+        if (i == j && trial % 3 != 0) v += 4.0;
+        if (trial == 7 && j == 2) v = 0.0;  // a zero column: singular
+        SM_ELEMENT_D(As, i, j) = SM_ELEMENT_D(Af, i, j) = v;
+      }
+    for (int i = 0; i < N; ++i) NV_Ith_S(bs, i) = NV_Ith_S(bf, i) = u(rng);
+    const int rs = SUNLinSolSetup(Ss, As), rf = SUNLinSolSetup(Sf, Af);
+    EXPECT_EQ(rs, rf) << trial;
+    EXPECT_EQ(SUNLinSolLastFlag(Ss), SUNLinSolLastFlag(Sf)) << trial;
+    EXPECT_EQ(std::memcmp(SM_DATA_D(As), SM_DATA_D(Af), N * N * sizeof(double)), 0) << "factors, trial " << trial;
+    const auto* ps = static_cast<SUNLinearSolverContent_Dense>(Ss->content)->pivots;
+    const auto* pf = static_cast<SUNLinearSolverContent_Dense>(Sf->content)->pivots;
+    for (int k = 0; k < N; ++k) {
+      EXPECT_EQ(ps[k], pf[k]);
+      if (rs == 0 && ps[k] != k) ++pivoted;
+    }
+    if (trial == 7) {
+      EXPECT_EQ(rs, SUNLS_LUFACT_FAIL);
+      continue;
+    }
+    ASSERT_EQ(rs, SUNLS_SUCCESS) << trial;
+    EXPECT_EQ(SUNLinSolSolve(Ss, As, xs, bs, 0.0), SUNLinSolSolve(Sf, Af, xf, bf, 0.0));
+    EXPECT_EQ(std::memcmp(NV_DATA_S(xs), NV_DATA_S(xf), N * sizeof(double)), 0) << "solution, trial " << trial;
+    // In place (x == b), as CVODE may call it.
+    EXPECT_EQ(SUNLinSolSolve(Ss, As, bs, bs, 0.0), SUNLinSolSolve(Sf, Af, bf, bf, 0.0));
+    EXPECT_EQ(std::memcmp(NV_DATA_S(bs), NV_DATA_S(bf), N * sizeof(double)), 0) << "in place, trial " << trial;
+  }
+  EXPECT_GT(pivoted, 50) << "the trials must exercise row swaps";
+  for (N_Vector v : {y, bs, bf, xs, xf}) N_VDestroy(v);
+  SUNLinSolFree(Ss);
+  SUNLinSolFree(Sf);
+  SUNMatDestroy(As);
+  SUNMatDestroy(Af);
+}
+
+TEST(FixedDenseSolver, RefusesAnotherSize) {
+  Ctx c;
+  N_Vector y = N_VNew_Serial(N + 1, c.ctx);
+  SUNMatrix A = SUNDenseMatrix(N + 1, N + 1, c.ctx);
+  SUNLinearSolver S = SUNLinSol_Dense(y, A, c.ctx);
+  auto* before = S->ops->solve;
+  EXPECT_FALSE(gpt::plant::use_fixed_dense_solver(S));
+  EXPECT_EQ(S->ops->solve, before);
+  SUNLinSolFree(S);
+  SUNMatDestroy(A);
+  N_VDestroy(y);
 }
