@@ -8,3 +8,6 @@ target_link_libraries(gpt_plant
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           Eigen3::Eigen gpt_warnings)
 add_library(gpt::plant ALIAS gpt_plant)
+# The fixed-size vector and solver loops (length 5) unrolled: no loop
+# set-up left (floating-point semantics unchanged: no -ffast-math).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/fixed_size_ops.cpp PROPERTIES COMPILE_OPTIONS "-funroll-loops")
