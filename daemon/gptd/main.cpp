@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -344,6 +345,10 @@ int main(int argc, char** argv) {
   if (record_dir.empty()) record_dir = cfg.daemon.record_dir;
 
   const double period_s = 1.0 / cfg.params.control_rate_Hz;
+  // The configuration is final here: its digest (FNV-1a of the canonical
+  // YAML, about 1 ms of yaml-cpp emitting) is worked out beside the set-up
+  // of the devices and the loop.
+  std::future<std::string> digest_job = std::async(std::launch::async, [&cfg] { return gpt::config::digest(cfg); });
 
   std::unique_ptr<gpt::core::Controller> controller;
   try {
@@ -424,7 +429,7 @@ int main(int argc, char** argv) {
                    "(gpt-recalibrate, docs/analysis.md) or turn force_loop off");
   }
 
-  const std::string config_digest = gpt::config::digest(cfg);
+  const std::string config_digest = digest_job.get();
 
   // --- rings, recorder
   // Real time: 16 s of samples ride out a disk stall without a drop. Virtual
@@ -579,6 +584,9 @@ int main(int argc, char** argv) {
   if (bridge) bridge->start();
   std::thread ctl_thread([&] {
     loop.run();
+    // The last sample is in the ring: the recorder drains it and ends while
+    // the main thread is still being woken.
+    producer_done.store(true, std::memory_order_release);
     pthread_kill(main_thread, loop_done_sig);
   });
 
@@ -666,7 +674,6 @@ int main(int argc, char** argv) {
   ctl_thread.join();
   if (!stopping_sent) gpt::runtime::notify_stopping();
   watchdog.stop();
-  producer_done.store(true, std::memory_order_release);
   rec_thread.join();
   if (bridge) bridge->stop();
   if (status_line) status_line->stop();

@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -39,6 +40,7 @@ struct Run {
   double sim_s = 0.0;
   double wall_s = 0.0;
   double rhs_per_period = 0.0;
+  std::uint64_t steps = 0, reinits = 0;  // the integrator's internal steps and re-initialisations
   std::vector<double> pelvis_m, cable_m;
 };
 
@@ -68,6 +70,8 @@ Run run(const gpt::plant::Scenario& s, const gpt::core::Params& params, double d
   r.sim_s = static_cast<double>(k) * dt;
   const auto st = rig.plant->stats();
   r.rhs_per_period = st.periods ? static_cast<double>(st.rhs_evals) / static_cast<double>(st.periods) : 0.0;
+  r.steps = st.steps;
+  r.reinits = st.reinits;
   rig.devices->stop();
   return r;
 }
@@ -107,8 +111,10 @@ int main(int argc, char** argv) {
   const Run cv = run(s, params, dt, end_s, 0.0);
   std::printf("{\"scenario\": \"%s\", \"simulated_s\": %.3f, \"period_s\": %g, \"tolerance_m\": %g,\n", s.name.c_str(),
               end_s, dt, tol_m);
-  std::printf(" \"cvode\": {\"completed\": %s, \"wall_s\": %.4f, \"rtf\": %.1f, \"rhs_per_period\": %.3f},\n",
-              cv.completed ? "true" : "false", cv.wall_s, cv.sim_s / cv.wall_s, cv.rhs_per_period);
+  std::printf(" \"cvode\": {\"completed\": %s, \"wall_s\": %.4f, \"rtf\": %.1f, \"rhs_per_period\": %.3f, "
+              "\"steps\": %llu, \"reinits\": %llu},\n",
+              cv.completed ? "true" : "false", cv.wall_s, cv.sim_s / cv.wall_s, cv.rhs_per_period,
+              static_cast<unsigned long long>(cv.steps), static_cast<unsigned long long>(cv.reinits));
   std::printf(" \"rk4\": [");
   double match_h = 0.0, match_rtf = 0.0;
   bool first = true;
