@@ -36,14 +36,16 @@ add_library(gpt_warnings INTERFACE)
 target_compile_options(gpt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   $<$<BOOL:${GPT_WARNINGS_AS_ERRORS}>:-Werror>)
 
-# Software version, baked into every binary and every recording.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GPT_GIT_DESCRIBE
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GPT_GIT_DESCRIBE)
-  set(GPT_GIT_DESCRIBE "unknown")
-endif()
-set(GPT_VERSION_STRING "${PROJECT_VERSION}+${GPT_GIT_DESCRIBE}")
+# Software version, baked into gptd and every recording it writes:
+# PROJECT_VERSION+<git describe>, worked out at every build (not only at
+# configure time), so a rebuilt binary names the commit it was built from.
+set(GPT_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/version/gpt_version.hpp)
+add_custom_target(gpt_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUT=${GPT_VERSION_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/GptVersion.cmake
+  BYPRODUCTS ${GPT_VERSION_HEADER}
+  COMMENT "Software version (git describe)"
+  VERBATIM)
 
 add_subdirectory(drivers)
 add_subdirectory(daemon)

@@ -11,12 +11,12 @@ target_link_libraries(gpt_assembly
 # (src/dds_module.cpp), so a --no-dds run maps none of Cyclone DDS,
 # iceoryx and OpenSSL. Building gptd builds the module.
 add_executable(gptd main.cpp src/dds_module.cpp)
-target_include_directories(gptd PRIVATE ${PROJECT_SOURCE_DIR}/daemon/dds/include)
+target_include_directories(gptd PRIVATE ${PROJECT_SOURCE_DIR}/daemon/dds/include ${CMAKE_BINARY_DIR}/generated/version)
 target_link_libraries(gptd PRIVATE gpt_assembly gpt_runtime gpt_config gpt_plant gpt_core gpt_yamlcheck
   spdlog::spdlog CLI11::CLI11 ${CMAKE_DL_LIBS} gpt_warnings)
-target_compile_definitions(gptd PRIVATE GPT_VERSION_STRING="${GPT_VERSION_STRING}"
+target_compile_definitions(gptd PRIVATE
   GPT_DDS_MODULE_FROM_BIN="${GPT_DDS_MODULE_FROM_BIN}" GPT_DDS_MODULE_BUILD_FROM_BIN="../${GPT_DDS_MODULE_BUILD_DIR}")
-add_dependencies(gptd gptd_dds)
+add_dependencies(gptd gptd_dds gpt_version)  # gpt_version.hpp: the software version, made at build time
 
 # Installation: binary, systemd unit, sysusers.d entry (config/gpt.yaml is
 # installed by the top level to ${CMAKE_INSTALL_SYSCONFDIR}/gptd).

@@ -47,10 +47,7 @@
 #include "gpt/runtime/session.hpp"
 #include "gpt/runtime/status_line.hpp"
 #include "gpt/yamlcheck/reader.hpp"
-
-#ifndef GPT_VERSION_STRING
-#define GPT_VERSION_STRING "unknown"
-#endif
+#include "gpt_version.hpp"  // GPT_VERSION_STRING, generated at build time (cmake/GptVersion.cmake)
 
 namespace {
 
