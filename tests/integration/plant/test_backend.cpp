@@ -276,7 +276,7 @@ TEST(VirtualPlant, HandHeldUserForceDisplay) {
 
 TEST(VirtualPlant, SteadyInputsLetCvodeStepFarYetAChangeArrivesOnTime) {
   // docs/plant.md, Stepping: while no input changes (a standing person, brake
-  // off, a constant motor current) CVODE's steps are no longer bounded by two
+  // off, a constant motor current) CVODE's steps are not bounded by two
   // periods; the first change after such a stretch, even one too small to be
   // a discontinuity, must still reach the plant at its period boundary. The
   // reference is the same plant stepped by fixed-step RK4 (inputs applied
