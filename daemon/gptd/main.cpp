@@ -436,7 +436,11 @@ int main(int argc, char** argv) {
   // constructed (touched) up front, and a page fault costs tens of µs on a
   // virtual machine: a 4096-sample ring was 60 % of a --fast run's page
   // faults (perf record -e page-faults); shorter naps cost more wake-ups.
-  gpt::runtime::TelemetryRing rec_ring(fast ? 1u << 10 : 1u << 14);
+  // In virtual time the ring sits on a huge page where the kernel has one
+  // (one page fault instead of ~200 at start-up); a real-time run keeps to
+  // small pages (rt::SpscRing::Pages).
+  using RingPages = gpt::runtime::TelemetryRing::Pages;
+  gpt::runtime::TelemetryRing rec_ring(fast ? 1u << 10 : 1u << 14, fast ? RingPages::kHugeWhenLarge : RingPages::kSmall);
   gpt::runtime::TelemetryRing status_ring(status ? 256 : 2);
   gpt::runtime::CommandMailbox mailbox;
   std::unique_ptr<gpt::runtime::TelemetryRing> dds_ring;  // only with DDS

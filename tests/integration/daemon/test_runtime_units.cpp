@@ -81,9 +81,10 @@ TEST(SpscRing, FifoOrderFullAndEmpty) {
   EXPECT_EQ(r.pushed(), 1004u);
 }
 
-TEST(SpscRing, LargeAndOverAlignedRecordsAreInitialisedAndKeptInOrder) {
-  // A ring of 512 KiB or more is placed on huge pages, a smaller one on the
-  // heap at its element's alignment; both start from initialised records.
+TEST(SpscRing, LargeAndOverAlignedRingsKeepTheirRecordsInOrder) {
+  // A ring of 512 KiB or more asked for huge pages is placed on one, others
+  // on the heap at their element's alignment; each keeps its records whole
+  // and in order while the indices wrap with a backlog in the ring.
   struct Record {
     std::uint64_t seq = 7;
     double payload[63] = {};
@@ -91,29 +92,31 @@ TEST(SpscRing, LargeAndOverAlignedRecordsAreInitialisedAndKeptInOrder) {
   struct alignas(64) Line {
     std::uint32_t v = 3;
   };
-  SpscRing<Record> big(1u << 11);  // 2048 × 512 B = 1 MiB
-  SpscRing<Line> small(16);
-  Record rec;
-  Line line;
-  for (std::size_t i = 0; i < big.capacity(); ++i) ASSERT_TRUE(big.try_push(Record{}));
-  for (std::size_t i = 0; i < big.capacity(); ++i) {
-    ASSERT_TRUE(big.try_pop(rec));
-    ASSERT_EQ(rec.seq, 7u);
-  }
-  for (std::uint64_t i = 0; i < 5 * big.capacity(); ++i) {
-    rec.seq = i;
-    rec.payload[62] = static_cast<double>(i);
-    ASSERT_TRUE(big.try_push(rec));
-    if (i % 3 == 2) {  // keep a backlog so that the indices wrap with data in the ring
-      for (int k = 0; k < 3; ++k) ASSERT_TRUE(big.try_pop(rec));
-      ASSERT_EQ(rec.seq, i);
-      ASSERT_EQ(rec.payload[62], static_cast<double>(i));
+  auto exercise = [](SpscRing<Record>& r) {
+    Record rec;
+    for (std::uint64_t i = 0; i < 5 * r.capacity(); ++i) {
+      rec.seq = i;
+      rec.payload[62] = static_cast<double>(i);
+      ASSERT_TRUE(r.try_push(rec));
+      if (i % 3 == 2) {
+        for (int k = 0; k < 3; ++k) ASSERT_TRUE(r.try_pop(rec));
+        ASSERT_EQ(rec.seq, i);
+        ASSERT_EQ(rec.payload[62], static_cast<double>(i));
+      }
     }
-  }
+    for (std::size_t i = r.size(); i < r.capacity(); ++i) ASSERT_TRUE(r.try_push(rec));
+    EXPECT_FALSE(r.try_push(rec)) << "full at its capacity";
+  };
+  SpscRing<Record> huge(1u << 11, SpscRing<Record>::Pages::kHugeWhenLarge);  // 2048 × 512 B = 1 MiB
+  SpscRing<Record> small_pages(1u << 11);
+  exercise(huge);
+  exercise(small_pages);
+  SpscRing<Line> lines(16);
+  Line line;
   for (int i = 0; i < 40; ++i) {
     line.v = static_cast<std::uint32_t>(i);
-    ASSERT_TRUE(small.try_push(line));
-    ASSERT_TRUE(small.try_pop(line));
+    ASSERT_TRUE(lines.try_push(line));
+    ASSERT_TRUE(lines.try_pop(line));
     ASSERT_EQ(line.v, static_cast<std::uint32_t>(i));
   }
 }

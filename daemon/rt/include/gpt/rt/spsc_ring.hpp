@@ -29,14 +29,18 @@ class SpscRing {
   static_assert(std::is_trivially_copyable_v<T>, "SpscRing holds plain records only");
 
  public:
+  /// Where the storage lives: small pages, or — for a block of kHugeMin
+  /// bytes or more — a transparent huge page where the kernel offers one.
+  enum class Pages { kSmall, kHugeWhenLarge };
+
   /// capacity must be a power of two >= 2. Throws std::invalid_argument
   /// otherwise (construction happens outside the control thread).
-  explicit SpscRing(std::size_t capacity)
+  explicit SpscRing(std::size_t capacity, Pages pages = Pages::kSmall)
       : capacity_(capacity), mask_(capacity - 1) {
     if (capacity < 2 || (capacity & (capacity - 1)) != 0) {
       throw std::invalid_argument("SpscRing capacity must be a power of two >= 2");
     }
-    buf_.reset(allocate(capacity));
+    buf_.reset(allocate(capacity, pages == Pages::kHugeWhenLarge));
   }
   SpscRing(const SpscRing&) = delete;
   SpscRing& operator=(const SpscRing&) = delete;
@@ -91,17 +95,20 @@ class SpscRing {
   std::unique_ptr<T, Free> buf_;
 
   // The storage: one block, allocated and written here, so the producer never
-  // page-faults on it. A block of kHugeMin bytes or more is aligned to and
-  // rounded up to kHuge and offered to the kernel's transparent huge pages
-  // (madvise; without THP it stays on small pages): it then faults in as one
-  // 2 MiB page instead of hundreds of 4 KiB ones (a fault costs ~10 µs on the
-  // VM of docs/performance.md), and the producer's writes miss the TLB less.
+  // page-faults on it. With Pages::kHugeWhenLarge a block of kHugeMin bytes or
+  // more is aligned to and rounded up to kHuge and offered to the kernel's
+  // transparent huge pages (madvise; without THP it stays on small pages): it
+  // then faults in as one 2 MiB page instead of hundreds of 4 KiB ones (a
+  // fault costs ~10 µs on the VM of docs/performance.md). Small pages are the
+  // default: a real-time process keeps out of the kernel's huge-page
+  // compaction, whose latency it cannot bound.
   static constexpr std::size_t kHuge = std::size_t{2} << 20;
   static constexpr std::size_t kHugeMin = kHuge / 4;
-  static T* allocate(std::size_t n) {
+  static T* allocate(std::size_t n, bool huge_when_large) {
     const std::size_t bytes = n * sizeof(T);
-    const bool huge = bytes >= kHugeMin;
-    const std::size_t align = huge ? kHuge : (alignof(T) < alignof(std::max_align_t) ? alignof(std::max_align_t) : alignof(T));
+    const bool huge = huge_when_large && bytes >= kHugeMin;
+    constexpr std::size_t kSmallAlign = alignof(T) < alignof(std::max_align_t) ? alignof(std::max_align_t) : alignof(T);
+    const std::size_t align = huge ? kHuge : kSmallAlign;
     const std::size_t size = (bytes + align - 1) / align * align;
     void* p = std::aligned_alloc(align, size);
     if (p == nullptr) throw std::bad_alloc();
