@@ -87,8 +87,9 @@ inline Verification analyse(const std::vector<Sample>& s, double residual_N = 4.
     const double io = latest_before(ur_to, s[ka].t_s, 0.3);
     const double it = latest_before(r_to, s[kr].t_s, 0.3);
     if (!std::isnan(io) && kon < kr) {
-      v.onset_s.add(s[kon].t_s - io);
-      v.onset_each_s.push_back(s[kon].t_s - io);
+      const double onset = s[kon].t_s - io;
+      v.onset_s.add(onset);
+      v.onset_each_s.push_back(onset);
     }
     if (!std::isnan(it)) v.termination_s.add(s[koff].t_s - it);
     double w = 0;

@@ -105,22 +105,21 @@ TEST(VirtualPlant, DefaultToleranceAgreesWithTightTolerance) {
               b.active_tension_N.mean(), b.termination_s.mean());
   ASSERT_GT(a.episodes, 5);
   EXPECT_NEAR(a.active_tension_N.mean(), b.active_tension_N.mean(), 0.01 * b.active_tension_N.mean());
+  // Episodes whose two delays differ by more than 2 ms.
+  auto flips = [](const char* what, const std::vector<double>& x, const std::vector<double>& y) {
+    int n = 0;
+    for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+      std::printf("  %s %zu: %.3f s vs %.3f s\n", what, i, x[i], y[i]);
+      if (std::fabs(x[i] - y[i]) > 0.002) ++n;
+    }
+    return n;
+  };
   ASSERT_EQ(a.onset_each_s.size(), b.onset_each_s.size());
-  int onset_flips = 0;
-  for (std::size_t i = 0; i < a.onset_each_s.size(); ++i) {
-    std::printf("  onset %zu: %.3f s vs %.3f s\n", i, a.onset_each_s[i], b.onset_each_s[i]);
-    if (std::fabs(a.onset_each_s[i] - b.onset_each_s[i]) > 0.002) ++onset_flips;
-  }
-  EXPECT_LE(onset_flips, 1);
+  EXPECT_LE(flips("onset", a.onset_each_s, b.onset_each_s), 1);
   const std::vector<double> ta = release_to_residual_s(ra.samples), tb = release_to_residual_s(rb.samples);
   ASSERT_EQ(ta.size(), tb.size());
   ASSERT_GE(ta.size(), 6u);
-  int flips = 0;
-  for (std::size_t i = 0; i < ta.size(); ++i) {
-    std::printf("  release %zu: %.3f s vs %.3f s\n", i, ta[i], tb[i]);
-    if (std::fabs(ta[i] - tb[i]) > 0.002) ++flips;
-  }
-  EXPECT_LE(flips, 1);
+  EXPECT_LE(flips("release", ta, tb), 1);
 }
 
 TEST(VirtualPlant, WallClockIrregularReadsMatchVirtualTime) {
