@@ -200,10 +200,10 @@ void Walker::plan_step(double t_hs, double t_s, double x, double v) noexcept {
 
 // [control thread]
 bool Walker::begin_period(double t0, double t1, double x, double v) noexcept {
-  const WalkerMode before = mode_;
-  new_move_ = false;
+  const WalkerMode mode_before = mode_;
+  const int moves_before = hand_moves_;  // a new hand move starts its reference again at t0
   const bool reinit = begin_period_law(t0, t1, x, v);
-  law_unchanged_ = !reinit && !new_move_ && mode_ == before && mode_ != WalkerMode::kWalking &&
+  law_unchanged_ = !reinit && hand_moves_ == moves_before && mode_ == mode_before && mode_ != WalkerMode::kWalking &&
                    mode_ != WalkerMode::kStopping;
   return reinit;
 }
@@ -224,7 +224,6 @@ bool Walker::begin_period_law(double t0, double t1, double x, double v) noexcept
       t_mode_s_ = t0;
       hand_speed_m_s_ = std::min(3.0, plan_.hand_speed_m_s + plan_.hand_speed_step_m_s * hand_moves_);
       ++hand_moves_;
-      new_move_ = true;  // the reference starts again at t0
     }
     return false;  // the hand's force law is continuous in time
   }

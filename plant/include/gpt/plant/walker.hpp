@@ -120,7 +120,6 @@ class Walker {
   bool attached_ = true;
   bool just_attached_ = false;
   bool law_unchanged_ = false;
-  bool new_move_ = false;  ///< this period began a hand move
   bool pending_start_ = false;
   double t_depart_s_ = 0.0;
   double t_mode_s_ = 0.0;
