@@ -16,5 +16,7 @@ fi
 mkdir -p "$build/fuzz-corpus/$name" "$build/fuzz-artifacts"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-exec "$bin" "$@" -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$name-" \
+# libFuzzer's own exit code for a finding is 77, ctest's "skipped": a crash
+# would pass as a skip. A finding exits 1.
+exec "$bin" "$@" -error_exitcode=1 -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$name-" \
   "$build/fuzz-corpus/$name" $seed

@@ -299,15 +299,18 @@ void DriveEmulator::on_sdo(const SdoMessage& m, Outbox& out) noexcept {
     out.push(sdo_upload_ok(n, m.index, m.sub, e->value, e->bytes));
     return;
   }
-  const std::uint32_t abort = check_write(*e, m.value, m.size);
+  // An expedited download that does not indicate its size carries four
+  // bytes of which only the object's own are data (CiA 301 §7.2.4.3.3).
+  const std::uint32_t value = e->bytes >= 4 ? m.value : m.value & ((std::uint32_t{1} << (8u * e->bytes)) - 1u);
+  const std::uint32_t abort = check_write(*e, value, m.size);
   if (abort != 0) {
     out.push(sdo_abort(n, m.index, m.sub, abort, false));
     return;
   }
   if (m.index == kControlword && m.sub == 0) {
-    apply_controlword(static_cast<std::uint16_t>(m.value), out);
+    apply_controlword(static_cast<std::uint16_t>(value), out);
   } else {
-    e->value = m.value;
+    e->value = value;
   }
   out.push(sdo_download_ok(n, m.index, m.sub));
 }
