@@ -117,6 +117,11 @@ force_loop:
   correction_min: 0.4
   correction_max: 2.0
   plateau_ratio: 1.1            # plateau aimed at / set force (offsets the rise and fall of Table 3.3's segment mean)
+  learn_aim: false              # true: learn that aim per force from each step's Table 3.3 segment mean (load cell)
+  aim_rate: 0.3                 # share of a segment's log error the aim corrects per step
+  segment_level_N: 4.5          # the segment: tension above this (Table 3.3 residual, Fig. 3.9)
+  aim_min: 0.9                  # the learned aim stays within [aim_min, aim_max]
+  aim_max: 1.3
   settle_s: 0.08                # plateau samples from this long after the ramp ends
   brake_lag_s: 0.06             # first-order current→torque lag of the brake (coil + field)
   shaped_lag_s: 0.02            # the lag the shaped ramp makes the torque follow
@@ -151,6 +156,9 @@ predict:
   max_sd_s: 0.04                # irregular gait: recent intervals with a larger standard deviation fall back to reactive
   lead_on_s: 0.05               # the onset ramp starts this long before the predicted Ron·URoff (Resisting)
   lead_off_s: 0.05              # the brake is released this long before the predicted resisted toe-off
+  release_level_N: 4.5          # ... and earlier by the measured decay below this (Table 3.3 residual, load cell)
+  decay_allowance_s: 0.03       #     beyond this decay time (the part lead_off_s covers)
+  max_extra_lead_s: 0.0         #     by at most this (0 = the fixed lead_off_s; docs/control-core.md "Early release")
   cancel_tol_s: 0.06            # a predicted event this late is a miss: early ramp taken back (two in a row: history restarts)
   max_interval_s: 1.5           # a longer interval is a pause: history restarts
   max_frame_age_s: 0.03         # no early action while the newest radio frame is older than this

@@ -3,6 +3,7 @@
 //   (eqs. 3.3.1, 3.3.2, 2.3.1/2.3.2, 2.3.4, 2.4.1, §2.5 haptics) → SafetyStage.
 #include "gpt/core/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -81,7 +82,9 @@ struct Controller::Impl {
         predictor(p.predict),
         predict_on(p.profile == DeviceProfile::kGpt && p.predict.enabled),
         options(p.profile == DeviceProfile::kGpt &&
-                (p.force_loop.enabled || p.release_boost.torque_Nm > 0.0 || p.drag_comp.torque_Nm > 0.0)) {}
+                (p.force_loop.enabled || p.release_boost.torque_Nm > 0.0 || p.drag_comp.torque_Nm > 0.0)) {
+    decays = IntervalHistory(p.predict.history_strides);
+  }
 
   void reset() noexcept {
     gait.reset();
@@ -98,6 +101,12 @@ struct Controller::Impl {
     scale = 1.0;
     early_off = false;
     early_off_checked = false;
+    brake_was_on = false;
+    step_force_N = 0.0;
+    decay_from_s = -1.0;
+    decay_force_N = 0.0;
+    decays.clear();
+    decays_force_N = 0.0;
     release_due_s = -1.0;
     out = ControlOutput{};
     last_display_reel_s = -1e9;
@@ -153,7 +162,7 @@ struct Controller::Impl {
   // Returns the LimitBit flags of the mode (kLimitPredictReactive,
   // kLimitPredictEarly).
   std::uint32_t predict(const GaitStatus& g, const Decision& d, Decision& e, double t, double dt,
-                        double ramp_s) noexcept {
+                        double ramp_s, bool tension_fresh, double tension_N, double tension_stamp_s) noexcept {
     const PredictParams& q = params.predict;
     const State s = d.state;
     // The Resisting Timer counts as walking: Roff·URoff between a toe-off and
@@ -165,14 +174,18 @@ struct Controller::Impl {
     predictor.update(t, g.r_on, g.ur_on, usable);
     // A frame older than max_frame_age_s (the link not yet lost, but the
     // switches not seen lately): no early action on this tick.
-    const bool trusted = usable && g.link_age_s <= q.max_frame_age_s && predictor.trusted();
+    // Each event on its own: a gait whose onset is predictable and whose
+    // release is not (or the other way round) gets the early action it can.
+    const bool fresh = usable && g.link_age_s <= q.max_frame_age_s;
+    const bool trusted_on = fresh && predictor.onset_trusted();
+    const bool trusted_off = fresh && predictor.release_trusted();
     bool early = false;
     // Early onset.
     bool on_now = false;
     // It starts with the unresisted foot down and runs on through Roff·URoff,
     // the gap between the unresisted toe-off and the late detection of the
     // resisted heel strike (Table 3.2: 82 ms) on a fast walker.
-    if (s == State::kNonResisting && d.brake == BrakeMode::kOff && supervisor.resist_armed() && trusted &&
+    if (s == State::kNonResisting && d.brake == BrakeMode::kOff && supervisor.resist_armed() && trusted_on &&
         (g.ur_on || (ramp_on && !g.r_on))) {
       const double tp = predictor.next_onset_s();
       if (tp >= 0.0 && t + 1e-9 >= tp - q.lead_on_s) {
@@ -241,9 +254,9 @@ struct Controller::Impl {
       early_off = false;
       early_off_checked = false;
     } else if (d.brake == BrakeMode::kResist) {
-      if (!early_off && s == State::kResisting && trusted && !e.restart_ramp && g.r_on) {
+      if (!early_off && s == State::kResisting && trusted_off && !e.restart_ramp && g.r_on) {
         const double tp = predictor.next_release_s();
-        if (tp >= 0.0 && t + 1e-9 >= tp - q.lead_off_s) {
+        if (tp >= 0.0 && t + 1e-9 >= tp - q.lead_off_s - extra_lead_s(e.force_N)) {
           early_off = true;
           early_off_checked = false;
           release_due_s = tp;
@@ -258,9 +271,46 @@ struct Controller::Impl {
         }
       }
     }
-    std::uint32_t bits = trusted ? 0u : static_cast<std::uint32_t>(kLimitPredictReactive);
+    measure_decay(d, e, t, tension_fresh, tension_N, tension_stamp_s);
+    std::uint32_t bits = trusted_on && trusted_off ? 0u : static_cast<std::uint32_t>(kLimitPredictReactive);
     if (early) bits |= kLimitPredictEarly;
     return bits;
+  }
+
+  // The tension's decay after each resisted step's release (the early
+  // release's learned lead, predict.decay_allowance_s): the time from the
+  // brake going off to the first fresh load-cell sample below
+  // release_level_N; the median of the last history_strides steps.
+  void measure_decay(const Decision& d, const Decision& e, double t, bool fresh, double T_N,
+                     double stamp_s) noexcept {
+    const bool on = e.brake == BrakeMode::kResist && e.force_N > 0.0;
+    if (on) {
+      step_force_N = std::max(step_force_N, e.force_N);
+      decay_from_s = -1.0;
+    } else if (brake_was_on && (d.state == State::kNonResisting || d.state == State::kResisting ||
+                                d.state == State::kResistingTimer)) {
+      decay_from_s = t;  // released while walking (not Stop, a fault or the end of the walk)
+      decay_force_N = step_force_N;
+    }
+    if (!on && brake_was_on) step_force_N = 0.0;
+    brake_was_on = on;
+    if (decay_from_s >= 0.0 && fresh && stamp_s > decay_from_s && T_N < params.predict.release_level_N) {
+      const double x = stamp_s - decay_from_s;
+      if (x <= 0.5) {  // longer is not a decay (the person stopped pulling, a pause)
+        if (decays.size() > 0 && std::abs(decay_force_N - decays_force_N) > 0.1 * decays_force_N) decays.clear();
+        decays.push(x);
+        decays_force_N = decay_force_N;
+      }
+      decay_from_s = -1.0;
+    }
+    if (decay_from_s >= 0.0 && t - decay_from_s > 0.5) decay_from_s = -1.0;
+  }
+  /// The early release's lead beyond lead_off_s for a step at force_N.
+  double extra_lead_s(double force_N) const noexcept {
+    const PredictParams& q = params.predict;
+    if (q.max_extra_lead_s <= 0.0 || decays.size() == 0 || !(decays_force_N > 0.0)) return 0.0;
+    const double expected = decays.median() * std::max(0.0, force_N) / decays_force_N;
+    return std::clamp(expected - q.decay_allowance_s, 0.0, q.max_extra_lead_s);
   }
 
   Params params;
@@ -286,6 +336,12 @@ struct Controller::Impl {
   bool early_off = false;          ///< this resisted step's brake was released early
   bool early_off_checked = false;  ///< ... and whether its toe-off came has been judged
   double release_due_s = -1.0;     ///< the predicted resisted toe-off of the early release
+  bool brake_was_on = false;       ///< the brake resisted on the last tick (measure_decay)
+  double step_force_N = 0.0;       ///< the running step's largest set force
+  double decay_from_s = -1.0;      ///< the last release, awaiting the tension's decay (< 0: none)
+  double decay_force_N = 0.0;      ///< ... and its step's set force
+  IntervalHistory decays;          ///< measured decays (capacity predict.history_strides)
+  double decays_force_N = 0.0;     ///< the set force the decays were measured at
   bool options;
   ControlOutput out{};
   double last_display_reel_s = -1e9;
@@ -383,7 +439,9 @@ const ControlOutput& Controller::step(const SensorFrame& frame, const OperatorCo
   // on; without the option it is the supervisor's exactly.
   Decision e = d;
   std::uint32_t predict_bits = 0;
-  if (m.predict_on) predict_bits = m.predict(g, d, e, t, dt_s, rt.ramp_time_s);
+  if (m.predict_on)
+    predict_bits = m.predict(g, d, e, t, dt_s, rt.ramp_time_s, in.tension_fresh, in.tension_N,
+                             in.tension_fresh ? frame.load_cell_stamp_s : -1.0);
   const double theta = theta_raw - m.supervisor.theta_zero_rad();
   const double omega = m.velocity.omega_rad_s();
   if (display) {

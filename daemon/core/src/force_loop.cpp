@@ -23,6 +23,11 @@ constexpr double kTrimDeadband = 0.02;
 /// the friction it cancels (drag_comp.friction_Nm): the spool cannot unwind
 /// by itself.
 constexpr double kDragCeiling = 0.95;
+/// A segment of fewer load-cell samples (62.5 Hz: 80 ms) teaches the aim nothing.
+constexpr int kMinSegmentSamples = 5;
+/// A segment still open this long after the release ends there (the person
+/// stopped against the cable, a pause).
+constexpr double kSegmentTimeout_s = 0.5;
 }  // namespace
 
 ForceLoop::ForceLoop(const Params& p) noexcept
@@ -39,7 +44,15 @@ void ForceLoop::reset() noexcept {
   for (int j = 0; j < kNodes; ++j) {
     correction_[j] = f_.correction_initial;
     learned_[j] = false;
+    aim_[j] = std::clamp(f_.plateau_ratio, f_.aim_min, f_.aim_max);
+    aim_learned_[j] = false;
   }
+  seg_state_ = Segment::kIdle;
+  seg_sum_N_ = 0.0;
+  seg_n_ = 0;
+  seg_force_N_ = 0.0;
+  seg_released_s_ = -1.0;
+  segments_learned_ = 0;
   step_force_N_ = 0.0;
   brake_model_Nm_ = 0.0;
   model_true_Nm_ = 0.0;
@@ -82,43 +95,98 @@ static void nodes_for(double force_N, int& j0, double& w1) noexcept {
   w1 = x - static_cast<double>(j0);
 }
 
-double ForceLoop::correction_at(double force_N) const noexcept {
+
+// One learning step of a node table (the correction, the aim) at a force:
+// ln x −= rate·w·log_err at the two nodes around it, clamped to [lo, hi];
+// nodes no step has reached yet take the nearest learned value, so a new
+// force level starts from its neighbours', not from the initial value.
+static void learn_nodes(double* table, bool* learned, double force_N, double log_err, double rate, double lo,
+                        double hi) noexcept {
   int j0 = 0;
   double w1 = 0.0;
   nodes_for(force_N, j0, w1);
-  // Interpolated in logs: the correction is a gain.
-  return std::exp((1.0 - w1) * std::log(correction_[j0]) + w1 * std::log(correction_[j0 + 1]));
+  const int js[2] = {j0, j0 + 1};
+  const double ws[2] = {1.0 - w1, w1};
+  for (int q = 0; q < 2; ++q) {
+    const int j = js[q];
+    const double x = table[j] * std::exp(-rate * ws[q] * log_err);
+    if (fin(x)) table[j] = std::clamp(x, lo, hi);
+    if (ws[q] > 0.0) learned[j] = true;
+  }
+  for (int j = 0; j < ForceLoop::kNodes; ++j) {
+    if (learned[j]) continue;
+    int best = -1;
+    for (int k = 0; k < ForceLoop::kNodes; ++k)
+      if (learned[k] && (best < 0 || std::abs(k - j) < std::abs(best - j))) best = k;
+    if (best >= 0) table[j] = table[best];
+  }
+}
+
+static double at_nodes(const double* table, double force_N) noexcept {
+  int j0 = 0;
+  double w1 = 0.0;
+  nodes_for(force_N, j0, w1);
+  // Interpolated in logs: both tables hold gains.
+  return std::exp((1.0 - w1) * std::log(table[j0]) + w1 * std::log(table[j0 + 1]));
 }
 
 void ForceLoop::end_step() noexcept {
   if (ratio_n_ >= 3 && f_.enabled && step_force_N_ > 0.0) {
-    const double mean_log = ratio_log_sum_ / static_cast<double>(ratio_n_);
-    int j0 = 0;
-    double w1 = 0.0;
-    nodes_for(step_force_N_, j0, w1);
-    // c ← c·(T_target/T_brake)^rate at the two nodes around the step's force,
-    // in logs: ln c −= rate·w·mean ln(T_brake/T_target).
-    const int js[2] = {j0, j0 + 1};
-    const double ws[2] = {1.0 - w1, w1};
-    for (int q = 0; q < 2; ++q) {
-      const int j = js[q];
-      const double c = correction_[j] * std::exp(-f_.adapt_rate * ws[q] * mean_log);
-      if (fin(c)) correction_[j] = std::clamp(c, f_.correction_min, f_.correction_max);
-      if (ws[q] > 0.0) learned_[j] = true;
-    }
-    // Nodes no step has reached yet take the nearest learned value: a new
-    // force level starts from its neighbours' correction, not from eq. 3.3.2's.
-    for (int j = 0; j < kNodes; ++j) {
-      if (learned_[j]) continue;
-      int best = -1;
-      for (int k = 0; k < kNodes; ++k)
-        if (learned_[k] && (best < 0 || std::abs(k - j) < std::abs(best - j))) best = k;
-      if (best >= 0) correction_[j] = correction_[best];
-    }
+    // c ← c·(T_target/T_brake)^rate: ln c −= rate·w·mean ln(T_brake/T_target).
+    learn_nodes(correction_, learned_, step_force_N_, ratio_log_sum_ / static_cast<double>(ratio_n_), f_.adapt_rate,
+                f_.correction_min, f_.correction_max);
     ++steps_learned_;
   }
   ratio_log_sum_ = 0.0;
   ratio_n_ = 0;
+}
+
+// The Table 3.3 segment of the last step is complete: the plateau aim
+// learns q ← q·(F / segment mean)^rate.
+void ForceLoop::end_segment() noexcept {
+  if (seg_n_ >= kMinSegmentSamples && seg_force_N_ > 0.0 && seg_sum_N_ > 0.0) {
+    const double mean_N = seg_sum_N_ / static_cast<double>(seg_n_);
+    learn_nodes(aim_, aim_learned_, seg_force_N_, std::log(mean_N / seg_force_N_), f_.aim_rate, f_.aim_min,
+                f_.aim_max);
+    ++segments_learned_;
+  }
+  seg_state_ = Segment::kIdle;
+  seg_sum_N_ = 0.0;
+  seg_n_ = 0;
+  seg_force_N_ = 0.0;
+  seg_released_s_ = -1.0;
+}
+
+double ForceLoop::correction_at(double force_N) const noexcept { return at_nodes(correction_, force_N); }
+double ForceLoop::aim_at(double force_N) const noexcept { return at_nodes(aim_, force_N); }
+
+// Samples of the running step's Table 3.3 segment (Fig. 3.9): from the first
+// load-cell sample at or above segment_level_N after the brake came on to the
+// last one before the first below it after the brake went off.
+void ForceLoop::track_segment(const ForceLoopInput& in, bool resisting, bool new_cell_sample) noexcept {
+  if (!f_.learn_aim || f_.source == TensionSource::kEstimate) return;
+  if (resisting && seg_state_ != Segment::kIdle && seg_released_s_ >= 0.0) end_segment();  // the next step began
+  if (resisting) {
+    if (seg_state_ == Segment::kIdle) seg_state_ = Segment::kWaiting;
+    seg_force_N_ = std::max(seg_force_N_, in.force_N);
+  } else if (seg_state_ != Segment::kIdle && seg_released_s_ < 0.0) {
+    seg_released_s_ = in.t_s;
+  }
+  if (seg_state_ == Segment::kIdle || !new_cell_sample) {
+    if (seg_released_s_ >= 0.0 && in.t_s - seg_released_s_ > kSegmentTimeout_s) end_segment();
+    return;
+  }
+  const double T = in.tension_N;
+  if (seg_state_ == Segment::kWaiting && T >= f_.segment_level_N) seg_state_ = Segment::kIn;
+  if (seg_state_ == Segment::kIn) {
+    if (seg_released_s_ >= 0.0 && in.tension_stamp_s >= seg_released_s_ && T < f_.segment_level_N) {
+      end_segment();
+      return;
+    }
+    seg_sum_N_ += T;
+    ++seg_n_;
+  }
+  if (seg_released_s_ >= 0.0 && in.t_s - seg_released_s_ > kSegmentTimeout_s) end_segment();
 }
 
 // [control thread]
@@ -159,6 +227,10 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
   const double loop_T = tension_for_loop(in);
   const bool new_cell_sample = in.tension_fresh && fin(in.tension_stamp_s) && in.tension_stamp_s > last_stamp_s_;
   if (new_cell_sample) last_stamp_s_ = in.tension_stamp_s;
+  // A set force inside the brake's dead zone (0 % BL) resists nothing: the
+  // spool is as free as when not resisting.
+  const bool resisting = in.resist && in.force_N >= in.min_force_N && in.force_N > 0.0;
+  if (f_.enabled) track_segment(in, resisting, new_cell_sample);
 
   // ---- brake
   if (in.resist) {
@@ -176,7 +248,8 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
       }
       if (ramp_fraction_ >= 1.0 && ramp_done_s_ < 0.0) ramp_done_s_ = in.t_s;
       const double c = correction_at(in.force_N);
-      const double target_Nm = c * f_.plateau_ratio * in.torque_des_Nm;
+      const double aim = aim_at(in.force_N);
+      const double target_Nm = c * aim * in.torque_des_Nm;
       // The ramp and its lead act on the current, as the seed's ramp does
       // (§3.3.3, Fig. 3.4): a current that jumps from 0 A makes the particle
       // chains overshoot (docs/plant.md), a ramp in torque would jump where
@@ -198,7 +271,7 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
       model_i_A_ = i_target;
       // Samples of the plateau for the correction.
       const bool settled = ramp_done_s_ >= 0.0 && in.t_s - ramp_done_s_ >= f_.settle_s;
-      const double T_target = in.force_N * f_.plateau_ratio;
+      const double T_target = in.force_N * aim;
       if (settled && new_cell_sample && f_.source != TensionSource::kEstimate && T_target > 0.0) {
         const double T_brake = in.tension_N + trim_Nm_ / (r * ca);
         step_force_N_ = in.force_N;
@@ -238,13 +311,10 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
   } else {
     trim_T_N_ = 0.0;
   }
-  // A set force inside the brake's dead zone (0 % BL) resists nothing: the
-  // spool is as free as when not resisting.
-  const bool resisting = in.resist && in.force_N >= in.min_force_N && in.force_N > 0.0;
   if (in.friction_comp) {
     if (resisting) {
       if (f_.enabled && loop_T >= 0.0 && in.force_N > 0.0) {
-        const double thresh = in.force_N * (f_.plateau_ratio + kTrimDeadband);
+        const double thresh = in.force_N * (aim_at(in.force_N) + kTrimDeadband);
         const double excess = trim_T_N_ - thresh;
         if (excess > 0.0) trim_Nm_ = std::min(f_.trim_max_Nm, f_.trim_gain_Nm_N * excess);
         const double w = fin(in.omega_rad_s) ? in.omega_rad_s : 0.0;

@@ -178,3 +178,81 @@ TEST(ForceLoop, WalkingAngleShareScalesTheTorque) {
                    brake_torque_for_force_Nm(56.0, 0.0159, true, 0.5));
   EXPECT_NEAR(brake_torque_for_force_Nm(56.0, 0.0159, 0.5, 0.5), 56.0 * 0.0159 * (0.5 + 0.5 * std::cos(0.5)), 1e-15);
 }
+
+namespace {
+
+// Steps of 0.4 s resisting and 0.3 s released against a brake that gives
+// `gain` × the torque eq. 3.3.2 is asked for through a first-order lag of
+// lag_s; the load cell samples every 16 ms. Returns the last step's Table 3.3
+// segment mean over its set force: the samples from the first at or above
+// 4.5 N to the last before the tension falls below it after the release.
+double run_segments(ForceLoop& fl, const Params& p, double force_N, double gain, double lag_s, int steps) {
+  double t = 0.0, torque = 0.0, ratio = 0.0;
+  for (int s = 0; s < steps; ++s) {
+    double sum = 0.0;
+    int n = 0;
+    bool in_seg = false, done = false;
+    ForceLoopInput in = resisting(p, t, force_N);
+    in.restart_ramp = true;
+    for (int k = 0; k < 700; ++k, t += 0.001) {
+      in.t_s = t;
+      in.resist = k < 400;
+      const ForceLoopOutput o = fl.step(in);
+      in.restart_ramp = false;
+      double target = 0.0;
+      if (in.resist) {
+        double lo = 0, hi = 7;
+        for (int i = 0; i < 60; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          (power_model_current_A(p.brake.gpt, mid) < o.brake_current_A ? lo : hi) = mid;
+        }
+        target = gain * lo;
+      }
+      torque += (target - torque) * 0.001 / lag_s;
+      const double T = torque / p.spool.radius_m;
+      if (k % 16 == 0) {
+        in.tension_fresh = true;
+        in.tension_N = T;
+        in.tension_stamp_s = t;
+        if (!done) {
+          if (!in_seg && T >= 4.5) in_seg = true;
+          if (in_seg && k >= 400 && T < 4.5) done = true;
+          if (in_seg && !done) {
+            sum += T;
+            ++n;
+          }
+        }
+      }
+    }
+    ratio = n > 0 ? sum / n / force_N : 0.0;
+  }
+  return ratio;
+}
+
+}  // namespace
+
+TEST(ForceLoop, LearnsThePlateauAimFromTheSegmentMean) {
+  // The rise and the decay through the brake's lag take a share of the
+  // Table 3.3 segment: a plateau at the set force leaves the segment mean
+  // below it. With learn_aim the plateau aim rises until the segment mean
+  // is the set force; the brake's gain error is the correction's to learn.
+  Params p = plus_params();
+  p.force_loop.plateau_ratio = 1.0;
+  p.force_loop.trim_gain_Nm_N = 0.0;
+  p.force_loop.active_damping_Nms = 0.0;
+  ForceLoop fixed(p);
+  const double without = run_segments(fixed, p, 56.0, 1.2, 0.04, 20);
+  EXPECT_LT(without, 0.96) << "a plateau at the set force: the segment mean is below it";
+  p.force_loop.learn_aim = true;
+  ForceLoop learning(p);
+  const double with = run_segments(learning, p, 56.0, 1.2, 0.04, 20);
+  EXPECT_NEAR(with, 1.0, 0.02);
+  EXPECT_GT(learning.aim_at(56.0), 1.03);
+  EXPECT_GE(learning.segments_learned(), 15);
+  EXPECT_NEAR(learning.correction_at(56.0), 1.0 / 1.2, 0.08) << "the gain error stays the correction's";
+  // The aim stays within its bounds.
+  p.force_loop.aim_max = 1.02;
+  ForceLoop capped(p);
+  (void)run_segments(capped, p, 56.0, 1.2, 0.04, 20);
+  EXPECT_LE(capped.aim_at(56.0), 1.02 + 1e-12);
+}

@@ -5,6 +5,7 @@
 // strides are reactive, a predicted toe-off that does not come is cancelled.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -97,19 +98,71 @@ TEST(GaitPredictor, RegularStridesPredictTheNextToeOffs) {
 TEST(GaitPredictor, IrregularStridesFallBack) {
   GaitPredictor p(on_params());
   Feed f{p};
+  // Both the single stances and the double supports vary: neither onset
+  // anchor is steady (R toe-off → UR toe-off spans one stride's single
+  // stance and the next one's double support, the heel anchor the latter).
   const double scale[] = {1.0, 1.15, 0.88, 1.12, 0.9, 1.15, 0.86};
-  for (double s : scale) {
+  const double ds_scale[] = {1.0, 1.0, 1.6, 0.6, 1.5, 0.6, 1.6};
+  for (int i = 0; i < 7; ++i) {
     Gait g;
-    g.ds_s *= s;
-    g.ss_s *= s;
+    g.ds_s *= ds_scale[i];
+    g.ss_s *= scale[i];
     f.stride(g);
   }
   EXPECT_GE(p.onset_intervals(), 3);
   EXPECT_GT(p.onset_sd_s(), on_params().max_sd_s);
-  EXPECT_FALSE(p.trusted()) << "standard deviation above max_sd_s";
+  EXPECT_GT(p.onset_heel_sd_s(), on_params().max_sd_s);
+  EXPECT_FALSE(p.onset_trusted()) << "standard deviation above max_sd_s at both anchors";
+  EXPECT_FALSE(p.trusted());
+  EXPECT_LT(p.next_onset_s(), 0.0) << "no prediction while untrusted";
   // Back to regular strides: the irregular ones leave the history, trust returns.
   for (int i = 0; i < 5; ++i) f.stride(Gait{});
   EXPECT_TRUE(p.trusted());
+}
+
+TEST(GaitPredictor, AVariableSwingIsPredictedFromTheHeelStrike) {
+  // Hemiparetic-like: the single stances (the swing of the other leg) vary
+  // from stride to stride, the double supports do not. The toe-off anchor's
+  // intervals (a single stance plus a double support) scatter; the heel
+  // anchor's (the double support after the detected heel strike) do not.
+  GaitPredictor p(on_params());
+  Feed f{p};
+  const double scale[] = {1.0, 1.3, 0.75, 1.25, 0.8, 1.3, 0.7};
+  for (double s : scale) {
+    Gait g;
+    g.ss_s *= s;
+    f.stride(g);
+  }
+  const Gait g0;
+  EXPECT_GT(p.onset_sd_s(), on_params().max_sd_s);
+  EXPECT_GT(p.release_sd_s(), on_params().max_sd_s);
+  EXPECT_LE(p.onset_heel_sd_s(), 1e-3);
+  EXPECT_NEAR(p.onset_heel_mean_s(), g0.ds_s, 2e-3);
+  EXPECT_NEAR(p.release_heel_mean_s(), g0.ds_s, 2e-3);
+  ASSERT_TRUE(p.onset_trusted());
+  ASSERT_TRUE(p.release_trusted());
+  EXPECT_EQ(p.onset_anchor(), 1);
+  EXPECT_EQ(p.release_anchor(), 1);
+  // The walk ended in UR single stance: the next onset is predicted only once
+  // the next resisted heel strike has been seen, from that heel strike.
+  EXPECT_LT(p.next_onset_s(), 0.0);
+  const double heel = f.t;
+  bool r = false, ur = false;
+  phase(g0, 0.0, r, ur);
+  p.update(f.t, r, ur, true);
+  EXPECT_NEAR(p.next_onset_s(), heel + g0.ds_s, 2e-3);
+  // A double support shorter than the lead leaves no time to act ahead: that
+  // anchor is not usable (here: the heel detected late, at the other toe-off).
+  GaitPredictor q(on_params());
+  Feed fq{q};
+  for (double s : scale) {
+    Gait g;
+    g.ds_s = 0.03;
+    g.ss_s *= s;
+    fq.stride(g);
+  }
+  EXPECT_LE(q.onset_heel_sd_s(), 1e-3);
+  EXPECT_FALSE(q.onset_trusted()) << "heel interval 0.03 s < lead_on_s";
 }
 
 TEST(GaitPredictor, DataLossStartsAgain) {
@@ -161,9 +214,13 @@ struct Tick {
 /// at t = 0, radio frames every 10 ms (the radio's 100 Hz, §2.2.2), encoder
 /// fresh. `stall_uroff` ≥ 0: in that stride the unresisted foot stays down
 /// through its single stance (a predicted toe-off that does not come).
-std::vector<Tick> walk(bool predict, int strides, int stall_stride = -1, int loss_stride = -1) {
+/// `decay_s` > 0: a load cell (62.5 Hz, §2.2.2) reads 56 N while the brake
+/// is on and a tension falling linearly to 0 over decay_s after it goes off.
+std::vector<Tick> walk(bool predict, int strides, int stall_stride = -1, int loss_stride = -1,
+                       double decay_s = -1.0) {
   Params p;
   p.predict.enabled = predict;
+  if (decay_s > 0.0) p.predict.max_extra_lead_s = 0.06;  // the learned release lead on
   p.supervisor.gentle_start_steps = 1;
   Controller c(p);
   std::vector<Tick> out;
@@ -171,6 +228,8 @@ std::vector<Tick> walk(bool predict, int strides, int stall_stride = -1, int los
   const double dt = 1e-3;
   double radio_stamp = -1.0;
   std::uint16_t sw = 0;
+  double cell_N = 0.0, cell_stamp = -1.0, off_at = -1.0;
+  bool brake_on = false;
   const int per = static_cast<int>(std::lround(g.stride_s() / dt));
   for (int k = 0; k < strides * per; ++k) {
     const double t = k * dt;
@@ -189,6 +248,14 @@ std::vector<Tick> walk(bool predict, int strides, int stall_stride = -1, int los
     f.switches_stamp_s = radio_stamp;
     f.encoder_counts = 0;
     f.encoder_stamp_s = t;
+    if (decay_s > 0.0) {
+      if (k % 16 == 0) {
+        cell_N = brake_on ? 56.0 : (off_at >= 0.0 ? 56.0 * std::max(0.0, 1.0 - (t - off_at) / decay_s) : 0.0);
+        cell_stamp = t;
+      }
+      f.load_cell_N = cell_N;
+      f.load_cell_stamp_s = cell_stamp;
+    }
     OperatorCommand cmd;
     if (k == 0) {
       cmd.kind = CommandKind::kStart;
@@ -196,9 +263,28 @@ std::vector<Tick> walk(bool predict, int strides, int stall_stride = -1, int los
       cmd.seq = 1;
     }
     const ControlOutput& o = c.step(f, cmd, dt);
+    if (brake_on && o.brake_current_A <= 0.0) off_at = t;
+    brake_on = o.brake_current_A > 0.0;
     out.push_back(Tick{t, o.gait.r_on, o.gait.ur_on, o.brake_current_A, o.state, o.limits});
   }
   return out;
+}
+
+/// Per stride: how long before the detected unresisted / resisted toe-offs
+/// the brake first comes on / goes off.
+void episodes(const std::vector<Tick>& v, std::vector<double>& on_lead, std::vector<double>& off_lead) {
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    if (v[k - 1].brake_A <= 0.0 && v[k].brake_A > 0.0) {
+      std::size_t j = k;
+      while (j < v.size() && !(v[j - 1].ur && !v[j].ur)) ++j;  // the detected UR toe-off
+      if (j < v.size() && j - k < 300) on_lead.push_back(v[j].t - v[k].t);
+    }
+    if (v[k - 1].brake_A > 0.0 && v[k].brake_A <= 0.0) {
+      std::size_t j = k;
+      while (j < v.size() && !(v[j - 1].r && !v[j].r)) ++j;  // the detected R toe-off
+      if (j < v.size() && j - k < 300) off_lead.push_back(v[j].t - v[k].t);
+    }
+  }
 }
 
 TEST(PredictiveBrake, EarlyRampBeforeTheUnresistedToeOffAndEarlyRelease) {
@@ -207,22 +293,6 @@ TEST(PredictiveBrake, EarlyRampBeforeTheUnresistedToeOffAndEarlyRelease) {
   ASSERT_EQ(reactive.size(), ahead.size());
   // Seed bit for bit with the option off: never an early or reactive flag.
   for (const Tick& x : reactive) EXPECT_EQ(x.limits & (kLimitPredictReactive | kLimitPredictEarly), 0u);
-  // Per stride: when the brake first comes on and goes off, relative to the
-  // detected unresisted / resisted toe-offs.
-  auto episodes = [](const std::vector<Tick>& v, std::vector<double>& on_lead, std::vector<double>& off_lead) {
-    for (std::size_t k = 1; k < v.size(); ++k) {
-      if (v[k - 1].brake_A <= 0.0 && v[k].brake_A > 0.0) {
-        std::size_t j = k;
-        while (j < v.size() && !(v[j - 1].ur && !v[j].ur)) ++j;  // the detected UR toe-off
-        if (j < v.size() && j - k < 300) on_lead.push_back(v[j].t - v[k].t);
-      }
-      if (v[k - 1].brake_A > 0.0 && v[k].brake_A <= 0.0) {
-        std::size_t j = k;
-        while (j < v.size() && !(v[j - 1].r && !v[j].r)) ++j;  // the detected R toe-off
-        if (j < v.size() && j - k < 300) off_lead.push_back(v[j].t - v[k].t);
-      }
-    }
-  };
   std::vector<double> ron, roff, aon, aoff;
   episodes(reactive, ron, roff);
   episodes(ahead, aon, aoff);
@@ -248,6 +318,27 @@ TEST(PredictiveBrake, EarlyRampBeforeTheUnresistedToeOffAndEarlyRelease) {
   }
   EXPECT_GT(early, 100);
   EXPECT_GT(fallback, 1000) << "the first strides are reactive";
+}
+
+TEST(PredictiveBrake, TheReleaseLeadsByTheMeasuredDecay) {
+  // With a load cell the early release leads the predicted toe-off by
+  // lead_off_s plus what the measured decay below release_level_N exceeds
+  // decay_allowance_s (at most max_extra_lead_s, 0.06 s here); without one, by lead_off_s.
+  PredictParams q;
+  q.max_extra_lead_s = 0.06;
+  auto last_lead = [](double decay_s) {
+    std::vector<double> on, off;
+    episodes(walk(true, 9, -1, -1, decay_s), on, off);
+    return off.empty() ? -1.0 : off.back();
+  };
+  const double none = last_lead(-1.0), slow = last_lead(0.08), fast = last_lead(0.03);
+  EXPECT_NEAR(none, q.lead_off_s, 0.012);
+  EXPECT_NEAR(fast, q.lead_off_s, 0.012) << "a decay within decay_allowance_s adds nothing";
+  // 56 N falling linearly over 0.08 s is below 4.5 N after 0.074 s, seen at
+  // the next 16 ms sample: 0.074–0.090 s, 0.044–0.060 s beyond the allowance.
+  EXPECT_GE(slow, q.lead_off_s + 0.044 - 0.012);
+  EXPECT_LE(slow, q.lead_off_s + q.max_extra_lead_s + 0.012);
+  EXPECT_GT(slow, none + 0.03);
 }
 
 TEST(PredictiveBrake, AMissingToeOffTakesTheEarlyRampBack) {

@@ -85,12 +85,18 @@ class ForceLoop {
   static constexpr int kNodes = 15;
   static constexpr double kNodeSpacing_N = 10.0;
   double correction_at(double force_N) const noexcept;
+  /// The plateau aimed at, relative to the set force (force_loop.plateau_ratio
+  /// until learn_aim has learned it from complete segments).
+  double aim_at(double force_N) const noexcept;
+  int segments_learned() const noexcept { return segments_learned_; }
   double tension_estimate_N() const noexcept { return tension_est_N_; }
   int steps_learned() const noexcept { return steps_learned_; }
 
  private:
   double tension_for_loop(const ForceLoopInput& in) const noexcept;
   void end_step() noexcept;
+  void end_segment() noexcept;
+  void track_segment(const ForceLoopInput& in, bool resisting, bool new_cell_sample) noexcept;
 
   ForceLoopParams f_;
   ReleaseBoostParams rb_;
@@ -101,6 +107,17 @@ class ForceLoop {
   PowerModel model_;
   double correction_[kNodes] = {};
   bool learned_[kNodes] = {};
+  double aim_[kNodes] = {};       ///< the plateau aim per node (learn_aim)
+  bool aim_learned_[kNodes] = {};
+  /// The running (or last) step's Table 3.3 segment: waiting for the tension
+  /// to reach segment_level_N, inside it, or none.
+  enum class Segment : std::uint8_t { kIdle, kWaiting, kIn };
+  Segment seg_state_ = Segment::kIdle;
+  double seg_sum_N_ = 0.0;
+  int seg_n_ = 0;
+  double seg_force_N_ = 0.0;
+  double seg_released_s_ = -1.0;  ///< when the segment's step released (< 0: still resisting)
+  int segments_learned_ = 0;
   double step_force_N_ = 0.0;    ///< set force of the running step's plateau samples
   double ramp_fraction_ = 0.0;
   double lag_A_ = 0.0;           ///< φ̂: modelled current→torque response, in amperes

@@ -283,6 +283,20 @@ struct ForceLoopParams {
   /// the rise and fall that the Table 3.3 segment mean includes (Fig. 3.9):
   /// on the plant 1.10 brings that mean within ≈ 2 % of the set force.
   double plateau_ratio = 1.10;
+  /// Learn the plateau aim from the force as Table 3.3 measures it: after
+  /// each step, from the load cell's samples of its segment (Fig. 3.9: from
+  /// the first at or above segment_level_N to the last before the tension
+  /// falls below it after the release, the rise and the decay included),
+  /// aim ← aim·(set force / segment mean)^aim_rate, one aim per 10 N node
+  /// as the correction, within [aim_min, aim_max], starting at
+  /// plateau_ratio. The rise and the decay take a share of the segment that
+  /// depends on the force and the gait, which one fixed plateau_ratio cannot
+  /// offset at every level.
+  bool learn_aim = false;
+  double aim_rate = 0.3;
+  double segment_level_N = 4.5;
+  double aim_min = 0.9;
+  double aim_max = 1.3;
   /// Tension samples of a step count for the correction from this long
   /// after the ramp ended (the brake's field has settled).
   double settle_s = 0.08;
@@ -384,6 +398,18 @@ struct PredictParams {
   /// The brake is released this long before the predicted resisted toe-off
   /// (detection + the field's decay below 4.5 N, 26–79 ms at 28–84 N).
   double lead_off_s = 0.05;
+  /// The release also leads by what the measured decay of the tension
+  /// exceeds decay_allowance_s: with a fresh load cell, the time from each
+  /// resisted step's release to the first sample below release_level_N
+  /// (Table 3.3's residual) is averaged over the last history_strides steps
+  /// (scaled by the set force when it changes), and the lead grows by the
+  /// excess, at most by max_extra_lead_s. The field decays longer from a
+  /// larger force (26–82 ms from 28–84 N on the plant), which a fixed lead
+  /// cannot cover at every level. 0 (the default) keeps the fixed lead:
+  /// docs/control-core.md, "Early release", says why.
+  double release_level_N = 4.5;
+  double decay_allowance_s = 0.03;
+  double max_extra_lead_s = 0.0;
   /// A predicted event that has not come this long after its time is a
   /// miss: an early ramp is taken back; two in a row restart the history.
   double cancel_tol_s = 0.06;

@@ -172,6 +172,11 @@ void visit_params(P& p, V& v) {
     v.real("correction_min", f.correction_min, closed(0.1, 10), "—", "ours");
     v.real("correction_max", f.correction_max, closed(0.1, 10), "—", "ours");
     v.real("plateau_ratio", f.plateau_ratio, closed(0.8, 1.2), "—", "ours (Table 3.3 segment mean, Fig. 3.9)");
+    v.flag("learn_aim", f.learn_aim, "ours: learn the plateau aim from each step's Table 3.3 segment mean (load cell)");
+    v.real("aim_rate", f.aim_rate, closed(0, 1), "—", "ours: share of a segment's log error corrected per step");
+    v.real("segment_level_N", f.segment_level_N, above_upto(0, 100), "N", "ours (Table 3.3 residual 4.5 N, Fig. 3.9)");
+    v.real("aim_min", f.aim_min, closed(0.5, 2), "—", "ours");
+    v.real("aim_max", f.aim_max, closed(0.5, 2), "—", "ours");
     v.real("settle_s", f.settle_s, closed(0, 1), "s", "ours (Table 3.2 onset 51 ms)");
     v.real("brake_lag_s", f.brake_lag_s, closed(0, 1), "s", "ours (Table 3.2 onset 51 ms)");
     v.real("shaped_lag_s", f.shaped_lag_s, above_upto(0, 1), "s", "ours");
@@ -210,6 +215,9 @@ void visit_params(P& p, V& v) {
     v.real("max_sd_s", q.max_sd_s, above_upto(0, 1), "s", "ours");
     v.real("lead_on_s", q.lead_on_s, closed(0, 0.1), "s", "ours: measured onset lags (Table 3.2 onset 51 ms)");
     v.real("lead_off_s", q.lead_off_s, closed(0, 0.1), "s", "ours: measured release lags (Table 3.2 termination 113 ms)");
+    v.real("release_level_N", q.release_level_N, above_upto(0, 100), "N", "ours (Table 3.3 residual 4.5 N)");
+    v.real("decay_allowance_s", q.decay_allowance_s, closed(0, 0.5), "s", "ours: field decay lead_off_s covers");
+    v.real("max_extra_lead_s", q.max_extra_lead_s, closed(0, 0.1), "s", "ours: learned lead beyond lead_off_s (0 = fixed lead)");
     v.real("cancel_tol_s", q.cancel_tol_s, closed(0, 0.1), "s", "ours");
     v.real("max_interval_s", q.max_interval_s, above_upto(0, 5), "s", "ours");
     v.real("max_frame_age_s", q.max_frame_age_s, above_upto(0, 1), "s", "ours (§2.2.2: 100 Hz radio frames)");
@@ -269,6 +277,7 @@ void check_params_consistency(const Params& p, Report&& report) {
     report("force_loop", "correction_min", "must not exceed force_loop.correction_max");
   if (fl.correction_initial < fl.correction_min || fl.correction_initial > fl.correction_max)
     report("force_loop", "correction_initial", "must lie in [force_loop.correction_min, force_loop.correction_max]");
+  if (fl.aim_min > fl.aim_max) report("force_loop", "aim_min", "must not exceed force_loop.aim_max");
   if (fl.shaped_lag_s > fl.brake_lag_s && fl.brake_lag_s > 0.0)
     report("force_loop", "shaped_lag_s", "must not exceed force_loop.brake_lag_s (the shaping only leads)");
   if (fl.trim_max_Nm > p.motor.continuous_torque_Nm)
