@@ -3,8 +3,10 @@
 // config/gpt-plus.yaml with and without the prediction on the healthy walker
 // (the §3.4.1 verification scenario, 110 steps/min) and the fast one (132
 // steps/min, 1.5 m/s), and on an irregular hemiparetic walker
-// (stride_variability 0.08), where the fallback to reactive switching must
-// engage and nothing unsafe may happen.
+// (stride_variability 0.08): its intervals from the toe-offs scatter beyond
+// max_sd_s, so the fallback to reactive switching must engage there, its
+// onsets are predicted from the heel strike where that anchor is steady
+// enough, and nothing unsafe may happen.
 //
 // Delays as gpt-analyze measures them (tools/analysis/gpt_analysis/
 // verification.py, Table 3.2): per brake episode, the intended onset is the
@@ -254,8 +256,12 @@ TEST(PredictiveTiming, IrregularWalkerFallsBackSafely) {
   print("irregular gpt-plus predict off", a);
   print("irregular gpt-plus predict on", b);
   ASSERT_GT(b.walking, 10000);
-  // The fallback engages: most walking ticks are reactive.
+  // The fallback engages: on most walking ticks the onset or the release is
+  // reactive (the release intervals scatter at both anchors) ...
   EXPECT_GT(static_cast<double>(b.reactive), 0.6 * static_cast<double>(b.walking));
+  // ... and the heel anchor predicts some onsets (the double support after
+  // the detected heel strike varies far less than the stride).
+  EXPECT_GE(b.onset_pred_s.n, 5);
   EXPECT_EQ(b.early_outside, 0);
   // Nothing unsafe: no fault the option alone raises, no Motor Error, the
   // brake never on in Idle or Reeling, no positive work on the person.
