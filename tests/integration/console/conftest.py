@@ -105,6 +105,8 @@ def daemon():
     yield {"domain": domain, "record_dir": rec, "proc": proc, "log": tmp / "gptd.log"}
     stop(proc)
     log.close()
+    if not os.environ.get("GPT_KEEP_TEST_DIRS"):
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 @pytest.fixture(scope="module")

@@ -63,8 +63,9 @@ TEST(GptdStrictCli, NonFiniteAndUnboundedNumbersAreUsageErrors) {
     EXPECT_EQ(r.code, 2) << bad[0] << " " << bad[1] << ": " << r.err;
     const bool finite = bad[1] == "1e308";
     EXPECT_NE(r.err.find(finite ? "not in range" : "must be a finite number"), std::string::npos) << r.err;
-    if (bad[0].rfind("--test-", 0) != 0)  // CLI11 does not name hidden options
+    if (bad[0].rfind("--test-", 0) != 0) {  // CLI11 does not name hidden options
       EXPECT_NE(r.err.find(bad[0]), std::string::npos) << "the message names the option: " << r.err;
+    }
   }
 }
 

@@ -13,6 +13,7 @@
 #include "gpt/serial/latest.hpp"
 #include "gpt/serial/port.hpp"
 #include "gpt/serial/pty.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 using namespace gpt::serial;
@@ -20,8 +21,7 @@ using namespace gpt::serial;
 namespace {
 
 std::string temp_link(const char* tag) {
-  const fs::path dir = fs::temp_directory_path() / ("gpt-serial-test-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = gpt::test::process_dir("gpt-serial-test");
   return (dir / tag).string();
 }
 

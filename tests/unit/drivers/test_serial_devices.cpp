@@ -24,6 +24,7 @@
 #include "gpt/serial/pty.hpp"
 #include "gpt/xbee/codec.hpp"
 #include "gpt/xbee/xbee_device.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -32,8 +33,7 @@ using namespace gpt;
 namespace {
 
 std::string temp_link(const char* tag) {
-  const fs::path dir = fs::temp_directory_path() / ("gpt-devices-test-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = gpt::test::process_dir("gpt-devices-test");
   return (dir / tag).string();
 }
 

@@ -10,6 +10,7 @@
 
 #include "gpt/core/types.hpp"
 #include "gpt/recording/schema.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 using namespace gpt::recording;
@@ -17,8 +18,7 @@ using namespace gpt::recording;
 namespace {
 
 fs::path temp_file(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gpt-recording-test-" + std::to_string(::getpid()));
-  fs::create_directories(d);
+  const fs::path d = gpt::test::process_dir("gpt-recording-test");
   return d / name;
 }
 
