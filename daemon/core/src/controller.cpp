@@ -289,7 +289,7 @@ struct Controller::Impl {
       decay_from_s = -1.0;
     } else if (brake_was_on && (d.state == State::kNonResisting || d.state == State::kResisting ||
                                 d.state == State::kResistingTimer)) {
-      decay_from_s = t;  // released while walking (not Stop, a fault or the end of the walk)
+      decay_from_s = t;  // released in a walking state (a ramped release counts too; the median keeps one odd decay out)
       decay_force_N = step_force_N;
     }
     if (!on && brake_was_on) step_force_N = 0.0;

@@ -21,6 +21,11 @@
 //     plus what the motor trim took off; with no load cell c stays where a
 //     calibration put it (the brake's gain is not observable from the shaft
 //     alone: the person's force and the brake's torque both act on it);
+//   * the plateau aimed at is plateau_ratio × the set force, or with
+//     learn_aim an aim learned per force from each step's Table 3.3
+//     segment mean (Fig. 3.9, the load cell's samples from the rise above
+//     segment_level_N to the fall below it after the release):
+//     aim ← aim·(F / mean)^aim_rate;
 //   * the ramp φ_d is shaped against a first-order model of the brake's lag
 //     (brake_lag_s): the command u = φ̂ + (brake_lag_s/shaped_lag_s)(φ_d − φ̂)
 //     makes the modelled torque φ̂ follow φ_d with the shorter shaped_lag_s,
