@@ -128,3 +128,24 @@ def test_a_refused_variant_names_file_and_line(tmp_path):
     flight = E.write_scenario(doc, str(tmp_path / "flight.yaml"))
     with pytest.raises(E.EvidenceError, match="paretic_stance_scale"):
         E.check_scenario(tool("gptd"), cfg, flight)
+
+
+def test_another_configuration_is_measured_as_ours(tmp_path):
+    """--ours-config: figure 7 measures that file against the seed's; a missing one is named."""
+    _need_tools()
+    with pytest.raises(E.EvidenceError, match="nope.yaml: no such configuration file"):
+        E.run(tool("gptd"), tool("gpt-analyze"), SOURCE_DIR, str(tmp_path / "ev0"), ["healthy"], [0], 1,
+              ours_config=str(tmp_path / "nope.yaml"))
+    cfg = tmp_path / "aim.yaml"
+    cfg.write_text(f"base: {os.path.join(SOURCE_DIR, 'config', 'gpt-plus.yaml')}\nforce_loop:\n  learn_aim: true\n")
+    res = E.run(tool("gptd"), tool("gpt-analyze"), SOURCE_DIR, str(tmp_path / "ev"), ["healthy"], [0], 1,
+                ours_config=str(cfg))
+    cell = res["healthy"][0]
+    logs = sorted(p.name for p in (tmp_path / "ev").glob("gptd-*.log"))
+    assert logs == ["gptd-healthy-0bl-ours.log", "gptd-healthy-0bl-seed.log"]
+    assert cell["ours"]["recording"].endswith(os.path.join("healthy", "0bl", "ours"))
+    # Each recording's sidecar names the configuration it ran with.
+    side = sorted((tmp_path / "ev" / "rec" / "healthy" / "0bl" / "ours").glob("trial-*.yaml"))
+    assert side and "aim.yaml" in side[0].read_text()
+    md = E.markdown(E.cells(res), "aim.yaml")
+    assert "ours = aim.yaml" in md

@@ -137,11 +137,14 @@ def _run_analyze(analyze: str, rec: str) -> dict:
 
 
 def run(gptd: str, analyze: str, src_dir: str, out_dir: str, walkers=WALKERS, levels=LEVELS, trials: int = 5,
-        log: Callable[[str], None] = lambda m: None) -> dict:
+        log: Callable[[str], None] = lambda m: None, ours_config: Optional[str] = None) -> dict:
     """Record and analyse every walker × level × configuration; returns
-    {walker: {level: {"scenario": path, "seed"|"ours": gpt-analyze's condition}}}."""
+    {walker: {level: {"scenario": path, "seed"|"ours": gpt-analyze's condition}}}.
+    ``ours_config``: the configuration file of "ours" (default config/gpt-plus.yaml)."""
     if trials < 1:
         raise EvidenceError("trials must be at least 1")
+    if ours_config is not None and not os.path.isfile(ours_config):
+        raise EvidenceError(f"{ours_config}: no such configuration file")
     res: dict = {}
     for w in walkers:
         for L in levels:
@@ -150,6 +153,8 @@ def run(gptd: str, analyze: str, src_dir: str, out_dir: str, walkers=WALKERS, le
             cell = {"scenario": scen}
             for tag, cfg_name in CONFIGS:
                 cfg = os.path.join(src_dir, "config", cfg_name)
+                if tag == "ours" and ours_config is not None:
+                    cfg, cfg_name = os.path.abspath(ours_config), os.path.basename(ours_config)
                 check_scenario(gptd, cfg, scen)
                 rec = os.path.join(out_dir, "rec", w, f"{L}bl", tag)
                 if os.path.exists(rec) and os.listdir(rec):
@@ -253,7 +258,7 @@ def fmt(v: Optional[float], unit: str) -> str:
     return f"{v:.2f}" if abs(v) < 100 else f"{v:.0f}"
 
 
-def markdown(rows: list) -> str:
+def markdown(rows: list, ours: str = "config/gpt-plus.yaml") -> str:
     """Per walker: one line per metric, one column per level, cells 'seed → ours ✓/✗'."""
     out = []
     walkers = list(dict.fromkeys(r["walker"] for r in rows))
@@ -262,7 +267,7 @@ def markdown(rows: list) -> str:
         levels = sorted({r["level_pct"] for r in wr})
         names = {L: next((f"{r['intended_N']:g} N" for r in wr if r["level_pct"] == L
                           and r["intended_N"] is not None), "") for L in levels}
-        out.append(f"**{w}** (seed = config/gpt.yaml → ours = config/gpt-plus.yaml; met: ours against the target)")
+        out.append(f"**{w}** (seed = config/gpt.yaml → ours = {ours}; met: ours against the target)")
         out.append("")
         out.append("| metric | target | " + " | ".join(f"{L} % BL ({names[L]})" for L in levels) + " |")
         out.append("|---|---|" + "---|" * len(levels))
