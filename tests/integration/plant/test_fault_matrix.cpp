@@ -462,27 +462,27 @@ TEST(FaultMatrix, ReelWhileAttached) {
   const RunResult seed = run_closed_loop(s, seed_params());
   const RunResult ship = run_closed_loop(s, shipped_params());
   const auto pulled = [](const std::vector<Sample>& v) {
-    return longest_run(v, 14.0, 17.0, [](const Sample& a) { return a.attached && a.motor_cmd_A < 0.0; });
+    return longest_run(v, 14.0, 21.0, [](const Sample& a) { return a.attached && a.motor_cmd_A < 0.0; });
   };
   const auto peak = [](const std::vector<Sample>& v) {
     double m = 0.0;
     for (const Sample& a : v)
-      if (a.t_s > 14.3 && a.t_s < 17.0 && a.attached && a.motor_cmd_A < 0.0) m = std::max(m, a.tension_N);
+      if (a.t_s > 14.3 && a.t_s < 21.0 && a.attached && a.motor_cmd_A < 0.0) m = std::max(m, a.tension_N);
     return m;
   };
   const Span a = pulled(seed.samples), b = pulled(ship.samples);
-  const bool tethered = any(ship.samples, 14.3, 17.0, [](const Sample& x) { return has(x, core::kFaultTethered); });
+  const bool tethered = any(ship.samples, 14.3, 21.0, [](const Sample& x) { return has(x, core::kFaultTethered); });
   double idle_tension = 0.0;
   for (const Sample& x : ship.samples)
     if (x.t_s > 14.0 && x.t_s < 14.3) idle_tension = std::max(idle_tension, x.tension_N);
-  const double reeled = first_time(ship.samples, 17.0, [](const Sample& x) { return x.state == core::State::kReeling; });
+  const double reeled = first_time(ship.samples, 21.0, [](const Sample& x) { return x.state == core::State::kReeling; });
   const double done = first_time(ship.samples, reeled, [](const Sample& x) { return x.state == core::State::kIdle; });
   std::printf("[reel attached] standing tension in Idle %.1f N | seed: reels the person %.3f s, up to %.1f N | "
               "shipped: %.3f s, up to %.1f N, tethered fault %d; reel with the harness off %.3f -> %.3f s\n",
               idle_tension, a.longest_s, peak(seed.samples), b.longest_s, peak(ship.samples), tethered, reeled, done);
   EXPECT_GT(a.longest_s, 0.5) << "the seed reels the standing person";
   EXPECT_LE(b.longest_s, 0.3 + 0.01) << "refused, or stopped by the tension bound (0.05 s) or the stall (0.3 s)";
-  ASSERT_GE(reeled, 17.0);
+  ASSERT_GE(reeled, 21.0);
   ASSERT_GT(done, reeled);
   EXPECT_FALSE(any(ship.samples, done, done + 0.01, [](const Sample& x) { return has(x, core::kFaultTethered); }))
       << "the reel with the harness off ends normally";
