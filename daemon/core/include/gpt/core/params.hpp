@@ -379,9 +379,10 @@ struct DragCompParams {
 /// Predictive gait timing (gpt/core/gait_predictor.hpp): the brake acts
 /// ahead of the supervisor's reactive switching of Fig. 3.6 (§3.3.4) by the
 /// measured lags of radio, processing, the t_r ramp (§3.3.3) and the brake's
-/// field. Each side's timing is the mean of its last history_strides
-/// intervals between detected toe-offs (resisted toe-off → unresisted
-/// toe-off: the onset; unresisted toe-off → resisted toe-off: the release).
+/// field. Each event's timing is the mean of its last history_strides
+/// intervals from a detected toe-off (resisted toe-off → unresisted toe-off:
+/// the onset; unresisted toe-off → resisted toe-off: the release) or from the
+/// detected heel strike before it, whichever scatters less.
 struct PredictParams {
   bool enabled = false;      ///< false: the seed's reactive switching alone
   /// Intervals averaged per side (at most GaitPredictor::kMaxHistory).
@@ -389,8 +390,8 @@ struct PredictParams {
   /// Intervals needed on each side before a prediction is used: the first
   /// strides of a walk, and every restart after a fallback, are reactive.
   int min_strides = 2;
-  /// Irregular gait: a standard deviation of the recent intervals of either
-  /// kind above this falls back to reactive switching.
+  /// Irregular gait: a standard deviation of an event's recent intervals
+  /// above this at both anchors falls back to reactive switching for it.
   double max_sd_s = 0.04;
   /// The onset ramp starts this long before the predicted start of Ron·URoff
   /// (detection 6–18 ms + t_r and field rise 33–40 ms above 4.5 N).

@@ -197,7 +197,8 @@ enum LimitBit : std::uint32_t {
   kLimitForceMax = 1u << 7,     ///< desired force clamped at supervisor.max_force_N
   kLimitNoReel = 1u << 8,       ///< a reel-direction motor command outside Reeling/ManualReel was zeroed
   /// Predictive gait timing (predict.enabled, gpt/core/gait_predictor.hpp)
-  /// is not trusted this tick: the brake follows Fig. 3.6's reactive switching.
+  /// does not trust its onset or its release prediction this tick: that
+  /// event follows Fig. 3.6's reactive switching.
   kLimitPredictReactive = 1u << 9,
   /// The brake acted ahead of the supervisor's state this tick: the early
   /// onset ramp in NonResisting, or the early release in Resisting.
