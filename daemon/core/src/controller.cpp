@@ -271,7 +271,7 @@ struct Controller::Impl {
         }
       }
     }
-    measure_decay(d, e, t, tension_fresh, tension_N, tension_stamp_s);
+    if (q.max_extra_lead_s > 0.0) measure_decay(d, e, t, tension_fresh, tension_N, tension_stamp_s);
     std::uint32_t bits = trusted_on && trusted_off ? 0u : static_cast<std::uint32_t>(kLimitPredictReactive);
     if (early) bits |= kLimitPredictEarly;
     return bits;
@@ -280,7 +280,9 @@ struct Controller::Impl {
   // The tension's decay after each resisted step's release (the early
   // release's learned lead, predict.decay_allowance_s): the time from the
   // brake going off to the first fresh load-cell sample below
-  // release_level_N; the median of the last history_strides steps.
+  // release_level_N; the median of the last history_strides steps. Only
+  // with the learned lead on (predict.max_extra_lead_s > 0).
+  static constexpr double kMaxDecay_s = 0.5;
   void measure_decay(const Decision& d, const Decision& e, double t, bool fresh, double T_N,
                      double stamp_s) noexcept {
     const bool on = e.brake == BrakeMode::kResist && e.force_N > 0.0;
@@ -296,14 +298,14 @@ struct Controller::Impl {
     brake_was_on = on;
     if (decay_from_s >= 0.0 && fresh && stamp_s > decay_from_s && T_N < params.predict.release_level_N) {
       const double x = stamp_s - decay_from_s;
-      if (x <= 0.5) {  // longer is not a decay (the person stopped pulling, a pause)
+      if (x <= kMaxDecay_s) {  // longer is not a decay (the person stopped pulling, a pause)
         if (decays.size() > 0 && std::abs(decay_force_N - decays_force_N) > 0.1 * decays_force_N) decays.clear();
         decays.push(x);
         decays_force_N = decay_force_N;
       }
       decay_from_s = -1.0;
     }
-    if (decay_from_s >= 0.0 && t - decay_from_s > 0.5) decay_from_s = -1.0;
+    if (decay_from_s >= 0.0 && t - decay_from_s > kMaxDecay_s) decay_from_s = -1.0;
   }
   /// The early release's lead beyond lead_off_s for a step at force_N.
   double extra_lead_s(double force_N) const noexcept {

@@ -95,7 +95,6 @@ static void nodes_for(double force_N, int& j0, double& w1) noexcept {
   w1 = x - static_cast<double>(j0);
 }
 
-
 // One learning step of a node table (the correction, the aim) at a force:
 // ln x −= rate·w·log_err at the two nodes around it, clamped to [lo, hi];
 // nodes no step has reached yet take the nearest learned value, so a new
@@ -158,7 +157,9 @@ void ForceLoop::end_segment() noexcept {
 }
 
 double ForceLoop::correction_at(double force_N) const noexcept { return at_nodes(correction_, force_N); }
-double ForceLoop::aim_at(double force_N) const noexcept { return at_nodes(aim_, force_N); }
+double ForceLoop::aim_at(double force_N) const noexcept {
+  return f_.learn_aim ? at_nodes(aim_, force_N) : f_.plateau_ratio;
+}
 
 // Samples of the running step's Table 3.3 segment (Fig. 3.9): from the first
 // load-cell sample at or above segment_level_N after the brake came on to the
@@ -172,19 +173,17 @@ void ForceLoop::track_segment(const ForceLoopInput& in, bool resisting, bool new
   } else if (seg_state_ != Segment::kIdle && seg_released_s_ < 0.0) {
     seg_released_s_ = in.t_s;
   }
-  if (seg_state_ == Segment::kIdle || !new_cell_sample) {
-    if (seg_released_s_ >= 0.0 && in.t_s - seg_released_s_ > kSegmentTimeout_s) end_segment();
-    return;
-  }
-  const double T = in.tension_N;
-  if (seg_state_ == Segment::kWaiting && T >= f_.segment_level_N) seg_state_ = Segment::kIn;
-  if (seg_state_ == Segment::kIn) {
-    if (seg_released_s_ >= 0.0 && in.tension_stamp_s >= seg_released_s_ && T < f_.segment_level_N) {
-      end_segment();
-      return;
+  if (seg_state_ != Segment::kIdle && new_cell_sample) {
+    const double T = in.tension_N;
+    if (seg_state_ == Segment::kWaiting && T >= f_.segment_level_N) seg_state_ = Segment::kIn;
+    if (seg_state_ == Segment::kIn) {
+      if (seg_released_s_ >= 0.0 && in.tension_stamp_s >= seg_released_s_ && T < f_.segment_level_N) {
+        end_segment();
+        return;
+      }
+      seg_sum_N_ += T;
+      ++seg_n_;
     }
-    seg_sum_N_ += T;
-    ++seg_n_;
   }
   if (seg_released_s_ >= 0.0 && in.t_s - seg_released_s_ > kSegmentTimeout_s) end_segment();
 }
@@ -231,6 +230,7 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
   // spool is as free as when not resisting.
   const bool resisting = in.resist && in.force_N >= in.min_force_N && in.force_N > 0.0;
   if (f_.enabled) track_segment(in, resisting, new_cell_sample);
+  const double aim = aim_at(in.force_N);  // the plateau aimed at / set force, this tick
 
   // ---- brake
   if (in.resist) {
@@ -248,7 +248,6 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
       }
       if (ramp_fraction_ >= 1.0 && ramp_done_s_ < 0.0) ramp_done_s_ = in.t_s;
       const double c = correction_at(in.force_N);
-      const double aim = aim_at(in.force_N);
       const double target_Nm = c * aim * in.torque_des_Nm;
       // The ramp and its lead act on the current, as the seed's ramp does
       // (§3.3.3, Fig. 3.4): a current that jumps from 0 A makes the particle
@@ -314,7 +313,7 @@ ForceLoopOutput ForceLoop::step(const ForceLoopInput& in) noexcept {
   if (in.friction_comp) {
     if (resisting) {
       if (f_.enabled && loop_T >= 0.0 && in.force_N > 0.0) {
-        const double thresh = in.force_N * (aim_at(in.force_N) + kTrimDeadband);
+        const double thresh = in.force_N * (aim + kTrimDeadband);
         const double excess = trim_T_N_ - thresh;
         if (excess > 0.0) trim_Nm_ = std::min(f_.trim_max_Nm, f_.trim_gain_Nm_N * excess);
         const double w = fin(in.omega_rad_s) ? in.omega_rad_s : 0.0;

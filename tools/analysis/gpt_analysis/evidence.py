@@ -34,6 +34,11 @@ from typing import Callable, Optional
 import yaml
 
 CONFIGS = (("seed", "gpt.yaml"), ("ours", "gpt-plus.yaml"))
+
+
+def default_ours() -> str:
+    """The configuration measured as "ours" unless another is given, as the table names it."""
+    return "config/" + dict(CONFIGS)["ours"]
 WALKERS = ("healthy", "fast", "hemiparetic")
 LEVELS = (0, 20, 40, 60)
 BASELINE_N = 140.0      # §3.4.1: the verification test's baseline
@@ -140,7 +145,7 @@ def run(gptd: str, analyze: str, src_dir: str, out_dir: str, walkers=WALKERS, le
         log: Callable[[str], None] = lambda m: None, ours_config: Optional[str] = None) -> dict:
     """Record and analyse every walker × level × configuration; returns
     {walker: {level: {"scenario": path, "seed"|"ours": gpt-analyze's condition}}}.
-    ``ours_config``: the configuration file of "ours" (default config/gpt-plus.yaml)."""
+    ``ours_config``: the configuration file of "ours" (default: default_ours())."""
     if trials < 1:
         raise EvidenceError("trials must be at least 1")
     if ours_config is not None and not os.path.isfile(ours_config):
@@ -258,8 +263,9 @@ def fmt(v: Optional[float], unit: str) -> str:
     return f"{v:.2f}" if abs(v) < 100 else f"{v:.0f}"
 
 
-def markdown(rows: list, ours: str = "config/gpt-plus.yaml") -> str:
+def markdown(rows: list, ours: Optional[str] = None) -> str:
     """Per walker: one line per metric, one column per level, cells 'seed → ours ✓/✗'."""
+    ours = ours or default_ours()
     out = []
     walkers = list(dict.fromkeys(r["walker"] for r in rows))
     for w in walkers:

@@ -90,8 +90,9 @@ class ForceLoop {
   static constexpr int kNodes = 15;
   static constexpr double kNodeSpacing_N = 10.0;
   double correction_at(double force_N) const noexcept;
-  /// The plateau aimed at, relative to the set force (force_loop.plateau_ratio
-  /// until learn_aim has learned it from complete segments).
+  /// The plateau aimed at, relative to the set force: force_loop.plateau_ratio,
+  /// or with learn_aim the learned aim (plateau_ratio within [aim_min,
+  /// aim_max] until complete segments have taught it).
   double aim_at(double force_N) const noexcept;
   int segments_learned() const noexcept { return segments_learned_; }
   double tension_estimate_N() const noexcept { return tension_est_N_; }

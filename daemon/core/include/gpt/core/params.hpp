@@ -402,7 +402,7 @@ struct PredictParams {
   /// The release also leads by what the measured decay of the tension
   /// exceeds decay_allowance_s: with a fresh load cell, the time from each
   /// resisted step's release to the first sample below release_level_N
-  /// (Table 3.3's residual) is averaged over the last history_strides steps
+  /// (Table 3.3's residual), the median of the last history_strides steps
   /// (scaled by the set force when it changes), and the lead grows by the
   /// excess, at most by max_extra_lead_s. The field decays longer from a
   /// larger force (26–82 ms from 28–84 N on the plant), which a fixed lead
